@@ -1,6 +1,10 @@
 """`build_app`: a FastAPI app with the shared plumbing that both services use.
 
-Middleware, outermost first: request id, access log, metrics, body limit, unhandled errors.
+Middleware, outermost first: request id, access log, metrics, the Host allow-list, CORS (only
+when `cors_origins` lists origins), API keys (and the cross-origin write check), the in-flight
+limit, body limits (size, JSON nesting, pace), unhandled errors. CPU-bound work runs in the
+app's work lanes (`app.state.work_lanes`, `service_common.work_lanes`).
+
 Routes: `/healthz`, `/readyz`, `/metrics`, Swagger UI at `/docs`, OpenAPI at `/openapi.json`,
 then the service's routers. Every error is `application/problem+json`, and the OpenAPI document
 says so (`service_common.openapi`).
@@ -14,16 +18,21 @@ from typing import Any
 
 from fastapi import APIRouter, FastAPI
 from starlette.middleware import Middleware
+from starlette.middleware.cors import CORSMiddleware
 
 from service_common.access_log import AccessLogMiddleware
+from service_common.admission import InFlightLimitMiddleware
+from service_common.api_keys import ApiKeyMiddleware
 from service_common.body_limit import BodyLimitMiddleware
 from service_common.health import ReadinessCheck, always_ready, health_router
+from service_common.host_allow_list import HostAllowListMiddleware
 from service_common.logging import configure_logging
 from service_common.metrics import HttpMetrics, MetricsMiddleware, metrics_router
 from service_common.openapi import document_problems
 from service_common.problems import UnhandledErrorMiddleware, install_problem_handlers
 from service_common.request_id import RequestIdMiddleware
 from service_common.settings import ServiceSettings
+from service_common.work_lanes import LaneSpec, WorkLanes
 
 Lifespan = Callable[[FastAPI], AbstractAsyncContextManager[None]]
 
@@ -51,9 +60,13 @@ def build_app(
     routers: Sequence[APIRouter] = (),
     lifespan: Lifespan | None = None,
     configure_logs: bool = True,
+    lanes: Sequence[LaneSpec] = (),
+    extra_health: ReadinessCheck | None = None,
 ) -> FastAPI:
     """Build a service app. Settings are stored at `app.state.settings`, metrics at
-    `app.state.metrics` (see `metrics_registry`); `ready(app)` backs `/readyz`.
+    `app.state.metrics` (see `metrics_registry`), the work lanes `lanes` at
+    `app.state.work_lanes`; `ready(app)` backs `/readyz`, and `extra_health(app)` names
+    dependencies that are down without making the service unready (`degraded`).
 
     `configure_logs` installs the JSON log handler at `settings.log_level` (the default; an
     embedding program that configures logging itself passes False).
@@ -61,6 +74,20 @@ def build_app(
     if configure_logs:
         configure_logging(settings.log_level)
     metrics = HttpMetrics()
+    cors = (
+        [
+            Middleware(
+                CORSMiddleware,
+                allow_origins=list(settings.cors_origins),
+                allow_methods=["GET", "POST", "PUT", "DELETE"],
+                allow_headers=["Authorization", "X-API-Key", "Content-Type", "If-Match",
+                               "If-None-Match", "X-Request-ID"],
+                expose_headers=["ETag", "Location", "Retry-After", "X-Request-ID"],
+            )
+        ]
+        if settings.cors_origins
+        else []
+    )  # fmt: skip
     app = ServiceApp(
         title=title,
         version=version,
@@ -73,14 +100,29 @@ def build_app(
             Middleware(RequestIdMiddleware),
             Middleware(AccessLogMiddleware),
             Middleware(MetricsMiddleware, metrics=metrics),
-            Middleware(BodyLimitMiddleware, max_body_bytes=settings.max_body_bytes),
+            Middleware(HostAllowListMiddleware, allowed_hosts=settings.allowed_hosts),
+            *cors,
+            Middleware(
+                ApiKeyMiddleware,
+                keys=settings.all_api_keys(),
+                keys_for_reads=settings.keys_for_reads,
+                allowed_origins=settings.cors_origins,
+            ),
+            Middleware(InFlightLimitMiddleware, max_in_flight=settings.max_in_flight),
+            Middleware(
+                BodyLimitMiddleware,
+                max_body_bytes=settings.max_body_bytes,
+                max_json_depth=settings.max_json_depth,
+                body_timeout_s=settings.body_timeout_s,
+            ),
             Middleware(UnhandledErrorMiddleware),
         ],
     )
     app.state.settings = settings
     app.state.metrics = metrics
+    app.state.work_lanes = WorkLanes(tuple(lanes), metrics.registry)
     install_problem_handlers(app)
-    app.include_router(health_router(ready))
+    app.include_router(health_router(ready, extra_health))
     app.include_router(metrics_router())
     for router in routers:
         app.include_router(router)

@@ -1,17 +1,29 @@
-"""A cap on request body size: 413 problem+json for anything larger.
+"""Bounds on reading a request body: its size (413), its JSON nesting (400), its pace (408).
 
-Two checks, because a client need not announce the size: a `Content-Length` over the limit is
-refused before the application runs, and the bytes actually received are counted, so a chunked
-body (no `Content-Length`) or one longer than it claimed is cut off as soon as it passes the limit.
+Size: two checks, because a client need not announce the size: a `Content-Length` over the
+limit is refused before the application runs, and the bytes actually received are counted, so a
+chunked body (no `Content-Length`) or one longer than it claimed is cut off as soon as it passes
+the limit.
+
+Nesting: a JSON body (`application/json` or `application/*+json`) is scanned as it arrives
+(`service_common.json_depth`), so a document nested a thousand deep is refused before a parser
+recurses into it.
+
+Pace: each piece of the body must arrive within `body_timeout_s` of the one before, so a client
+that sends its body slowly (or stops) does not hold the connection; once the body is complete,
+`receive` is passed through untouched (it then waits for the client to disconnect).
 """
 
 from __future__ import annotations
 
+import asyncio
+
 from starlette.exceptions import HTTPException
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
+from service_common.json_depth import JsonDepthScanner, JsonTooDeepError
 from service_common.problems import problem_response
-from service_common.settings import DEFAULT_MAX_BODY_BYTES
+from service_common.settings import DEFAULT_MAX_BODY_BYTES, DEFAULT_MAX_JSON_DEPTH
 
 
 class BodyTooLargeError(HTTPException):
@@ -30,14 +42,49 @@ class BodyTooLargeError(HTTPException):
         self.limit_bytes = limit_bytes
 
 
-class BodyLimitMiddleware:
-    """Pure ASGI middleware enforcing `max_body_bytes` on every HTTP request body."""
+class JsonNestingError(HTTPException):
+    """Raised from `receive` when a JSON body nests deeper than the limit."""
 
-    def __init__(self, app: ASGIApp, max_body_bytes: int = DEFAULT_MAX_BODY_BYTES) -> None:
+    def __init__(self, error: JsonTooDeepError) -> None:
+        super().__init__(
+            status_code=400,
+            detail=f"The JSON body nests arrays and objects deeper than {error.limit} levels "
+            f"(at byte {error.offset}); no request of this API needs more. Flatten the "
+            "document.",
+        )
+
+
+class BodyTimeoutError(HTTPException):
+    """Raised from `receive` when the next piece of the body does not come in time."""
+
+    def __init__(self, timeout_s: float, received_bytes: int) -> None:
+        super().__init__(
+            status_code=408,
+            detail=f"The request body stopped arriving: nothing came for {timeout_s:g} s after "
+            f"{received_bytes} bytes. Send the whole body without pausing.",
+        )
+
+
+_BODY_ERRORS = (BodyTooLargeError, JsonNestingError, BodyTimeoutError)
+
+
+class BodyLimitMiddleware:
+    """Pure ASGI middleware enforcing `max_body_bytes`, `max_json_depth` and
+    `body_timeout_s` on every HTTP request body."""
+
+    def __init__(
+        self,
+        app: ASGIApp,
+        max_body_bytes: int = DEFAULT_MAX_BODY_BYTES,
+        max_json_depth: int = DEFAULT_MAX_JSON_DEPTH,
+        body_timeout_s: float | None = None,
+    ) -> None:
         if max_body_bytes <= 0:
             raise ValueError(f"max_body_bytes must be positive, got {max_body_bytes}")
         self.app = app
         self.max_body_bytes = max_body_bytes
+        self.max_json_depth = max_json_depth
+        self.body_timeout_s = body_timeout_s
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         if scope["type"] != "http":
@@ -59,14 +106,29 @@ class BodyLimitMiddleware:
 
         received = 0
         started = False
+        body_complete = False
+        scanner = JsonDepthScanner(self.max_json_depth) if _is_json(scope) else None
 
         async def receive_limited() -> Message:
-            nonlocal received
-            message = await receive()
-            if message["type"] == "http.request":
-                received += len(message.get("body", b""))
+            nonlocal received, body_complete
+            if body_complete or self.body_timeout_s is None:
+                message = await receive()
+            else:
+                try:
+                    message = await asyncio.wait_for(receive(), self.body_timeout_s)
+                except TimeoutError:
+                    raise BodyTimeoutError(self.body_timeout_s, received) from None
+            if message["type"] == "http.request" and not body_complete:
+                chunk = message.get("body", b"")
+                received += len(chunk)
                 if received > self.max_body_bytes:
                     raise BodyTooLargeError(self.max_body_bytes)
+                if scanner is not None:
+                    try:
+                        scanner.feed(chunk)
+                    except JsonTooDeepError as error:
+                        raise JsonNestingError(error) from None
+                body_complete = not message.get("more_body", False)
             return message
 
         async def send_tracking(message: Message) -> None:
@@ -77,11 +139,22 @@ class BodyLimitMiddleware:
 
         try:
             await self.app(scope, receive_limited, send_tracking)
-        except BodyTooLargeError as error:
+        except _BODY_ERRORS as error:
             # Usually the app's exception handler already answered; this catches the rest.
             if started:
                 raise
-            await problem_response(413, error.detail, instance=path)(scope, receive, send)
+            response = problem_response(error.status_code, error.detail, instance=path)
+            await response(scope, receive, send)
+
+
+def _is_json(scope: Scope) -> bool:
+    for key, value in scope.get("headers", ()):
+        if key == b"content-type":
+            media = str(value.decode("latin-1")).split(";", 1)[0].strip().lower()
+            return media == "application/json" or (
+                media.startswith("application/") and media.endswith("+json")
+            )
+    return False
 
 
 def _declared_length(scope: Scope) -> int | None:

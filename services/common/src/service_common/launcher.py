@@ -1,14 +1,19 @@
 """Run NOVA and the animator together on this machine: `python -m service_common.launcher`.
 
-Each service runs as a uvicorn child process (`--factory`) on 127.0.0.1. Ports come from
-`NOVA_PORT` / `ANIMATOR_PORT` (default 8001 / 8002) or `--nova-port` / `--animator-port`; `0` or
-`free` picks a free port. NOVA is told the animator's URL through `ANIMATOR_URL`.
+Each service runs as a child process `python -m service_common.serve` on 127.0.0.1, which runs
+the service's worker processes (`NOVA_WORKERS` / `ANIMATOR_WORKERS`, default the core count).
+Ports come from `NOVA_PORT` / `ANIMATOR_PORT` (default 8001 / 8002) or `--nova-port` /
+`--animator-port`; `0` or `free` picks a free port. NOVA is told the animator's URL through
+`ANIMATOR_URL`.
 
 The launcher waits until both `/readyz` answer 200, prints the two Swagger URLs on stdout and
 then runs until Ctrl-C or SIGTERM, when it stops both children (SIGTERM, a grace period, then
-SIGKILL) and exits 0. If a child exits on its own, or a service is not ready in time, the other
-is stopped and the launcher exits 1; a port that is not a port or is in use exits 2 before
-anything starts. Its own log is JSON lines on stderr, like the services'.
+SIGKILL) and exits 0. A child that exits on its own afterwards is restarted on the same port
+after a backoff (`RestartBackoff`: 0.5 s, doubling up to 10 s), while the other service goes on
+serving; NOVA answers 503 + Retry-After for what needs the animator meanwhile. A service that is
+not ready in time at the start stops both and exits 1; a port that is not a port or is in use
+exits 2 before anything starts. The children die with the launcher (Linux `PR_SET_PDEATHSIG`).
+Its own log is JSON lines on stderr, like the services'.
 
 Only the standard library and uvicorn are used here: urllib polls, subprocess supervises.
 """
@@ -29,10 +34,12 @@ import time
 import urllib.error
 import urllib.request
 from collections.abc import Iterator, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from types import FrameType
 
 from service_common.logging import configure_logging
+from service_common.restart_backoff import RestartBackoff
+from service_common.serve import die_with_parent
 
 logger = logging.getLogger("service_common.launcher")
 
@@ -55,6 +62,7 @@ class ServiceSpec:
 
     label: str
     factory: str
+    settings: str
     env_prefix: str
     default_port: int
 
@@ -63,8 +71,11 @@ class ServiceSpec:
         return f"{self.env_prefix}PORT"
 
 
-ANIMATOR = ServiceSpec("Animator", "animator.api.app:create_app", "ANIMATOR_", 8002)
-NOVA = ServiceSpec("NOVA", "nova.api.app:create_app", "NOVA_", 8001)
+ANIMATOR = ServiceSpec(
+    "Animator", "animator.api.app:create_app", "animator.settings:AnimatorSettings", "ANIMATOR_",
+    8002,
+)  # fmt: skip
+NOVA = ServiceSpec("NOVA", "nova.api.app:create_app", "nova.settings:NovaSettings", "NOVA_", 8001)
 
 
 @dataclass
@@ -72,6 +83,10 @@ class Child:
     spec: ServiceSpec
     port: int
     process: subprocess.Popen[bytes]
+    extra_env: Mapping[str, str] = field(default_factory=dict)
+    started_s: float = field(default_factory=time.monotonic)
+    backoff: RestartBackoff = field(default_factory=RestartBackoff)
+    restart_at_s: float | None = None
 
     @property
     def base_url(self) -> str:
@@ -125,20 +140,8 @@ def _check_port_available(port: int, spec: ServiceSpec) -> None:
 
 
 def child_command(spec: ServiceSpec, port: int) -> list[str]:
-    return [
-        sys.executable,
-        "-m",
-        "uvicorn",
-        "--factory",
-        spec.factory,
-        "--host",
-        HOST,
-        "--port",
-        str(port),
-        "--no-access-log",
-        "--timeout-graceful-shutdown",
-        "5",
-    ]
+    """The service's supervisor; where it listens is in its environment (`child_environment`)."""
+    return [sys.executable, "-m", "service_common.serve", spec.factory, "--settings", spec.settings]
 
 
 def child_environment(
@@ -151,13 +154,18 @@ def child_environment(
     return env
 
 
-def start_child(spec: ServiceSpec, port: int, extra_env: Mapping[str, str]) -> Child:
-    process = subprocess.Popen(
+def _spawn(spec: ServiceSpec, port: int, extra_env: Mapping[str, str]) -> subprocess.Popen[bytes]:
+    return subprocess.Popen(
         child_command(spec, port),
         env=child_environment(spec, port, os.environ, extra_env),
         stdin=subprocess.DEVNULL,
+        preexec_fn=lambda: die_with_parent(signal.SIGTERM),
     )
-    child = Child(spec, port, process)
+
+
+def start_child(spec: ServiceSpec, port: int, extra_env: Mapping[str, str]) -> Child:
+    process = _spawn(spec, port, extra_env)
+    child = Child(spec, port, process, dict(extra_env))
     logger.info(
         "Started %s (pid %d) on %s",
         spec.label,
@@ -202,18 +210,38 @@ def wait_until_ready(children: Sequence[Child], timeout_s: float, stop: threadin
 
 
 def supervise(children: Sequence[Child], stop: threading.Event) -> int:
-    """Block until a stop signal (EXIT_OK) or until a child exits on its own (EXIT_FAILED)."""
+    """Block until a stop signal (EXIT_OK), restarting each child that exits on its own."""
     while not stop.wait(POLL_INTERVAL_S):
-        for child in _exited(children):
-            if stop.is_set():
-                break
-            logger.error(
-                "%s exited with code %s; stopping the other service",
-                child.spec.label,
-                child.process.returncode,
-                extra={"service": child.spec.label, "returncode": child.process.returncode},
-            )
-            return EXIT_FAILED
+        now_s = time.monotonic()
+        for child in children:
+            if child.restart_at_s is None and child.process.poll() is not None:
+                delay_s = child.backoff.delay_s(now_s - child.started_s)
+                child.restart_at_s = now_s + delay_s
+                logger.error(
+                    "%s exited with code %s; restarting it in %.1f s (the other service goes on)",
+                    child.spec.label,
+                    child.process.returncode,
+                    delay_s,
+                    extra={
+                        "service": child.spec.label,
+                        "returncode": child.process.returncode,
+                        "restart_in_s": delay_s,
+                    },
+                )
+            if child.restart_at_s is not None and now_s >= child.restart_at_s:
+                child.process = _spawn(child.spec, child.port, child.extra_env)
+                child.started_s, child.restart_at_s = now_s, None
+                logger.info(
+                    "Restarted %s (pid %d) on %s",
+                    child.spec.label,
+                    child.process.pid,
+                    child.base_url,
+                    extra={
+                        "service": child.spec.label,
+                        "pid": child.process.pid,
+                        "url": child.base_url,
+                    },
+                )
     return EXIT_OK
 
 

@@ -1,7 +1,12 @@
 """Prometheus metrics on a registry that belongs to one app (tests build many apps).
 
-`GET /metrics` serves the app's registry in the text exposition format. Services add their own
-metrics with `registry=metrics_registry(app)`:
+`GET /metrics` serves the app's registry in the text exposition format. When the service runs
+as several worker processes (`service_common.serve`), each worker writes its values to files in
+`PROMETHEUS_MULTIPROC_DIR` (prometheus_client's multiprocess mode, chosen by that variable
+before the worker imports prometheus_client) and `/metrics` adds up every worker's files, so any
+worker answers for the whole service: counters and histograms summed, gauges of requests in
+progress summed over the living workers. Services add their own metrics with
+`registry=metrics_registry(app)`:
 
     clips = Counter("animator_clips_total", "Clips rendered.", ["mode"],
                     registry=metrics_registry(app))
@@ -9,11 +14,13 @@ metrics with `registry=metrics_registry(app)`:
 
 from __future__ import annotations
 
+import os
 import time
 
 from fastapi import APIRouter, FastAPI, Request
 from prometheus_client import CONTENT_TYPE_LATEST, CollectorRegistry, Counter, Gauge, Histogram
 from prometheus_client.exposition import generate_latest
+from prometheus_client.multiprocess import MultiProcessCollector
 from starlette.responses import Response
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
@@ -60,6 +67,7 @@ class HttpMetrics:
             "http_requests_in_progress",
             "Requests being served now.",
             registry=self.registry,
+            multiprocess_mode="livesum",
         )
 
 
@@ -99,6 +107,19 @@ class MetricsMiddleware:
             self.metrics.latency.labels(method, route).observe(time.perf_counter() - started_s)
 
 
+MULTIPROCESS_DIR_ENV = "PROMETHEUS_MULTIPROC_DIR"
+
+
+def exposed_registry(app: FastAPI) -> CollectorRegistry:
+    """What `/metrics` serves: every worker's values in multiprocess mode, else the app's."""
+    directory = os.environ.get(MULTIPROCESS_DIR_ENV)
+    if directory:
+        registry = CollectorRegistry()
+        MultiProcessCollector(registry, path=directory)  # type: ignore[no-untyped-call]
+        return registry
+    return metrics_registry(app)
+
+
 def metrics_router() -> APIRouter:
     """`GET /metrics`: the app's registry in the Prometheus text format."""
     router = APIRouter(tags=["operations"])
@@ -111,7 +132,7 @@ def metrics_router() -> APIRouter:
     )
     async def metrics(request: Request) -> Response:
         return Response(
-            generate_latest(metrics_registry(request.app)), media_type=CONTENT_TYPE_LATEST
+            generate_latest(exposed_registry(request.app)), media_type=CONTENT_TYPE_LATEST
         )
 
     return router

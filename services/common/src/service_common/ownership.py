@@ -1,0 +1,137 @@
+"""Who owns each stored resource of one kind, and quotas per owner (count and bytes).
+
+`OwnershipLedger` keeps one small JSON file next to the resources (`{id: {owner, bytes}}`),
+read and rewritten atomically under an exclusive `flock`, so every worker process sharing the
+directory agrees. A store calls `claim(id, owner, size_bytes)` around its write: the claim
+refuses a resource of another owner (`NotOwnerError`, 403: neither `If-Match: *` nor a current
+ETag lets one key replace another key's profile) and a write that would take the owner past its
+quota (`QuotaExceededError`, 403), then records the new size once the write succeeded. NOVA's
+profiles use it; uploaded avatars can use it the same way (one ledger file per kind).
+
+A resource without a record (stored before ownership existed) belongs to `unowned_owner`. The
+owner ids are opaque strings (`service_common.api_keys.request_owner`). Standard library only,
+so a pure core may use it.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import fcntl
+import json
+import os
+import tempfile
+from collections.abc import Iterator
+from dataclasses import dataclass
+from pathlib import Path
+
+from service_common.errors import ServiceError
+
+
+class NotOwnerError(ServiceError):
+    status = 403
+    title = "Not the owner"
+
+
+class QuotaExceededError(ServiceError):
+    status = 403
+    title = "Quota exceeded"
+
+
+@dataclass(frozen=True)
+class Quota:
+    """The most one owner may store of one kind of resource."""
+
+    max_count: int
+    max_bytes: int
+
+
+@dataclass(frozen=True)
+class Holding:
+    owner: str
+    size_bytes: int
+
+
+class OwnershipLedger:
+    """Owners and sizes of the resources of one `kind`, kept in the file `path`."""
+
+    def __init__(
+        self, path: Path, quota: Quota, *, kind: str, unowned_owner: str = "local"
+    ) -> None:
+        self.path = Path(path)
+        self.quota = quota
+        self.kind = kind
+        self.unowned_owner = unowned_owner
+
+    def owner(self, resource_id: str) -> str:
+        """The owner of `resource_id` (`unowned_owner` when it has no record)."""
+        holding = self._read().get(resource_id)
+        return holding.owner if holding is not None else self.unowned_owner
+
+    def usage(self, owner: str) -> tuple[int, int]:
+        """(count, bytes) that `owner` stores."""
+        held = [h for h in self._read().values() if h.owner == owner]
+        return len(held), sum(h.size_bytes for h in held)
+
+    @contextlib.contextmanager
+    def claim(
+        self, resource_id: str, owner: str, size_bytes: int, *, exists: bool
+    ) -> Iterator[None]:
+        """Check `owner` may write `resource_id` of `size_bytes`, let the caller write, then
+        record it. `exists`: whether the resource is stored now (the caller knows)."""
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        with self._locked():
+            ledger = self._read()
+            current = ledger.get(resource_id)
+            if exists:
+                holder = current.owner if current is not None else self.unowned_owner
+                if holder != owner:
+                    raise NotOwnerError(
+                        f"The {self.kind} {resource_id!r} belongs to another API key; it can "
+                        f"only be replaced with the key that created it. Choose another id.",
+                    )
+            others = [h for k, h in ledger.items() if h.owner == owner and k != resource_id]
+            count, used = len(others) + 1, sum(h.size_bytes for h in others) + size_bytes
+            if count > self.quota.max_count or used > self.quota.max_bytes:
+                raise QuotaExceededError(
+                    f"Storing this {self.kind} would take this key to {count} {self.kind}s and "
+                    f"{used} bytes; the quota is {self.quota.max_count} {self.kind}s and "
+                    f"{self.quota.max_bytes} bytes per key. Delete or replace one of yours.",
+                    max_count=self.quota.max_count,
+                    max_bytes=self.quota.max_bytes,
+                )
+            yield
+            ledger[resource_id] = Holding(owner, size_bytes)
+            self._write(ledger)
+
+    def _read(self) -> dict[str, Holding]:
+        try:
+            raw = json.loads(self.path.read_text(encoding="utf-8"))
+        except FileNotFoundError:
+            return {}
+        return {
+            key: Holding(str(value["owner"]), int(value["bytes"])) for key, value in raw.items()
+        }
+
+    def _write(self, ledger: dict[str, Holding]) -> None:
+        data = json.dumps(
+            {k: {"owner": h.owner, "bytes": h.size_bytes} for k, h in sorted(ledger.items())},
+            indent=1,
+        )
+        handle, name = tempfile.mkstemp(dir=self.path.parent, prefix=f".{self.path.name}.")
+        try:
+            with os.fdopen(handle, "w", encoding="utf-8") as stream:
+                stream.write(data)
+                stream.flush()
+                os.fsync(stream.fileno())
+            os.replace(name, self.path)
+        finally:
+            Path(name).unlink(missing_ok=True)
+
+    @contextlib.contextmanager
+    def _locked(self) -> Iterator[None]:
+        with open(self.path.with_name(self.path.name + ".lock"), "a+b") as handle:
+            fcntl.flock(handle.fileno(), fcntl.LOCK_EX)
+            try:
+                yield
+            finally:
+                fcntl.flock(handle.fileno(), fcntl.LOCK_UN)
