@@ -8,6 +8,7 @@ import pytest
 
 from service_common import launcher, serve
 from service_common.launcher import ANIMATOR, NOVA, LaunchError, resolve_port
+from service_common.restart_backoff import RestartBackoff
 
 
 @pytest.mark.parametrize("word", ["free", "FREE", "0"])
@@ -30,11 +31,10 @@ def test_both_services_on_one_port_is_refused() -> None:
         resolve_port(str(port), NOVA, {port})
 
 
-def test_children_run_uvicorn_factories_on_loopback() -> None:
+def test_children_are_worker_supervisors_told_their_settings() -> None:
     command = launcher.child_command(NOVA, 9001)
-    assert command[1:5] == ["-m", "uvicorn", "--factory", "nova.api.app:create_app"]
-    assert command[command.index("--host") + 1] == "127.0.0.1"
-    assert command[command.index("--port") + 1] == "9001"
+    assert command[1:4] == ["-m", "service_common.serve", "nova.api.app:create_app"]
+    assert command[command.index("--settings") + 1] == "nova.settings:NovaSettings"
     env = launcher.child_environment(
         NOVA, 9001, {"PATH": "/bin", "NOVA_PORT": "1"}, {"ANIMATOR_URL": "http://127.0.0.1:9"}
     )
@@ -58,3 +58,15 @@ def test_serve_refuses_a_factory_that_is_not_a_service_app() -> None:
     with pytest.raises(SystemExit) as exit_info:
         serve.main(["collections:OrderedDict"])
     assert exit_info.value.code == 2
+
+
+def test_serve_refuses_a_settings_class_that_is_not_service_settings() -> None:
+    with pytest.raises(SystemExit) as exit_info:
+        serve.main(["nova.api.app:create_app", "--settings", "collections:OrderedDict"])
+    assert exit_info.value.code == 2
+
+
+def test_restart_backoff_doubles_to_its_cap_and_resets_after_a_long_life() -> None:
+    backoff = RestartBackoff(initial_s=0.5, max_s=4.0, reset_after_s=30.0)
+    assert [backoff.delay_s(1.0) for _ in range(5)] == [0.5, 1.0, 2.0, 4.0, 4.0]
+    assert backoff.delay_s(31.0) == 0.5

@@ -5,12 +5,19 @@ from __future__ import annotations
 from pydantic import Field
 from pydantic_settings import SettingsConfigDict
 
-from service_common.settings import ServiceSettings
+from service_common.settings import ServiceSettings, cpu_count
+from service_common.work_lanes import LaneSpec
+
+RENDER_NICE = 10
+"""Render threads run this much nicer, so a kinematic clip is not slowed by renders."""
 
 
 class AnimatorSettings(ServiceSettings):
     """`ANIMATOR_HOST`, `ANIMATOR_PORT`, `ANIMATOR_MAX_BODY_BYTES`, `ANIMATOR_LOG_LEVEL`,
-    `ANIMATOR_MAX_CLIP_S`, `ANIMATOR_MAX_DYNAMIC_CLIP_S`, `ANIMATOR_MAX_VIDEO_S`."""
+    `ANIMATOR_MAX_CLIP_S`, `ANIMATOR_MAX_DYNAMIC_CLIP_S`, `ANIMATOR_MAX_VIDEO_S`,
+    `ANIMATOR_MAX_VIDEO_FRAMES`, the work lanes' `ANIMATOR_LANE_THREADS`,
+    `ANIMATOR_KINEMATIC_QUEUE`, `ANIMATOR_DYNAMIC_QUEUE`, `ANIMATOR_RENDER_QUEUE`, and those of
+    every service (`service_common.settings`)."""
 
     model_config = SettingsConfigDict(env_prefix="ANIMATOR_")
 
@@ -36,3 +43,35 @@ class AnimatorSettings(ServiceSettings):
             "as the clip plays, so longer videos would hold a worker for minutes."
         ),
     )
+    max_video_frames: int = Field(
+        default=1800,
+        gt=0,
+        description="Most frames in one mp4 (duration × fps; 60 s at 30 fps): rendering costs "
+        "per frame, so 120 fps renders four times as long as 30 fps.",
+    )
+    lane_threads: int | None = Field(
+        default=None,
+        ge=1,
+        le=64,
+        description="Threads of the kinematic and the dynamic lane in each worker; default the "
+        "cores divided by the workers (at least 1). The render lane has one (OSMesa renders one "
+        "frame at a time per process).",
+    )
+    kinematic_queue: int = Field(
+        default=2, ge=0, le=1000, description="Kinematic clips waiting per worker beyond that."
+    )
+    dynamic_queue: int = Field(
+        default=1, ge=0, le=1000, description="Simulated clips waiting per worker."
+    )
+    render_queue: int = Field(
+        default=1, ge=0, le=1000, description="png/mp4 renders waiting per worker."
+    )
+
+    def lanes(self) -> tuple[LaneSpec, ...]:
+        """The work lanes of each worker: kinematic, dynamic and render."""
+        threads = self.lane_threads or max(1, cpu_count() // self.workers)
+        return (
+            LaneSpec("kinematic", threads, self.kinematic_queue),
+            LaneSpec("dynamic", threads, self.dynamic_queue, retry_after_s=2.0),
+            LaneSpec("render", 1, self.render_queue, retry_after_s=5.0, nice=RENDER_NICE),
+        )

@@ -4,7 +4,10 @@ FastAPI documents a 422 with its own `HTTPValidationError` body, which these ser
 `document_problems` rewrites a generated schema so that every error response of every operation
 is `application/problem+json` with the `Problem` schema, and adds the errors that the shared
 plumbing can produce: 400/413/415/422 for operations with a body, 422 for operations with
-parameters, 500 for all. A route that declares `responses={404: {"description": ...}}` gets the
+parameters, 500 for all; what the defences answer (`service_common.app_factory`): 421 for a
+foreign Host and 503 when the worker is at its in-flight limit on every API route, 401 for a
+missing API key, and on writes 403 for a page of a foreign origin and 408 for a body that stops
+arriving. A route that declares `responses={404: {"description": ...}}` gets the
 problem body for it without saying more.
 """
 
@@ -27,6 +30,18 @@ _BODY_ERRORS = {
 }
 _PARAMETER_ERRORS = {"422": _BODY_ERRORS["422"]}
 _ALWAYS = {"500": "Unexpected server error; the detail carries the request id to quote."}
+_API_ERRORS = {
+    "401": "An API key is required (setting api_keys) and the request has none or a wrong one.",
+    "421": "The Host header names a host this service does not answer to (allowed_hosts).",
+    "503": "The service is at its limit of requests or of this kind of work; the Retry-After "
+    "header says when to try again.",
+}
+_WRITE_ERRORS = {
+    "403": "A write from a web page of another origin (cors_origins), or a resource of "
+    "another API key.",
+    "408": "The request body stopped arriving (body_timeout_s).",
+}
+_OPEN_PATHS = frozenset({"/healthz", "/readyz", "/metrics"})
 
 
 def document_problems(schema: dict[str, Any]) -> dict[str, Any]:
@@ -35,20 +50,25 @@ def document_problems(schema: dict[str, Any]) -> dict[str, Any]:
     problem_schema = Problem.model_json_schema(ref_template="#/components/schemas/{model}")
     components.update(problem_schema.pop("$defs", {}))
     components["Problem"] = problem_schema
-    for path_item in schema.get("paths", {}).values():
+    for path, path_item in schema.get("paths", {}).items():
         for method in _METHODS:
             operation = path_item.get(method)
             if operation is not None:
-                _document_operation(operation)
+                _document_operation(operation, api=path not in _OPEN_PATHS, write=method
+                                    not in ("get", "head", "options"))  # fmt: skip
     if not _references(schema, "#/components/schemas/HTTPValidationError"):
         for name in _FASTAPI_VALIDATION_SCHEMAS:
             components.pop(name, None)
     return schema
 
 
-def _document_operation(operation: dict[str, Any]) -> None:
+def _document_operation(operation: dict[str, Any], *, api: bool, write: bool) -> None:
     responses: dict[str, Any] = operation.setdefault("responses", {})
     added = dict(_ALWAYS)
+    if api:
+        added.update(_API_ERRORS)
+        if write:
+            added.update(_WRITE_ERRORS)
     if "requestBody" in operation:
         added.update(_BODY_ERRORS)
     elif operation.get("parameters"):

@@ -3,11 +3,23 @@
 The client is opened in NOVA's `lifespan` (`open_animator_client`) and kept on
 `app.state.animator_client`; every request passes the current request id on as `X-Request-ID`.
 
-Retries: only a failure to *connect* (`httpx.ConnectError`, `httpx.ConnectTimeout`) is retried,
-at most `connect_attempts` attempts in all, sleeping `retry_backoff_s * 2**k` before attempt
-k + 1. Such a request never reached the animator, so repeating it cannot do the work twice. A
-request the animator answered (any status) is never retried, nor is one that timed out or broke
-after it was sent (the animator may be working on it).
+Deadline: each clip request has one (`deadline_s`, from `nova.animator_deadline`: it follows
+the clip's length, mode, format and fps), covering every attempt; when it passes, the call
+fails with AnimatorTimeoutError (NOVA answers 504), so a hung animator holds no caller longer
+than its clip deserves.
+
+Retries: a failure to *connect* (`httpx.ConnectError`, `httpx.ConnectTimeout`) is retried, at
+most `connect_attempts` attempts in all, sleeping `retry_backoff_s * 2**k` before attempt
+k + 1: such a request never reached the animator. A connection that was reset before any answer
+came (`httpx.ReadError`, `httpx.RemoteProtocolError`, `httpx.WriteError`: the animator worker
+died, say) is retried once more: `POST /v1/clips` is deterministic (same request, same bytes),
+so doing it twice is harmless. A request the animator answered (any status) is never retried,
+nor is one that timed out.
+
+Errors name the animator's address only in the log, never in what NOVA's callers see.
+
+Probe: `probe()` asks the animator's `/readyz` (NOVA's lifespan calls it every
+`probe_interval_s`); `reachable` says what the last probe found, for NOVA's `/readyz`.
 
 The errors, one root::
 
@@ -42,7 +54,11 @@ CLIPS_PATH: Final = "/v1/clips"
 MAX_ECHOED_BODY_CHARS: Final = 500
 """How much of a non-problem error body is kept for the caller."""
 RETRIED_ERRORS: Final = (httpx.ConnectError, httpx.ConnectTimeout)
-"""Failures before the request was sent: the only ones that are retried."""
+"""Failures before the request was sent: retried up to `connect_attempts` times."""
+RESET_ERRORS: Final = (httpx.ReadError, httpx.WriteError, httpx.RemoteProtocolError)
+"""The connection broke before an answer: retried once (the call is idempotent)."""
+RESET_RETRIES: Final = 1
+PROBE_TIMEOUT_S: Final = 2.0
 
 
 class AnimatorClientSettings(BaseSettings):
@@ -57,11 +73,12 @@ class AnimatorClientSettings(BaseSettings):
         default=2.0, gt=0, le=60, allow_inf_nan=False, description="Seconds to open a connection."
     )
     read_timeout_s: float = Field(
-        default=120.0,
+        default=600.0,
         gt=0,
         le=3600,
         allow_inf_nan=False,
-        description="Seconds to wait for each read of the answer (a long dynamic clip takes time).",
+        description="The longest deadline of any clip: each clip's own deadline follows its "
+        "length, mode, format and fps (`nova.animator_deadline`) and is capped here.",
     )
     write_timeout_s: float = Field(
         default=30.0, gt=0, le=600, allow_inf_nan=False, description="Seconds to send the request."
@@ -82,6 +99,12 @@ class AnimatorClientSettings(BaseSettings):
         le=10,
         allow_inf_nan=False,
         description="Sleep before the second attempt; doubled before each further one.",
+    )
+    api_key: str | None = Field(
+        default=None, description="API key NOVA presents to the animator (its api_keys)."
+    )
+    probe_interval_s: float = Field(
+        default=2.0, gt=0, le=600, allow_inf_nan=False, description="Seconds between probes."
     )
     retry_after_s: float = Field(
         default=5.0,
@@ -189,6 +212,23 @@ class AnimatorClient:
             transport=transport,
             trust_env=False,
         )
+        self.reachable: bool | None = None
+        """What the last `probe()` found; None before the first."""
+
+    async def probe(self) -> bool:
+        """Whether the animator's `/readyz` answers 200 now (also stored in `reachable`)."""
+        try:
+            response = await self._http.get(
+                "/readyz", headers=self._auth_headers(), timeout=PROBE_TIMEOUT_S
+            )
+            self.reachable = response.status_code == 200
+        except httpx.HTTPError:
+            self.reachable = False
+        return self.reachable
+
+    def _auth_headers(self) -> dict[str, str]:
+        key = self.settings.api_key
+        return {"authorization": f"Bearer {key}"} if key else {}
 
     async def aclose(self) -> None:
         await self._http.aclose()
@@ -199,13 +239,33 @@ class AnimatorClient:
     async def __aexit__(self, *_exc: object) -> None:
         await self.aclose()
 
-    async def create_clip(self, clip_request_json: bytes) -> Clip:
-        """POST a ClipRequest (its JSON bytes) to `/v1/clips`; the clip, or an AnimatorError."""
-        headers = {"content-type": "application/json", "accept": "*/*"}
+    async def create_clip(
+        self, clip_request_json: bytes, *, deadline_s: float | None = None
+    ) -> Clip:
+        """POST a ClipRequest (its JSON bytes) to `/v1/clips`; the clip, or an AnimatorError.
+
+        `deadline_s` bounds the whole call, every attempt included (default `read_timeout_s`).
+        """
+        headers = {"content-type": "application/json", "accept": "*/*", **self._auth_headers()}
         request_id = current_request_id()
         if request_id is not None:
             headers[REQUEST_ID_HEADER] = request_id
-        response, attempts = await self._send_with_connect_retries(clip_request_json, headers)
+        deadline_s = min(deadline_s or self.settings.read_timeout_s, self.settings.read_timeout_s)
+        try:
+            async with asyncio.timeout(deadline_s):
+                response, attempts = await self._send_with_retries(
+                    clip_request_json, headers, deadline_s
+                )
+        except TimeoutError:
+            logger.warning(
+                "The animator at %s gave no clip within %.1f s", self.base_url, deadline_s,
+                extra={"animator_url": self.base_url, "deadline_s": deadline_s},
+            )  # fmt: skip
+            raise AnimatorTimeoutError(
+                f"The animator did not deliver the clip within its deadline of {deadline_s:.1f} s "
+                "(it follows the clip's length, mode, format and fps). A shorter clip, or "
+                "kinematic mode, is faster."
+            ) from None
         if response.is_success:
             return Clip(
                 content=response.content,
@@ -221,47 +281,64 @@ class AnimatorClient:
             retry_after=response.headers.get("retry-after"),
         )
 
-    async def _send_with_connect_retries(
-        self, content: bytes, headers: Mapping[str, str]
+    async def _send_with_retries(
+        self, content: bytes, headers: Mapping[str, str], deadline_s: float
     ) -> tuple[httpx.Response, int]:
         attempts = self.settings.connect_attempts
-        attempt = 0
+        attempt = resets = 0
+        timeout = httpx.Timeout(
+            connect=self.settings.connect_timeout_s,
+            read=deadline_s,
+            write=self.settings.write_timeout_s,
+            pool=self.settings.pool_timeout_s,
+        )
         while True:
             attempt += 1
             try:
-                response = await self._http.post(CLIPS_PATH, content=content, headers=headers)
+                response = await self._http.post(
+                    CLIPS_PATH, content=content, headers=headers, timeout=timeout
+                )
                 return response, attempt
             except RETRIED_ERRORS as error:
-                if attempt == attempts:
+                self._log_failure(error, attempt)
+                if attempt >= attempts + resets:
                     raise AnimatorUnreachableError(
-                        f"The animator at {self.base_url} cannot be reached "
-                        f"({type(error).__name__}: {error or 'no detail'}) after {attempts} "
-                        f"attempt{'s' if attempts > 1 else ''}; is it running, and is "
-                        "ANIMATOR_URL right?",
-                        attempts=attempts,
+                        f"The animator cannot be reached ({type(error).__name__}) after "
+                        f"{attempt} attempt{'s' if attempt > 1 else ''}; it may be restarting. "
+                        "If this lasts, check that it runs and that ANIMATOR_URL is right.",
+                        attempts=attempt,
                     ) from error
-                delay_s = self.settings.retry_backoff_s * 2 ** (attempt - 1)
-                logger.warning(
-                    "Connecting to the animator failed (attempt %d of %d): %s; retrying in %.2f s",
-                    attempt,
-                    attempts,
-                    type(error).__name__,
-                    delay_s,
-                    extra={"animator_url": self.base_url, "attempt": attempt},
-                )
-                await asyncio.sleep(delay_s)
+                await asyncio.sleep(self.settings.retry_backoff_s * 2 ** (attempt - 1 - resets))
             except httpx.TimeoutException as error:
+                self._log_failure(error, attempt)
                 raise AnimatorTimeoutError(
-                    f"The animator at {self.base_url} did not answer in time "
-                    f"({type(error).__name__}; read timeout {self.settings.read_timeout_s:g} s, "
-                    "setting NOVA_ANIMATOR_READ_TIMEOUT_S). A shorter clip, or kinematic mode, "
-                    "is faster."
+                    f"The animator did not answer in time ({type(error).__name__}; deadline "
+                    f"{deadline_s:.1f} s). A shorter clip, or kinematic mode, is faster."
                 ) from error
+            except RESET_ERRORS as error:
+                self._log_failure(error, attempt)
+                if resets >= RESET_RETRIES:
+                    raise AnimatorProtocolError(
+                        f"The connection to the animator broke before it answered "
+                        f"({type(error).__name__}), also when the request was repeated."
+                    ) from error
+                resets += 1
             except httpx.TransportError as error:
+                self._log_failure(error, attempt)
                 raise AnimatorProtocolError(
-                    f"The connection to the animator at {self.base_url} failed after the "
-                    f"request was sent ({type(error).__name__}: {error or 'no detail'})."
+                    f"The connection to the animator failed after the request was sent "
+                    f"({type(error).__name__})."
                 ) from error
+
+    def _log_failure(self, error: Exception, attempt: int) -> None:
+        logger.warning(
+            "Calling the animator at %s failed (attempt %d): %s: %s",
+            self.base_url,
+            attempt,
+            type(error).__name__,
+            error or "no detail",
+            extra={"animator_url": self.base_url, "attempt": attempt},
+        )
 
 
 @asynccontextmanager

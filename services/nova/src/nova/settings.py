@@ -9,7 +9,9 @@ from typing import Self
 from pydantic import AliasChoices, Field, field_validator, model_validator
 from pydantic_settings import SettingsConfigDict
 
-from service_common.settings import ServiceSettings
+from service_common.ownership import Quota
+from service_common.settings import ServiceSettings, cpu_count
+from service_common.work_lanes import LaneSpec
 
 DEFAULT_ANIMATOR_URL = "http://127.0.0.1:8002"
 
@@ -27,8 +29,10 @@ def default_data_dir() -> Path:
 
 class NovaSettings(ServiceSettings):
     """`NOVA_HOST`, `NOVA_PORT`, `NOVA_MAX_BODY_BYTES`, `NOVA_MAX_UPLOAD_BYTES`, `NOVA_LOG_LEVEL`,
-    `NOVA_DATA_DIR`, `NOVA_PROFILE_DIR`, `NOVA_MAX_WORDS`, `NOVA_MAX_DURATION_S`; the animator's
-    URL is `ANIMATOR_URL` (or `NOVA_ANIMATOR_URL`)."""
+    `NOVA_DATA_DIR`, `NOVA_PROFILE_DIR`, `NOVA_MAX_WORDS`, `NOVA_MAX_DURATION_S`, the work lanes'
+    `NOVA_LANE_THREADS`, `NOVA_PLAN_QUEUE`, `NOVA_BUILD_QUEUE`, the quotas
+    `NOVA_MAX_PROFILES_PER_KEY`, `NOVA_MAX_PROFILE_BYTES_PER_KEY`, and those of every service
+    (`service_common.settings`); the animator's URL is `ANIMATOR_URL` (or `NOVA_ANIMATOR_URL`)."""
 
     model_config = SettingsConfigDict(env_prefix="NOVA_", validate_by_name=True)
 
@@ -57,6 +61,37 @@ class NovaSettings(ServiceSettings):
     max_duration_s: float = Field(
         default=1800.0, gt=0, allow_inf_nan=False, description="Longest speech accepted, in s."
     )
+
+    lane_threads: int | None = Field(
+        default=None,
+        ge=1,
+        le=64,
+        description="Threads of the plan lane in each worker; default the cores divided by the "
+        "workers (at least 1).",
+    )
+    plan_queue: int = Field(
+        default=2, ge=0, le=1000, description="Plans waiting per worker beyond its threads."
+    )
+    build_queue: int = Field(
+        default=1, ge=0, le=1000, description="Profile builds waiting per worker (one runs)."
+    )
+    max_profiles_per_key: int = Field(
+        default=20, ge=1, description="Profiles one API key may store."
+    )
+    max_profile_bytes_per_key: int = Field(
+        default=100_000_000, ge=1, description="Bytes of profiles one API key may store."
+    )
+
+    def lanes(self) -> tuple[LaneSpec, ...]:
+        """The work lanes of each worker: `plan` (scripts, animate, recreations), `build`."""
+        threads = self.lane_threads or max(1, cpu_count() // self.workers)
+        return (
+            LaneSpec("plan", threads, self.plan_queue),
+            LaneSpec("build", 1, self.build_queue, retry_after_s=5.0),
+        )
+
+    def profile_quota(self) -> Quota:
+        return Quota(self.max_profiles_per_key, self.max_profile_bytes_per_key)
 
     @model_validator(mode="after")
     def _upload_fits_the_body(self) -> Self:

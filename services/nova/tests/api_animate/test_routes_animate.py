@@ -138,17 +138,29 @@ async def test_a_read_timeout_is_a_504_and_not_retried(
 ) -> None:
     transport.failures, transport.failure = 1, httpx.ReadTimeout
     body = problem_of(await nova.post("/v1/animate", json=animate_body), 504)
-    assert "NOVA_ANIMATOR_READ_TIMEOUT_S" in body["detail"]
+    assert "deadline" in body["detail"]
     assert transport.attempts == 1
 
 
-async def test_a_connection_broken_after_sending_is_a_502_and_not_retried(
-    nova: httpx.AsyncClient, transport: FlakyTransport, animate_body: dict[str, Any]
+async def test_a_connection_reset_is_retried_once_since_clips_are_deterministic(
+    nova: httpx.AsyncClient,
+    transport: FlakyTransport,
+    fake_animator: FakeAnimator,
+    animate_body: dict[str, Any],
 ) -> None:
     transport.failures, transport.failure = 1, httpx.RemoteProtocolError
+    response = await nova.post("/v1/animate", json=animate_body)
+    assert response.status_code == 200 and response.content == fake_animator.clip_bytes
+    assert transport.attempts == 2
+
+
+async def test_a_connection_reset_twice_is_a_502(
+    nova: httpx.AsyncClient, transport: FlakyTransport, animate_body: dict[str, Any]
+) -> None:
+    transport.failures, transport.failure = 2, httpx.ReadError
     body = problem_of(await nova.post("/v1/animate", json=animate_body), 502)
-    assert "RemoteProtocolError" in body["detail"]
-    assert transport.attempts == 1
+    assert "ReadError" in body["detail"] and "repeated" in body["detail"]
+    assert transport.attempts == 2
 
 
 async def test_planning_errors_come_before_the_animator_is_called(
@@ -160,7 +172,7 @@ async def test_planning_errors_come_before_the_animator_is_called(
     body = problem_of(
         await nova.post("/v1/animate", json={**animate_body, "speaker": "nobody"}), 404
     )
-    assert "synthetic" in body["detail"]
+    assert "synthetic" not in body["detail"] and "GET /v1/speakers" in body["detail"]
     bad_fps = {**animate_body, "animation": {"fps": 0}}
     body = problem_of(await nova.post("/v1/animate", json=bad_fps), 422)
     assert [e["pointer"] for e in body["errors"]] == ["/animation/fps"]
@@ -184,6 +196,7 @@ async def test_an_unreachable_animator_over_real_tcp_is_a_503_with_retry_after(
     body = problem_of(response, 503)
     assert response.headers["retry-after"] == "3"
     assert body["attempts"] == 2 and "ANIMATOR_URL" in body["detail"]
+    assert "127.0.0.1" not in response.text  # no internal address in a public error
 
 
 async def test_the_lifespan_opens_one_client_at_animator_url_and_closes_it(

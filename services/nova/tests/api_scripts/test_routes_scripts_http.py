@@ -220,9 +220,10 @@ async def test_invalid_options_are_422(client: httpx.AsyncClient) -> None:
     assert problem(unknown, 422)["errors"][0]["pointer"] == "/options/theta"
 
 
-async def test_unknown_speaker_is_404_listing_the_known_ones(client: httpx.AsyncClient) -> None:
+async def test_unknown_speaker_is_404_pointing_at_the_listing(client: httpx.AsyncClient) -> None:
     found = problem(await client.post("/v1/scripts", json=body(speaker="nobody")), 404)
-    assert found["valid"] == ["fixture"] and "'nobody'" in found["detail"]
+    assert "'nobody'" in found["detail"] and "GET /v1/speakers" in found["detail"]
+    assert "fixture" not in found["detail"] and "valid" not in found
 
 
 async def test_unsupported_language_is_422_listing_the_supported_ones(

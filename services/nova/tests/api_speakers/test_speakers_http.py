@@ -184,7 +184,7 @@ async def test_other_bad_requests(client: httpx.AsyncClient) -> None:
     )  # fmt: skip
     assert mapping.status_code == 422 and "tracks" in mapping.json()["detail"]
     unknown = await client.get("/v1/speakers/nobody")
-    assert unknown.status_code == 404 and "known speakers" in unknown.json()["detail"]
+    assert unknown.status_code == 404 and "GET /v1/speakers" in unknown.json()["detail"]
     assert (await client.get("/v1/speakers/..%2Fx/profile")).status_code == 404
 
 

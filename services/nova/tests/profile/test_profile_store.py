@@ -79,13 +79,15 @@ def test_speaker_ids_are_checked_against_the_strict_pattern(store: ProfileStore,
         store.create(profile)
 
 
-def test_unknown_speaker_lists_known_ids(store: ProfileStore) -> None:
+def test_unknown_speaker_points_at_the_listing_without_enumerating_ids(
+    store: ProfileStore,
+) -> None:
     store.create(_profile())
     with pytest.raises(UnknownSpeakerError) as caught:
         store.get("carol")
     assert caught.value.status == 404
-    assert caught.value.extensions["valid"] == ["alice", "shipped"]
-    assert "alice, shipped" in caught.value.detail
+    assert "valid" not in caught.value.extensions
+    assert "alice" not in caught.value.detail and "GET /v1/speakers" in caught.value.detail
 
 
 def test_failed_write_leaves_the_old_profile_and_no_temporary_files(
@@ -101,7 +103,12 @@ def test_failed_write_leaves_the_old_profile_and_no_temporary_files(
     with pytest.raises(OSError, match="No space"):
         store.replace(_profile(media_duration=12.0), if_match=etag)
     assert (store.directory / "alice.json").read_bytes() == before
-    assert sorted(p.name for p in store.directory.iterdir()) == [".lock", "alice.json"]
+    assert sorted(p.name for p in store.directory.iterdir()) == [
+        ".lock",
+        ".owners",
+        ".owners.lock",
+        "alice.json",
+    ]
 
 
 def test_failed_build_leaves_the_old_profile(store: ProfileStore) -> None:

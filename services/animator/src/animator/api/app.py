@@ -34,8 +34,12 @@ DESCRIPTION = (
 
 @asynccontextmanager
 async def lifespan(app: FastAPI) -> AsyncIterator[None]:
-    """Load the animator's data onto `app.state` before the first request (nothing yet)."""
-    yield
+    """Load the animator's data onto `app.state` before the first request (nothing yet); stop
+    the work lanes' threads at the end."""
+    try:
+        yield
+    finally:
+        app.state.work_lanes.shutdown()
 
 
 def not_ready(app: FastAPI) -> Iterable[str]:
@@ -45,11 +49,13 @@ def not_ready(app: FastAPI) -> Iterable[str]:
 
 def create_app(settings: AnimatorSettings | None = None) -> FastAPI:
     """Build the animator; `settings` default to the environment, read now (not at import)."""
+    settings = settings if settings is not None else AnimatorSettings()
     return build_app(
         title="Animator",
         version=version("animator"),
         description=DESCRIPTION,
-        settings=settings if settings is not None else AnimatorSettings(),
+        settings=settings,
+        lanes=settings.lanes(),
         ready=not_ready,
         routers=ROUTERS,
         lifespan=lifespan,

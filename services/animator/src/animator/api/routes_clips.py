@@ -5,8 +5,13 @@ The body is either a `ClipRequest` (`application/json`) or the paper's text form
 checks: media type; JSON syntax; the script's `schema_version` major (before model validation,
 so a newer major hears about its version, not about unknown fields); the contract models; the
 mode (only modes whose realizer is present are accepted); the character; the clip length against
-`max_clip_s` (`max_dynamic_clip_s` for dynamic); every lexeme animated. Each failure is a 4xx
-problem naming the field by JSON pointer. Realization and encoding run in a worker thread.
+`max_clip_s` (`max_dynamic_clip_s` for dynamic, `max_video_s` and `max_video_frames` for mp4);
+every lexeme animated. Each failure is a 4xx problem naming the field by JSON pointer.
+
+Realization and encoding run in one of the app's work lanes (`service_common.work_lanes`):
+`render` for png and mp4, else `dynamic` or `kinematic` by mode. A full lane answers 503 with
+Retry-After at once; a client that disconnects stops its work (the simulation and the renderer
+check between chunks and frames).
 """
 
 from __future__ import annotations
@@ -50,6 +55,7 @@ from gesture_schemas import (
 from gesture_schemas.text_form import parse_text_script
 from service_common.errors import BadRequestError, ServiceError, UnprocessableError
 from service_common.problems import field_errors
+from service_common.work_lanes import work_lane
 
 router = APIRouter(prefix="/v1", tags=["clips"])
 
@@ -211,7 +217,44 @@ def _length_limit(options: AnimationOptions, settings: AnimatorSettings) -> tupl
     return min(limits)
 
 
+RENDERED_FORMATS = frozenset({ClipFormat.MP4, ClipFormat.PNG})
+
+
+def lane_of(options: AnimationOptions) -> str:
+    """The work lane a clip of these options runs in."""
+    if options.format in RENDERED_FORMATS:
+        return "render"
+    return "dynamic" if options.mode is RealizationMode.DYNAMIC else "kinematic"
+
+
+def _check_frames(parsed: _ParsedRequest, settings: AnimatorSettings) -> None:
+    """An mp4's cost is its frame count: duration × fps against `max_video_frames`."""
+    if parsed.options.format is not ClipFormat.MP4:
+        return
+    end_s, fps = _script_end_s(parsed.script), parsed.options.fps
+    frames = int(end_s * fps) + 1
+    if frames > settings.max_video_frames:
+        longest_s = settings.max_video_frames / fps
+        raise UnprocessableError(
+            f"the video would have {frames} frames ({end_s:.3f} s at {fps} fps), more than the "
+            f"{settings.max_video_frames} this service renders (max_video_frames); at {fps} fps "
+            f"a video may last {longest_s:.1f} s: split the script or lower fps.",
+            errors=[
+                FieldError(
+                    pointer=f"{parsed.option_pointer}/fps",
+                    detail=f"at most {settings.max_video_frames} frames (duration × fps)",
+                ),
+                FieldError(
+                    pointer=f"{parsed.script_pointer}/duration",
+                    detail=f"at {fps} fps at most {longest_s:.1f} s",
+                ),
+            ],
+            limit_frames=settings.max_video_frames,
+        )
+
+
 def _check_length(parsed: _ParsedRequest, settings: AnimatorSettings) -> None:
+    _check_frames(parsed, settings)
     limit_s, setting = _length_limit(parsed.options, settings)
     end_s = _script_end_s(parsed.script)
     if end_s > limit_s:
@@ -296,9 +339,11 @@ _CLIP_RESPONSES: dict[int | str, dict[str, Any]] = {
         "description": "The clip, as a file to save (Content-Disposition: attachment).",
         "content": {media: {} for media in CLIP_MEDIA_TYPES.values()},
     },
-    400: {"description": "Malformed JSON, or query options with a JSON body."},
+    400: {"description": "Malformed JSON (or nested too deep), or query options with JSON."},
+    401: {"description": "An API key is required (setting api_keys) and none or a wrong one came."},
     415: {"description": f"A body other than {JSON_MEDIA_TYPE} or {TEXT_FORM_MEDIA_TYPE}."},
     422: {"description": "An unsupported schema_version, mode, character, lexeme or length."},
+    503: {"description": "This kind of work is at its limit; try again after Retry-After."},
 }
 
 _REQUEST_BODY = {
@@ -373,7 +418,9 @@ async def create_clip(
     _check_length(parsed, request.app.state.settings)
     _check_lexemes(parsed)
     character_model = await run_in_threadpool(_character, parsed)
-    content = await run_in_threadpool(
+    lane = work_lane(request, lane_of(parsed.options))
+    content = await lane.run(
+        request,
         _realize_and_encode,
         realize,
         parsed.script,

@@ -18,6 +18,7 @@ from animator.character.skinning import skin_vertices
 from animator.motion.sampled import SampledMotion
 from animator.preview.osmesa import offscreen_renderer
 from animator.quaternion import FloatArray
+from service_common.cancellation import raise_if_cancelled
 
 _CAMERA_FROM_WORLD_AXES = np.array(
     [
@@ -126,6 +127,7 @@ def render_frames(
             )
             vertices, normals = skin_vertices(mesh, skeleton, positions, rotations)
             for i in range(len(batch)):
+                raise_if_cancelled()  # a frame takes milliseconds: stop soon after the client left
                 primitive = pyrender.Primitive(
                     positions=vertices[i].astype(np.float32),
                     normals=normals[i].astype(np.float32),

@@ -37,6 +37,7 @@ from animator.sim.gains import GainTable
 from animator.sim.model import SimModel
 from animator.sim.schedule import ControlSchedule, build_schedule
 from animator.sim.targets import ControlTargets
+from service_common.cancellation import raise_if_cancelled
 
 WATCHED_WARNINGS: Final = (
     mujoco.mjtWarning.mjWARN_BADQACC,
@@ -204,6 +205,8 @@ def simulate(
             _check_block(model, qpos_out, block_start, k + 1, period_s, guard)
             _check_energy(model, m, d, guard, (k + 1) * period_s)
             block_start = k + 1
+            # Between blocks: stop if nobody waits for this clip any more.
+            raise_if_cancelled()
     return Trajectory(control_period_s=period_s, qpos=qpos_out)
 
 

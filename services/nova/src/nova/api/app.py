@@ -7,13 +7,15 @@ still missing, so add a check there for everything `lifespan` loads.
 
 from __future__ import annotations
 
+import asyncio
+import contextlib
 from collections.abc import AsyncIterator, Iterable
 from contextlib import asynccontextmanager
 from importlib.metadata import version
 
 from fastapi import APIRouter, FastAPI
 
-from nova.animator_client import open_animator_client
+from nova.animator_client import AnimatorClient, open_animator_client
 from nova.api import (
     routes_animate,
     routes_lexicon,
@@ -41,10 +43,24 @@ DESCRIPTION = (
 
 @asynccontextmanager
 async def lifespan(app: FastAPI) -> AsyncIterator[None]:
-    """Load NOVA's data onto `app.state` before the first request (nothing yet)."""
+    """Open the animator client and probe the animator in the background; at the end, stop
+    both and the work lanes' threads."""
     async with open_animator_client(app.state.settings.animator_url) as animator_client:
         app.state.animator_client = animator_client
-        yield
+        probing = asyncio.create_task(_probe_forever(animator_client))
+        try:
+            yield
+        finally:
+            probing.cancel()
+            with contextlib.suppress(asyncio.CancelledError):
+                await probing
+            app.state.work_lanes.shutdown()
+
+
+async def _probe_forever(client: AnimatorClient) -> None:
+    while True:
+        await client.probe()
+        await asyncio.sleep(client.settings.probe_interval_s)
 
 
 def not_ready(app: FastAPI) -> Iterable[str]:
@@ -52,14 +68,27 @@ def not_ready(app: FastAPI) -> Iterable[str]:
     return ()
 
 
+def degraded(app: FastAPI) -> Iterable[str]:
+    """Dependencies that are down. The animator is one: without it `/v1/animate` answers 503,
+    but scripts, speakers and recreations need no animator, so NOVA stays ready (a readiness
+    probe that failed would take those routes out of service too)."""
+    client: AnimatorClient | None = getattr(app.state, "animator_client", None)
+    if client is not None and client.reachable is False:
+        return ("animator unreachable: POST /v1/animate answers 503 until it is back",)
+    return ()
+
+
 def create_app(settings: NovaSettings | None = None) -> FastAPI:
     """Build NOVA; `settings` default to the environment, read now (not at import)."""
+    settings = settings if settings is not None else NovaSettings()
     return build_app(
         title="NOVA gesture planner",
         version=version("nova"),
         description=DESCRIPTION,
-        settings=settings if settings is not None else NovaSettings(),
+        settings=settings,
+        lanes=settings.lanes(),
         ready=not_ready,
+        extra_health=degraded,
         routers=ROUTERS,
         lifespan=lifespan,
     )

@@ -1,7 +1,7 @@
 """`POST /v1/animate`: text in, clip out. NOVA plans the script, the animator realizes it.
 
-Planning is `POST /v1/scripts`' own handler (`routes_scripts.create_script`), so both routes
-check, default and plan a request the same way. The script then goes to the animator's
+Planning is `POST /v1/scripts`' own work (`routes_scripts.plan_script`, in the `plan` lane), so
+both routes check, default and plan a request the same way. The script then goes to the animator's
 `POST /v1/clips` through the client on `app.state.animator_client` (`nova.animator_client`), with
 this request's id as `X-Request-ID`. The clip comes back with the animator's content type and
 Content-Disposition, and the planning step's headers (`X-Speech-Format`, `X-Timing-Source`, ...):
@@ -13,16 +13,18 @@ Errors besides those of `/v1/scripts` (each RFC 9457 problem+json):
   the caller's input; `errors` points at `/animation/...` where the animator named an option,
   and the animator's whole problem is the extension member `upstream`;
 * the animator failed (5xx): 502, the upstream detail quoted and its problem in `upstream`;
-* the animator answered nothing in time: 504; the connection broke mid-answer: 502;
-* the animator cannot be reached (after the client's connect retries): 503 with Retry-After.
+* the animator answered nothing within the clip's deadline (`nova.animator_deadline`): 504;
+  the connection broke mid-answer, also when repeated once: 502;
+* the animator cannot be reached (after the client's connect retries), or is busy (its own 503):
+  503 with Retry-After. Errors never name the animator's address.
 """
 
 from __future__ import annotations
 
+import json
 from typing import Annotated, Any, Final
 
 from fastapi import APIRouter, Body, Request
-from fastapi.concurrency import run_in_threadpool
 from pydantic import Field
 from starlette.responses import Response
 
@@ -36,10 +38,12 @@ from nova.animator_client import (
     AnimatorTimeoutError,
     AnimatorUnreachableError,
 )
+from nova.animator_deadline import clip_deadline_s
 from nova.api import routes_scripts
 from nova.api.examples import ANIMATE_EXAMPLES
-from nova.api.routes_scripts import JSON_MEDIA_TYPE, ScriptRequest
+from nova.api.routes_scripts import JSON_MEDIA_TYPE, PLAN_LANE, ScriptRequest
 from service_common.errors import ServiceError, ServiceUnavailableError
+from service_common.work_lanes import work_lane
 
 ANIMATION_POINTER: Final = "/animation"
 """Where the animation options sit in NOVA's request body."""
@@ -109,6 +113,11 @@ def as_problem(error: AnimatorError, client: AnimatorClient) -> ServiceError:
         return BadGatewayError(error.detail)
     if isinstance(error, AnimatorRejectedError):
         headers = {"Retry-After": error.retry_after} if error.retry_after else None
+        if error.status == 503:
+            return AnimatorUnavailableError(
+                f"The animator is busy: {error.detail}",
+                headers={"Retry-After": error.retry_after or "1"},
+            )
         if error.status >= 500:
             return BadGatewayError(
                 f"The animator failed to animate the script ({error.status}): {error.detail}",
@@ -145,8 +154,11 @@ _RESPONSES: dict[int | str, dict[str, Any]] = {
     413: {"description": "More words or a longer speech than the server accepts."},
     422: {"description": "Invalid speech or options, or the animator refused them."},
     502: {"description": "The animator failed; its problem is in `upstream`."},
-    503: {"description": "The animator cannot be reached; try again after Retry-After."},
-    504: {"description": "The animator did not answer in time."},
+    503: {
+        "description": "The animator cannot be reached or is busy, or planning is at its "
+        "limit; try again after Retry-After."
+    },
+    504: {"description": "The animator did not deliver the clip within its deadline."},
 }
 
 
@@ -161,11 +173,19 @@ async def animate(
 ) -> Response:
     """Plan a script as `POST /v1/scripts` does, then have the animator realize it."""
     client = _animator_client(request)
-    planned = await run_in_threadpool(
-        routes_scripts.create_script, body, request, accept=JSON_MEDIA_TYPE
+    planned = await work_lane(request, PLAN_LANE).run(
+        request, routes_scripts.plan_script, body, request, JSON_MEDIA_TYPE
+    )
+    script_json = bytes(planned.body)
+    deadline_s = clip_deadline_s(
+        float(json.loads(script_json)["duration"]),
+        body.animation,
+        cap_s=client.settings.read_timeout_s,
     )
     try:
-        clip = await client.create_clip(clip_request_json(bytes(planned.body), body.animation))
+        clip = await client.create_clip(
+            clip_request_json(script_json, body.animation), deadline_s=deadline_s
+        )
     except AnimatorError as error:
         raise as_problem(error, client) from error
     # The planning step's own headers (which speech input, estimated or measured timing).

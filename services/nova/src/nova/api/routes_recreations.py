@@ -18,7 +18,6 @@ from typing import Any, Literal
 from fastapi import APIRouter, Request
 from fastapi.responses import Response
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
-from starlette.concurrency import run_in_threadpool
 
 from gesture_schemas.corpus import AnnotatedCorpus
 from gesture_schemas.script import GestureScript
@@ -37,6 +36,7 @@ from nova.corpus.upload import import_upload
 from nova.profile.store import ProfileStore
 from nova.recreation import recreate
 from service_common.errors import BadRequestError
+from service_common.work_lanes import work_lane
 
 
 class RecreationJsonRequest(BaseModel):
@@ -133,5 +133,5 @@ def _recreate(parsed: ParsedBody, store: ProfileStore, limits: ImportLimits) -> 
 )
 async def create_recreation(request: Request, store: StoreDep, limits: LimitsDep) -> Response:
     parsed = await parse_corpus_body(request, limits)
-    script = await run_in_threadpool(_recreate, parsed, store, limits)
+    script = await work_lane(request, "plan").run(request, _recreate, parsed, store, limits)
     return Response(content=script.model_dump_json(), media_type=JSON_TYPE)

@@ -37,6 +37,7 @@ from service_common.errors import (
     ServiceError,
     UnprocessableError,
 )
+from service_common.work_lanes import work_lane
 
 JSON_MEDIA_TYPE: Final = "application/json"
 OFFERED_MEDIA_TYPES: Final = (JSON_MEDIA_TYPE, TEXT_SCRIPT_MEDIA_TYPE)
@@ -167,7 +168,11 @@ _RESPONSES: dict[int | str, dict[str, Any]] = {
     406: {"description": "The Accept header allows neither JSON nor the text form."},
     413: {"description": "More words or a longer speech than the server accepts."},
     422: {"description": "Invalid speech or options, or an unsupported language."},
+    503: {"description": "Planning is at its limit in this worker; retry after Retry-After."},
 }
+
+PLAN_LANE = "plan"
+"""The work lane planning runs in (`service_common.work_lanes`)."""
 
 
 @router.post(
@@ -176,14 +181,19 @@ _RESPONSES: dict[int | str, dict[str, Any]] = {
     responses=_RESPONSES,
     summary="Generate a speaker-specific gesture script for tagged speech (§5)",
 )
-def create_script(
+async def create_script(
     body: Annotated[ScriptRequest, Body(openapi_examples=SCRIPT_EXAMPLES)],
     request: Request,
     accept: Annotated[str | None, Header()] = None,
 ) -> Response:
-    """Plan gestures, head and body rotations for `speech` in the style of `speaker`.
+    """Plan gestures, head and body rotations for `speech` in the style of `speaker`."""
+    return await work_lane(request, PLAN_LANE).run(request, plan_script, body, request, accept)
 
-    `POST /v1/animate` calls this handler directly, so it takes its dependencies from `request`.
+
+def plan_script(body: ScriptRequest, request: Request, accept: str | None) -> Response:
+    """The work of `POST /v1/scripts` (CPU-bound: run it in the plan lane).
+
+    `POST /v1/animate` calls it too, so it takes its dependencies from `request`.
     """
     media_type = _accepted_media_type(accept)
     speech, speech_report = tagged_speech_for(body.speech)

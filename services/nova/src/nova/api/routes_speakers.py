@@ -4,7 +4,8 @@
                                  language, format, smoothing, alpha) or JSON
                                  {"speaker", "corpus": AnnotatedCorpus, "smoothing"}
                                  -> 201 + Location + ETag + summary; 200 when If-Match replaced it
-    GET  /v1/speakers            summaries of every profile
+                                 (only by the API key that created it; quotas per key)
+    GET  /v1/speakers            summaries, a page at a time (`limit`, `after`; `next` continues)
     GET  /v1/speakers/{id}       summary, ETag
     GET  /v1/speakers/{id}/profile   the full GestureProfile JSON, ETag
 
@@ -18,7 +19,7 @@ import json
 from dataclasses import dataclass
 from typing import Annotated, Any
 
-from fastapi import APIRouter, Depends, Header, Request
+from fastapi import APIRouter, Depends, Header, Query, Request
 from fastapi.responses import JSONResponse, Response
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 from starlette.concurrency import run_in_threadpool
@@ -34,7 +35,9 @@ from nova.profile.shipped import shipped_profiles
 from nova.profile.store import ProfileStore, if_match_allows
 from nova.profile.summary import ProfileSummary
 from nova.settings import NovaSettings
+from service_common.api_keys import request_owner
 from service_common.errors import BadRequestError, ServiceError
+from service_common.work_lanes import work_lane
 
 MULTIPART = "multipart/form-data"
 JSON_TYPE = "application/json"
@@ -60,6 +63,14 @@ class SpeakerList(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid")
 
     speakers: tuple[ProfileSummary, ...]
+    next: str | None = Field(
+        default=None,
+        description="More speakers follow: ask again with `after` set to this id; null at the end.",
+    )
+
+
+DEFAULT_PAGE = 50
+MAX_PAGE = 200
 
 
 # -- dependencies ---------------------------------------------------------------------------
@@ -70,7 +81,8 @@ def get_profile_store(request: Request) -> ProfileStore:
     state = request.app.state
     store = getattr(state, "profile_store", None)
     if store is None:
-        store = ProfileStore(state.settings.profile_dir, shipped_profiles())
+        settings: NovaSettings = state.settings
+        store = ProfileStore(settings.profile_dir, shipped_profiles(), settings.profile_quota())
         state.profile_store = store
     return store
 
@@ -256,7 +268,13 @@ def _not_modified(if_none_match: str | None, etag: str) -> bool:
     response_model=ProfileSummary,
     summary="Build a speaker profile from an annotated corpus (§4.2)",
     openapi_extra=_UPLOAD_BODY,
-    responses={200: {"description": "Replaced (If-Match matched)", "model": ProfileSummary}},
+    responses={
+        200: {"description": "Replaced (If-Match matched)", "model": ProfileSummary},
+        403: {"description": "The id belongs to another API key, or this key's quota is full."},
+        409: {"description": "The id exists (send If-Match) or is a shipped profile."},
+        412: {"description": "If-Match does not match the profile's current ETag."},
+        503: {"description": "Profile builds are at their limit; retry after Retry-After."},
+    },
 )
 async def create_speaker(
     request: Request,
@@ -266,8 +284,10 @@ async def create_speaker(
     if_match: Annotated[str | None, Header()] = None,
 ) -> Response:
     parsed = await parse_corpus_body(request, limits)
-    profile = await run_in_threadpool(_build, parsed, analyzer, limits)
-    result = await run_in_threadpool(store.save, profile, if_match=if_match)
+    profile = await work_lane(request, "build").run(request, _build, parsed, analyzer, limits)
+    result = await run_in_threadpool(
+        lambda: store.save(profile, if_match=if_match, owner=request_owner(request))
+    )
     summary = store.summary(result.speaker)
     return JSONResponse(
         summary.model_dump(mode="json"),
@@ -276,9 +296,20 @@ async def create_speaker(
     )
 
 
-@router.get("/speakers", response_model=SpeakerList, summary="List speaker profiles")
-def list_speakers(store: StoreDep) -> SpeakerList:
-    return SpeakerList(speakers=tuple(store.summary(speaker) for speaker in store.ids()))
+@router.get(
+    "/speakers", response_model=SpeakerList, summary="List speaker profiles, a page at a time"
+)
+def list_speakers(
+    store: StoreDep,
+    limit: Annotated[
+        int, Query(ge=1, le=MAX_PAGE, description="Speakers per page.")
+    ] = DEFAULT_PAGE,
+    after: Annotated[
+        str | None, Query(max_length=64, description="Continue after this id (`next`).")
+    ] = None,
+) -> SpeakerList:
+    ids, following = store.page(after=after, limit=limit)
+    return SpeakerList(speakers=tuple(store.summary(speaker) for speaker in ids), next=following)
 
 
 @router.get(

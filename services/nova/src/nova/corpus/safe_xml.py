@@ -1,7 +1,10 @@
 """XML parsing with defusedxml only: no DTDs, no entity declarations, no external references.
 
 Annotation files never need a DTD, so any DOCTYPE is refused outright (which also stops the
-"billion laughs" entity expansion and external entities before they are read).
+"billion laughs" entity expansion and external entities before they are read). Elements may
+nest at most `MAX_XML_DEPTH` deep: ELAN and ANVIL files nest about six deep, and a document
+nested a thousand deep would make every recursive walk of the tree (ElementTree's `tostring`
+among them) fail.
 """
 
 from __future__ import annotations
@@ -18,6 +21,9 @@ from defusedxml.common import (
 )
 
 from nova.corpus.errors import MalformedXmlError, UnsafeXmlError
+
+MAX_XML_DEPTH = 32
+"""Deepest element nesting accepted in an annotation file (ELAN and ANVIL need about six)."""
 
 
 def parse_xml(text: str, what: str) -> Element:
@@ -64,7 +70,25 @@ def parse_xml(text: str, what: str) -> Element:
         ) from None
     except RecursionError:
         raise MalformedXmlError(f"The {what} nests elements too deeply to be read.") from None
+    depth = element_depth(root)
+    if depth > MAX_XML_DEPTH:
+        raise UnsafeXmlError(
+            f"The {what} nests elements {depth} deep; annotation files nest about six deep and "
+            f"at most {MAX_XML_DEPTH} levels are read. Flatten the document.",
+            construct="deep-nesting",
+            limit=MAX_XML_DEPTH,
+        )
     return root
+
+
+def element_depth(root: Element) -> int:
+    """How deep elements nest below and including `root` (an explicit stack: no recursion)."""
+    deepest, stack = 0, [(root, 1)]
+    while stack:
+        element, depth = stack.pop()
+        deepest = max(deepest, depth)
+        stack.extend((child, depth + 1) for child in element)
+    return deepest
 
 
 _ENTITY = re.compile(r"<!ENTITY\s+%?\s*[\w.-]+\s+(SYSTEM|PUBLIC)?", re.IGNORECASE)

@@ -5,7 +5,7 @@ The hierarchy (all `service_common.ServiceError`s, rendered as problems with the
     ProfileError                        root
     ├── ProfileBuildError          422  the corpus cannot become a profile (a phrase without a
     │                                   stroke or hold, a gesture outside every unit, …)
-    ├── UnknownSpeakerError        404  no profile with this id; lists the known ids
+    ├── UnknownSpeakerError        404  no profile with this id (points at GET /v1/speakers)
     ├── InvalidSpeakerIdError      422  an id that does not match SPEAKER_ID_PATTERN
     ├── SpeakerExistsError         409  create() of an existing id without a matching If-Match
     ├── ShippedProfileError        409  a shipped (packaged) profile cannot be overwritten
@@ -14,8 +14,6 @@ The hierarchy (all `service_common.ServiceError`s, rendered as problems with the
 """
 
 from __future__ import annotations
-
-from collections.abc import Iterable
 
 from service_common.errors import ServiceError
 
@@ -42,10 +40,12 @@ class UnknownSpeakerError(ProfileError):
     type = PROBLEM_TYPE_BASE + "unknown-speaker"
 
     @classmethod
-    def of(cls, speaker: str, known: Iterable[str]) -> UnknownSpeakerError:
-        names = sorted(known)
-        listed = ", ".join(names) if names else "none yet"
-        return cls(f"Unknown speaker {speaker!r}; known speakers: {listed}.", valid=names)
+    def of(cls, speaker: str) -> UnknownSpeakerError:
+        """The error for `speaker`. The known ids are not listed: user profiles are other
+        people's data, and a listing would grow without bound; `GET /v1/speakers` pages them."""
+        return cls(
+            f"Unknown speaker {speaker!r}; GET /v1/speakers lists the known speakers (paginated)."
+        )
 
 
 class InvalidSpeakerIdError(ProfileError):

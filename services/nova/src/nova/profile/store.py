@@ -9,6 +9,11 @@ then replace the old file in one `os.replace` (a create links the temporary file
 which fails if the id appeared meanwhile). A failure at any step leaves the old profile as it
 was. An exclusive `flock` on `<directory>/.lock` makes the If-Match check and the write one step
 for every process sharing the directory.
+
+Ownership: each user profile belongs to the API key that created it (`owner`), recorded in
+`<directory>/.owners` (JSON) (`service_common.ownership`). Only its owner may replace it, whatever
+If-Match says (`NotOwnerError`, 403), and each owner may store at most `quota` (count and bytes;
+`QuotaExceededError`, 403).
 """
 
 from __future__ import annotations
@@ -36,9 +41,12 @@ from nova.profile.errors import (
     UnknownSpeakerError,
 )
 from nova.profile.summary import ProfileSummary, summarize
+from service_common.ownership import OwnershipLedger, Quota
 
 _SPEAKER_RE = re.compile(SPEAKER_ID_PATTERN)
 LOCK_FILE = ".lock"
+OWNERS_FILE = ".owners"
+UNLIMITED = Quota(max_count=10**9, max_bytes=10**15)
 
 
 def profile_bytes(profile: GestureProfile) -> bytes:
@@ -83,7 +91,12 @@ class SaveResult:
 class ProfileStore:
     """Shipped profiles plus user profiles stored in `directory`."""
 
-    def __init__(self, directory: Path, shipped: Mapping[str, GestureProfile]) -> None:
+    def __init__(
+        self,
+        directory: Path,
+        shipped: Mapping[str, GestureProfile],
+        quota: Quota = UNLIMITED,
+    ) -> None:
         for key, profile in shipped.items():
             if key != profile.speaker:
                 raise ProfileDataError(
@@ -93,12 +106,19 @@ class ProfileStore:
         self._shipped = {key: shipped[key] for key in sorted(shipped)}
         self._shipped_bytes = {key: profile_bytes(p) for key, p in self._shipped.items()}
         self._cache: dict[str, tuple[str, GestureProfile]] = {}
+        self.owners = OwnershipLedger(self.directory / OWNERS_FILE, quota, kind="profile")
 
     # -- reading ---------------------------------------------------------------------------
 
     def ids(self) -> tuple[str, ...]:
         """Every known speaker id, sorted."""
         return tuple(sorted({*self._shipped, *self._user_ids()}))
+
+    def page(self, *, after: str | None, limit: int) -> tuple[tuple[str, ...], str | None]:
+        """Up to `limit` ids after `after` (sorted), and the id to continue after (or None)."""
+        ids = [speaker for speaker in self.ids() if after is None or speaker > after]
+        shown = tuple(ids[:limit])
+        return shown, (shown[-1] if len(ids) > limit else None)
 
     def is_shipped(self, speaker: str) -> bool:
         return speaker in self._shipped
@@ -111,7 +131,7 @@ class ProfileStore:
         if path is not None:
             with contextlib.suppress(FileNotFoundError):
                 return path.read_bytes()
-        raise UnknownSpeakerError.of(speaker, self.ids())
+        raise UnknownSpeakerError.of(speaker)
 
     def get(self, speaker: str) -> GestureProfile:
         """The profile of `speaker`; UnknownSpeakerError lists the known ids."""
@@ -149,12 +169,16 @@ class ProfileStore:
         """Overwrite a user profile whose current ETag `if_match` carries; else 412."""
         return self.save(profile, if_match=if_match).etag
 
-    def save(self, profile: GestureProfile, *, if_match: str | None) -> SaveResult:
-        """Create (no If-Match) or conditionally replace (If-Match) the profile's id.
+    def save(
+        self, profile: GestureProfile, *, if_match: str | None, owner: str = "local"
+    ) -> SaveResult:
+        """Create (no If-Match) or conditionally replace (If-Match) the profile's id for `owner`.
 
         * shipped id: ShippedProfileError (409), whatever If-Match says;
         * no If-Match and the id exists: SpeakerExistsError (409), naming its ETag;
-        * If-Match and the id does not exist, or If-Match does not match: 412.
+        * If-Match and the id does not exist: 412; it belongs to another owner: NotOwnerError
+          (403), even for `If-Match: *`; If-Match does not match: 412;
+        * over the owner's quota: QuotaExceededError (403).
         """
         speaker = check_speaker_id(profile.speaker)
         if speaker in self._shipped:
@@ -174,22 +198,30 @@ class ProfileStore:
                         f"its current ETag {strong_etag(current)}.",
                         etag=strong_etag(current),
                     )
-                self._write(path, data, replace=False)
+                with self.owners.claim(speaker, owner, len(data), exists=False):
+                    self._write(path, data, replace=False)
                 return SaveResult(speaker=speaker, created=True, etag=strong_etag(data))
             if current is None:
                 raise PreconditionFailedError(
                     f"If-Match was sent but speaker {speaker!r} does not exist; send the request "
                     "without If-Match to create it."
                 )
-            current_etag = strong_etag(current)
-            if not if_match_allows(if_match, current_etag):
-                raise PreconditionFailedError(
-                    f"If-Match {if_match.strip()} does not match the current ETag {current_etag} "
-                    f"of speaker {speaker!r}; fetch it again before replacing it.",
-                    etag=current_etag,
-                )
-            self._write(path, data, replace=True)
-            return SaveResult(speaker=speaker, created=False, etag=strong_etag(data))
+            with self.owners.claim(speaker, owner, len(data), exists=True):
+                return self._replace(speaker, path, current, data, if_match)
+
+    def _replace(
+        self, speaker: str, path: Path, current: bytes, data: bytes, if_match: str
+    ) -> SaveResult:
+        """The If-Match check and the write of a replacement (under the lock and the claim)."""
+        current_etag = strong_etag(current)
+        if not if_match_allows(if_match, current_etag):
+            raise PreconditionFailedError(
+                f"If-Match {if_match.strip()} does not match the current ETag {current_etag} "
+                f"of speaker {speaker!r}; fetch it again before replacing it.",
+                etag=current_etag,
+            )
+        self._write(path, data, replace=True)
+        return SaveResult(speaker=speaker, created=False, etag=strong_etag(data))
 
     # -- internals -------------------------------------------------------------------------
 
