@@ -8,7 +8,8 @@ NOVA_PORT=8001` decide where NOVA listens) and how many workers to run (`setting
 default the core count). Without `--settings` the app is built once here to read them.
 
 This process is the workers' supervisor. It binds the socket, imports the factory's modules
-once (so a worker starts in a fraction of a second: it is forked from this warm process, as
+once and calls the factory module's `preload()` if it has one (so a worker starts in a fraction
+of a second and serves its first request at full speed: it is forked from this warm process, as
 gunicorn's `--preload` does, and only builds the app), forks `settings.workers` workers
 (`service_common.worker.serve_forever`) that all accept on the socket, and restarts a worker
 that dies (`RestartBackoff`), while the others go on serving. Each worker dies with it (Linux
@@ -24,6 +25,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import ctypes
+import importlib
 import logging
 import os
 import shutil
@@ -166,6 +168,16 @@ def _describe(status: int) -> str:
     return f"exit code {os.waitstatus_to_exitcode(status)}"
 
 
+def _preload(factory: str) -> None:
+    """Import the factory's modules and run its module's `preload()`, if any (not the app)."""
+    import_from_string(factory)
+    preload = getattr(importlib.import_module(factory.split(":", 1)[0]), "preload", None)
+    if callable(preload):
+        started_s = time.monotonic()
+        preload()
+        logger.info("Preloaded %s in %.1f s", factory, time.monotonic() - started_s)
+
+
 def load_settings(factory: str, settings_path: str | None) -> ServiceSettings:
     if settings_path is not None:
         settings_class = import_from_string(settings_path)
@@ -206,7 +218,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     os.environ[MULTIPROCESS_DIR_ENV] = str(metrics_dir)
     supervisor = WorkerSupervisor(args.factory, listener, settings.workers, metrics_dir)
     try:
-        import_from_string(args.factory)  # the modules, warm for every fork; not the app
+        _preload(args.factory)
         for slot in supervisor.slots:
             supervisor.start(slot)
         while not stop.wait(POLL_INTERVAL_S):

@@ -13,8 +13,9 @@ from typing import Final
 
 from gesture_schemas.clip import DEFAULT_FPS, AnimationOptions, ClipFormat, RealizationMode
 
-BASE_S: Final = 5.0
-"""Start-up of any clip request: parsing, planning the motion, a queue of one."""
+BASE_S: Final = 10.0
+"""Start-up of any clip request: parsing, planning the motion, waiting in a short queue on a
+loaded machine."""
 WORK_S_PER_CLIP_S: Final = {"kinematic": 0.5, "dynamic": 4.0, "render": 3.0}
 """Seconds of work per second of clip, by kind; rendering at DEFAULT_FPS (scaled by fps)."""
 RENDERED_FORMATS: Final = frozenset({ClipFormat.MP4, ClipFormat.PNG})

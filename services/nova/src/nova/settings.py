@@ -70,7 +70,7 @@ class NovaSettings(ServiceSettings):
         "workers (at least 1).",
     )
     plan_queue: int = Field(
-        default=2, ge=0, le=1000, description="Plans waiting per worker beyond its threads."
+        default=1, ge=0, le=1000, description="Plans waiting per worker beyond its threads."
     )
     build_queue: int = Field(
         default=1, ge=0, le=1000, description="Profile builds waiting per worker (one runs)."

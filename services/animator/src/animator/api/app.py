@@ -47,6 +47,26 @@ def not_ready(app: FastAPI) -> Iterable[str]:
     return ()
 
 
+def preload() -> None:
+    """Load what every clip needs (characters, the body mesh, the lexicon) and run one small
+    kinematic clip in this process: `service_common.serve` calls it before it forks the workers,
+    which then share it and answer their first request as fast as their hundredth."""
+    from animator.character.character import character_ids, load_character
+    from animator.character.mesh import body_mesh
+    from animator.export.clip_formats import encode_clip
+    from animator.planning import realize_kinematic
+    from animator.planning.demo_scripts import single_gesture_script
+    from gesture_schemas import ClipFormat, lexeme_registry
+
+    lexeme_registry()
+    body_mesh()
+    script = single_gesture_script("Cup")
+    for character_id in character_ids():
+        motion = realize_kinematic(script, load_character(character_id), fps=30, seed=0)
+        for clip_format in (ClipFormat.GLB, ClipFormat.BVH):
+            encode_clip(motion, clip_format)
+
+
 def create_app(settings: AnimatorSettings | None = None) -> FastAPI:
     """Build the animator; `settings` default to the environment, read now (not at import)."""
     settings = settings if settings is not None else AnimatorSettings()

@@ -78,6 +78,27 @@ def degraded(app: FastAPI) -> Iterable[str]:
     return ()
 
 
+PRELOAD_TEXT = {"en": "Good evening, and welcome.", "de": "Guten Abend und willkommen."}
+"""Planned once per language before the workers start, so that their first request is fast."""
+
+
+def preload() -> None:
+    """Load what every request needs (analyzer, lemma tables, shipped profiles) into this
+    process: `service_common.serve` calls it before it forks the workers, which then share it
+    and answer their first request as fast as their hundredth."""
+    from nova.planner.generate import generate_script
+    from nova.profile.shipped import shipped_profiles
+    from nova.speech import SpeechAnalyzer
+    from nova.speech_input import convert
+    from nova.speech_input.request import TextInput
+
+    analyzer = SpeechAnalyzer.load()
+    for profile in shipped_profiles().values():
+        for language, text in PRELOAD_TEXT.items():
+            speech, _ = convert(TextInput(format="text", language=language, document=text))
+            generate_script(speech, profile, analyzer, seed=0)
+
+
 def create_app(settings: NovaSettings | None = None) -> FastAPI:
     """Build NOVA; `settings` default to the environment, read now (not at import)."""
     settings = settings if settings is not None else NovaSettings()

@@ -1,0 +1,377 @@
+"""Both services as real processes (the launcher, two workers each) under faults, load and
+hostile clients (issue 16). One launch serves the whole module; the tests run in file order, the
+destructive ones last.
+
+Each property is stated against the same machine's own baseline (a one-client latency measured
+just before), never against a fixed number of milliseconds.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import contextlib
+import os
+import re
+import selectors
+import signal
+import socket
+import threading
+import time
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import httpx
+import numpy as np
+import pytest
+
+from nova.evaluation.launched import LaunchedServices, launched_services
+
+pytestmark = pytest.mark.slow
+
+REPO_ROOT = Path(__file__).resolve().parents[2]
+FACTORIES = {"NOVA": "nova.api.app:create_app", "Animator": "animator.api.app:create_app"}
+WORKERS = 2
+HEADER_TIMEOUT_S = 2.0
+RESTART_WITHIN_S = 10.0
+SPEECH = {
+    "format": "markup",
+    "language": "en",
+    "document": "During the battle, [rebel spies managed to steal secret plans to the Empire's "
+    "ultimate weapon, *the Death Star*.]",
+}
+"""The markup example of NOVA's /docs (seed 7 animates): about five seconds of speech."""
+LONG_TEXT = " ".join(
+    ["Tonight we look at three small ideas that changed the way people travel."] * 6
+)
+"""About 25 s of speech: a video of it renders for far longer than the tests wait."""
+_PROCESS_LINE = re.compile(r"^(?:Started|Restarted) (NOVA|Animator) \(pid (\d+)\)")
+
+
+@dataclass
+class Stack:
+    launched: LaunchedServices
+
+    @property
+    def nova(self) -> str:
+        return self.launched.nova_url
+
+    @property
+    def animator(self) -> str:
+        return self.launched.animator_url
+
+    def worker_pids(self, service: str) -> list[int]:
+        """The pids of the service's workers started last, one per worker slot."""
+        by_slot: dict[int, int] = {}
+        for record in self.launched.log_records():
+            if record.get("factory") == FACTORIES[service] and "worker" in record:
+                by_slot[int(record["worker"])] = int(record["pid"])
+        return list(by_slot.values())
+
+    def supervisor_pid(self, service: str) -> int:
+        pids = [
+            int(match[2])
+            for record in self.launched.log_records()
+            if (match := _PROCESS_LINE.match(str(record.get("msg", "")))) and match[1] == service
+        ]
+        return pids[-1]
+
+
+@pytest.fixture(scope="module")
+def stack(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Stack]:
+    env = {
+        "NOVA_DATA_DIR": str(tmp_path_factory.mktemp("nova-data")),
+        "NOVA_WORKERS": str(WORKERS),
+        "ANIMATOR_WORKERS": str(WORKERS),
+        "NOVA_HEADER_TIMEOUT_S": str(HEADER_TIMEOUT_S),
+        "NOVA_ANIMATOR_PROBE_INTERVAL_S": "0.5",
+    }
+    with launched_services(env=env, cwd=REPO_ROOT) as launched:
+        yield Stack(launched)
+
+
+def animate_body(seed: int = 7, **animation: Any) -> dict[str, Any]:
+    options = {"mode": "kinematic", "format": "glb", "fps": 30, "character": "jl", **animation}
+    return {"speaker": "jl", "seed": seed, "speech": SPEECH, "animation": options}
+
+
+def wait_until(predicate: Callable[[], bool], timeout_s: float, interval_s: float = 0.05) -> float:
+    """Seconds until `predicate()` held; AssertionError after `timeout_s`."""
+    start = time.monotonic()
+    while time.monotonic() - start < timeout_s:
+        if predicate():
+            return time.monotonic() - start
+        time.sleep(interval_s)
+    raise AssertionError(f"not within {timeout_s} s")
+
+
+def ready(url: str) -> bool:
+    try:
+        return httpx.get(url + "/readyz", timeout=1.0, trust_env=False).status_code == 200
+    except httpx.HTTPError:
+        return False
+
+
+def rss_bytes(pid: int) -> int:
+    fields = Path(f"/proc/{pid}/statm").read_text().split()
+    return int(fields[1]) * os.sysconf("SC_PAGE_SIZE")
+
+
+def gauge(url: str, name: str, lane: str) -> float:
+    text = httpx.get(url + "/metrics", timeout=5.0, trust_env=False).text
+    match = re.search(rf'^{name}{{lane="{lane}"}} ([0-9.e+-]+)$', text, re.MULTILINE)
+    return float(match[1]) if match else 0.0
+
+
+def script_of(stack: Stack, text: str, seed: int) -> dict[str, Any]:
+    """A script NOVA plans for `text` whose kinematic clip the animator can make."""
+    with httpx.Client(timeout=60, trust_env=False) as client:
+        for candidate in range(seed, seed + 40):
+            body = {
+                "speaker": "jl",
+                "seed": candidate,
+                "speech": {"format": "text", "language": "en", "document": text},
+            }
+            script: dict[str, Any] = client.post(stack.nova + "/v1/scripts", json=body).json()
+            clip = client.post(stack.animator + "/v1/clips", json={"script": script})
+            if clip.status_code == 200:
+                return script
+    raise AssertionError("no animatable script among 40 seeds")
+
+
+@dataclass
+class Load:
+    """Clients posting in a loop from a thread until stopped: what they saw."""
+
+    url: str
+    body: dict[str, Any]
+    clients: int
+    statuses: list[int] = field(default_factory=list)
+    errors: list[str] = field(default_factory=list)
+    longest_s: float = 0.0
+    _stop: threading.Event = field(default_factory=threading.Event)
+
+    def run(self) -> None:
+        async def client() -> None:
+            async with httpx.AsyncClient(timeout=60.0, trust_env=False) as http:
+                while not self._stop.is_set():
+                    start = time.monotonic()
+                    try:
+                        response = await http.post(self.url, json=self.body)
+                        self.statuses.append(response.status_code)
+                        if response.status_code == 503:
+                            assert "retry-after" in response.headers
+                    except httpx.HTTPError as error:
+                        self.errors.append(type(error).__name__)
+                        await asyncio.sleep(0.1)
+                    self.longest_s = max(self.longest_s, time.monotonic() - start)
+
+        async def main() -> None:
+            await asyncio.gather(*(client() for _ in range(self.clients)))
+
+        asyncio.run(main())
+
+    @contextlib.contextmanager
+    def running(self) -> Iterator[Load]:
+        thread = threading.Thread(target=self.run, daemon=True)
+        thread.start()
+        try:
+            yield self
+        finally:
+            self._stop.set()
+            thread.join(timeout=90)
+            assert not thread.is_alive(), "a request hung"
+
+
+# -- slow clients ---------------------------------------------------------------------------
+
+
+def test_half_sent_headers_are_dropped_after_the_header_timeout(stack: Stack) -> None:
+    host, port = stack.nova.removeprefix("http://").split(":")
+    sockets = []
+    selector = selectors.DefaultSelector()
+    for _ in range(1500):
+        sock = socket.create_connection((host, int(port)), timeout=5)
+        sock.sendall(b"GET /v1/speakers HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Slow: ")
+        sock.setblocking(False)
+        selector.register(sock, selectors.EVENT_READ)
+        sockets.append(sock)
+    opened_s = time.monotonic()
+    open_ = set(sockets)
+    try:
+        while open_ and time.monotonic() - opened_s < 15.0:
+            for key, _ in selector.select(timeout=0.5):
+                sock = key.fileobj
+                assert isinstance(sock, socket.socket)
+                try:
+                    data = sock.recv(4096)
+                except (ConnectionResetError, BlockingIOError):
+                    data = b""
+                if not data:
+                    selector.unregister(sock)
+                    open_.discard(sock)
+        closed_after_s = time.monotonic() - opened_s
+    finally:
+        for sock in sockets:
+            sock.close()
+    assert not open_, f"{len(open_)} of 1500 half-sent requests still open after 15 s"
+    assert closed_after_s < 15.0
+    assert ready(stack.nova)  # and the service still serves
+
+
+# -- admission control ----------------------------------------------------------------------
+
+
+def test_64_clients_get_their_latency_or_a_503_with_retry_after(stack: Stack) -> None:
+    url = stack.nova + "/v1/animate"
+    warm_up = Load(url, animate_body(), clients=4)  # every worker and connection in use once
+    with warm_up.running():
+        wait_until(lambda: len(warm_up.statuses) >= 8, 60)
+    with httpx.Client(timeout=60, trust_env=False) as client:
+        single = []
+        for _ in range(8):
+            start = time.monotonic()
+            assert client.post(url, json=animate_body()).status_code == 200
+            single.append(time.monotonic() - start)
+    single_p99 = float(np.percentile(single, 99))
+    rss_before = {pid: rss_bytes(pid) for pid in stack.worker_pids("NOVA")}
+    accepted: list[float] = []
+    refused: list[httpx.Response] = []
+
+    async def one_client(http: httpx.AsyncClient, until_s: float) -> None:
+        while time.monotonic() < until_s:
+            start = time.monotonic()
+            response = await http.post(url, json=animate_body())
+            if response.status_code == 200:
+                accepted.append(time.monotonic() - start)
+            else:
+                refused.append(response)
+                # As a polite client does, wait as long as Retry-After says (at most 1 s).
+                await asyncio.sleep(min(1.0, float(response.headers.get("retry-after", "1"))))
+
+    async def run() -> None:
+        limits = httpx.Limits(max_connections=64)
+        async with httpx.AsyncClient(timeout=60, trust_env=False, limits=limits) as http:
+            until_s = time.monotonic() + 6.0
+            await asyncio.gather(*(one_client(http, until_s) for _ in range(64)))
+
+    asyncio.run(run())
+    assert accepted and refused
+    assert {r.status_code for r in refused} == {503}
+    assert all(int(r.headers["retry-after"]) >= 1 for r in refused)
+    accepted_p99 = float(np.percentile(accepted, 99))
+    assert accepted_p99 <= 3 * single_p99, (accepted_p99, single_p99, len(accepted))
+    for pid, before in rss_before.items():
+        assert rss_bytes(pid) < before + 150_000_000
+
+
+def test_queued_mp4s_do_not_delay_a_glb(stack: Stack) -> None:
+    script = script_of(stack, SPEECH["document"].replace("[", "").replace("]", ""), 7)
+    glb = {"script": script, "format": "glb"}
+    mp4 = {"script": script, "format": "mp4"}
+    url = stack.animator + "/v1/clips"
+    with httpx.Client(timeout=60, trust_env=False) as client:
+
+        def glb_latency_s() -> float:
+            start = time.monotonic()
+            assert client.post(url, json=glb).status_code == 200
+            return time.monotonic() - start
+
+        alone = float(np.median([glb_latency_s() for _ in range(5)]))
+        load = Load(url, mp4, clients=48)
+        with load.running():
+            wait_until(lambda: gauge(stack.animator, "work_in_progress", "render") >= 1, 30)
+            loaded = float(np.median([glb_latency_s() for _ in range(5)]))
+    assert loaded <= 3 * alone, (loaded, alone)
+    assert set(load.statuses) <= {200, 503} and 503 in load.statuses
+
+
+def test_a_disconnected_clients_render_stops_within_a_second(stack: Stack) -> None:
+    script = script_of(stack, LONG_TEXT, 1)
+    wait_until(lambda: gauge(stack.animator, "work_in_progress", "render") == 0, 60)
+    host, port = stack.animator.removeprefix("http://").split(":")
+    body = httpx.Request("POST", stack.animator + "/v1/clips", json={"script": script,
+                         "format": "mp4"})  # fmt: skip
+    payload = body.read()
+    sock = socket.create_connection((host, int(port)))
+    head = (
+        f"POST /v1/clips HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
+        f"Content-Length: {len(payload)}\r\n\r\n"
+    ).encode()
+    sock.sendall(head + payload)
+    wait_until(lambda: gauge(stack.animator, "work_in_progress", "render") >= 1, 30)
+    time.sleep(0.5)
+    sock.close()
+    stopped_after_s = wait_until(
+        lambda: gauge(stack.animator, "work_in_progress", "render") == 0, 10, interval_s=0.02
+    )
+    assert stopped_after_s <= 1.0
+
+
+# -- faults ---------------------------------------------------------------------------------
+
+
+def test_a_hung_animator_gives_504_within_the_deadline(stack: Stack) -> None:
+    pids = [stack.supervisor_pid("Animator"), *stack.worker_pids("Animator")]
+    for pid in pids:
+        os.kill(pid, signal.SIGSTOP)
+    try:
+        start = time.monotonic()
+        response = httpx.post(
+            stack.nova + "/v1/animate", json=animate_body(), timeout=60, trust_env=False
+        )
+        took_s = time.monotonic() - start
+        # The deadline of a 5 s kinematic .glb: 10 s + 0.5 s per clip second (animator_deadline).
+        assert response.status_code == 504 and "deadline" in response.json()["detail"]
+        assert took_s < 10.0 + 0.5 * 6.0 + 2.0
+        assert "127.0.0.1" not in response.text
+        status = httpx.get(stack.nova + "/readyz", timeout=5, trust_env=False)
+        assert status.status_code == 200 and status.json()["status"] == "degraded"
+    finally:
+        for pid in pids:
+            os.kill(pid, signal.SIGCONT)
+    wait_until(lambda: ready(stack.animator), 30)
+
+
+@pytest.mark.parametrize(("victim", "other"), [("Animator", "NOVA"), ("NOVA", "Animator")])
+def test_killing_a_services_workers_under_load(stack: Stack, victim: str, other: str) -> None:
+    urls = {"NOVA": stack.nova, "Animator": stack.animator}
+    load = Load(stack.nova + "/v1/animate", animate_body(), clients=4)
+    with load.running():
+        wait_until(lambda: 200 in load.statuses, 30)
+        for pid in stack.worker_pids(victim):
+            os.kill(pid, signal.SIGKILL)
+        killed_s = time.monotonic()
+        time.sleep(0.2)
+        assert ready(urls[other])  # the other service is not affected
+        wait_until(lambda: ready(urls[victim]), RESTART_WITHIN_S)
+        assert time.monotonic() - killed_s < RESTART_WITHIN_S
+        served = len(load.statuses)
+        wait_until(lambda: len(load.statuses) > served + 2, 30)
+    assert load.longest_s < 30.0  # no request hung
+    assert set(load.statuses) <= {200, 502, 503}
+    assert load.statuses[-1] == 200
+
+
+def test_nova_answers_503_while_the_animator_is_down_and_recovers_by_itself(stack: Stack) -> None:
+    os.kill(stack.supervisor_pid("Animator"), signal.SIGKILL)  # its workers die with it
+    wait_until(lambda: not ready(stack.animator), 5)
+    response = httpx.post(
+        stack.nova + "/v1/animate", json=animate_body(), timeout=30, trust_env=False
+    )
+    assert response.status_code == 503 and int(response.headers["retry-after"]) >= 1
+    assert "127.0.0.1" not in response.text
+    assert httpx.get(stack.nova + "/readyz", trust_env=False).json()["status"] == "degraded"
+    script_body = {k: v for k, v in animate_body().items() if k != "animation"}
+    scripts = httpx.post(stack.nova + "/v1/scripts", json=script_body, timeout=30, trust_env=False)
+    assert scripts.status_code == 200  # what needs no animator is served meanwhile
+    wait_until(lambda: ready(stack.animator), 120, interval_s=0.5)
+    wait_until(
+        lambda: httpx.post(
+            stack.nova + "/v1/animate", json=animate_body(), timeout=30, trust_env=False
+        ).status_code
+        == 200,
+        30,
+        interval_s=0.5,
+    )
