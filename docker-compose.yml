@@ -1,13 +1,32 @@
-# NOVA and the animator as containers: `docker compose up --build`, then
-# http://127.0.0.1:8001/docs (NOVA) and http://127.0.0.1:8002/docs (animator).
-# Ports are published on the host's loopback only; the services have no authentication.
-name: gesture
+# NOVA and the animator as containers: `docker compose up --build` (or `docker-compose up
+# --build` with Compose v1), then http://127.0.0.1:8001/docs (NOVA) and
+# http://127.0.0.1:8002/docs (animator). Ports are published on the host's loopback only.
+#
+# Both images come from deploy/Dockerfile (build argument SERVICE). Settings read from the
+# environment of `docker compose` itself (README, "Containers"):
+#   BASE_IMAGE           the image to build on (default: the official slim Python image)
+#   EXTRA_CA_CERTS_B64   a proxy's CA certificates (PEM, base64) for the build stage
+#   PIP_INDEX_URL        a private package index for the build stage (where pip finds uv)
+#   BUILD_NETWORK        the build containers' network (`host` to resolve names as the host does)
+#   NOVA_PUBLISH_PORT, ANIMATOR_PUBLISH_PORT   host ports (default 8001, 8002)
+# The project name is the folder's; set COMPOSE_PROJECT_NAME (or -p) for another.
+
+x-build-args: &build-args
+  BASE_IMAGE: ${BASE_IMAGE:-python:3.11-slim-bookworm}
+  EXTRA_CA_CERTS_B64: ${EXTRA_CA_CERTS_B64:-}
+  PIP_INDEX_URL: ${PIP_INDEX_URL:-}
 
 services:
   animator:
     build:
       context: .
-      dockerfile: services/animator/Dockerfile
+      dockerfile: deploy/Dockerfile
+      network: ${BUILD_NETWORK:-default}
+      args:
+        <<: *build-args
+        SERVICE: animator
+        SERVICE_PORT: "8002"
+        APP_FACTORY: animator.api.app:create_app
     image: gesture/animator:dev
     command: ["python", "-m", "service_common.serve", "animator.api.app:create_app"]
     environment:
@@ -15,23 +34,32 @@ services:
       ANIMATOR_PORT: "8002"
       ANIMATOR_LOG_LEVEL: INFO
     ports:
-      - "127.0.0.1:8002:8002"
+      - "127.0.0.1:${ANIMATOR_PUBLISH_PORT:-8002}:8002"
+    read_only: true
+    tmpfs:
+      - /tmp
     healthcheck:
       test:
         - CMD
         - python
         - -c
         - import urllib.request; urllib.request.urlopen('http://127.0.0.1:8002/readyz', timeout=2)
-      interval: 10s
+      interval: 5s
       timeout: 3s
-      retries: 3
+      retries: 6
       start_period: 30s
     restart: unless-stopped
 
   nova:
     build:
       context: .
-      dockerfile: services/nova/Dockerfile
+      dockerfile: deploy/Dockerfile
+      network: ${BUILD_NETWORK:-default}
+      args:
+        <<: *build-args
+        SERVICE: nova
+        SERVICE_PORT: "8001"
+        APP_FACTORY: nova.api.app:create_app
     image: gesture/nova:dev
     command: ["python", "-m", "service_common.serve", "nova.api.app:create_app"]
     environment:
@@ -41,9 +69,12 @@ services:
       NOVA_DATA_DIR: /data
       ANIMATOR_URL: http://animator:8002
     ports:
-      - "127.0.0.1:8001:8001"
+      - "127.0.0.1:${NOVA_PUBLISH_PORT:-8001}:8001"
     volumes:
       - nova-data:/data
+    read_only: true
+    tmpfs:
+      - /tmp
     depends_on:
       animator:
         condition: service_healthy
@@ -53,9 +84,9 @@ services:
         - python
         - -c
         - import urllib.request; urllib.request.urlopen('http://127.0.0.1:8001/readyz', timeout=2)
-      interval: 10s
+      interval: 5s
       timeout: 3s
-      retries: 3
+      retries: 6
       start_period: 30s
     restart: unless-stopped
 

@@ -3,6 +3,8 @@
 #
 #   deploy/bootstrap-system.sh [all|nova|animator]      (default: all)
 #
+# `all` (what `make` runs) adds the packages the tests need; a service's name (what its image
+# runs) installs only that service's.
 # As root it installs them with apt-get (no sudo needed: CI and image builds run as root). As any
 # other user it names the missing packages and the command to install them, and exits 0, so that
 # `make` goes on. Where there is no dpkg (not Debian or Ubuntu) it says so and exits 0.
@@ -16,6 +18,12 @@ NOVA_PACKAGES=(
 )
 ANIMATOR_PACKAGES=(
   libosmesa6  # offscreen OpenGL on the CPU for the png/mp4 previews (pyrender, PYOPENGL_PLATFORM=osmesa)
+)
+# What the tests need beyond the services (target `all` only; the images never get these).
+TEST_PACKAGES=(
+  docker.io       # tests/docker: the Docker engine that builds the images and runs the stack
+  docker-compose  # tests/docker: Compose v1, used where the `docker compose` plugin is missing
+  debootstrap     # tests/docker: the local base image (deploy/docker-base-image.sh)
 )
 
 target="${1:-all}"
@@ -34,6 +42,9 @@ if [ "$target" != animator ]; then
 fi
 if [ "$target" != nova ]; then
   wanted+=(${ANIMATOR_PACKAGES[@]+"${ANIMATOR_PACKAGES[@]}"})
+fi
+if [ "$target" = all ]; then
+  wanted+=(${TEST_PACKAGES[@]+"${TEST_PACKAGES[@]}"})
 fi
 
 if [ "${#wanted[@]}" -eq 0 ]; then

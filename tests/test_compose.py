@@ -1,7 +1,8 @@
-"""docker-compose.yml and the Dockerfiles agree with what the code serves.
+"""docker-compose.yml and deploy/Dockerfile agree with what the code serves.
 
-No Docker engine is needed: the files are parsed, and every port, command, environment
-variable and health check is checked against the settings classes and the app factories.
+No Docker engine is needed: the files are parsed, and every port, command, build argument,
+environment variable and health check is checked against the settings classes and the app
+factories. `tests/docker/` builds the images and starts the stack for real.
 """
 
 from __future__ import annotations
@@ -31,29 +32,34 @@ HEALTH_URL = re.compile(r"http://127\.0\.0\.1:(\d+)(/[\w/]*)")
 SERVE = ["python", "-m", "service_common.serve"]
 
 
+DOCKERFILE = REPO_ROOT / "deploy" / "Dockerfile"
+
+
 @dataclass(frozen=True)
 class Service:
     name: str
     settings: type[ServiceSettings]
     factory: str
-    dockerfile: Path
 
 
 SERVICES = (
-    Service("nova", NovaSettings, launcher.NOVA.factory, REPO_ROOT / "services/nova/Dockerfile"),
-    Service(
-        "animator",
-        AnimatorSettings,
-        launcher.ANIMATOR.factory,
-        REPO_ROOT / "services/animator/Dockerfile",
-    ),
+    Service("nova", NovaSettings, launcher.NOVA.factory),
+    Service("animator", AnimatorSettings, launcher.ANIMATOR.factory),
 )
 BY_NAME = {service.name: service for service in SERVICES}
 
 
+COMPOSE_DEFAULT = re.compile(r"\$\{(\w+):-([^}]*)\}")
+
+
 @pytest.fixture(scope="module")
 def compose() -> dict[str, Any]:
-    document: dict[str, Any] = yaml.safe_load((REPO_ROOT / "docker-compose.yml").read_text())
+    """docker-compose.yml as Compose reads it with none of its variables set: every
+    `${NAME:-default}` is its default (and a bare `${NAME}` would be an error here)."""
+    text = (REPO_ROOT / "docker-compose.yml").read_text()
+    interpolated = COMPOSE_DEFAULT.sub(lambda match: match.group(2), text)
+    assert "${" not in interpolated, "every variable in docker-compose.yml needs a default"
+    document: dict[str, Any] = yaml.safe_load(interpolated)
     return document
 
 
@@ -126,7 +132,26 @@ def test_command_is_the_launchers_factory_and_it_builds(
     app = resolve_factory(service.factory)(service.settings())
     assert isinstance(app, FastAPI)
     assert spec["build"]["context"] == "."
-    assert (REPO_ROOT / spec["build"]["dockerfile"]) == service.dockerfile
+    assert (REPO_ROOT / spec["build"]["dockerfile"]) == DOCKERFILE
+
+
+@pytest.mark.parametrize("service", SERVICES, ids=lambda s: s.name)
+def test_build_arguments_name_the_service_its_port_and_factory(
+    compose: dict[str, Any], service: Service, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    spec = compose["services"][service.name]
+    build_args = spec["build"]["args"]
+    settings = settings_from(service, dict(spec["environment"]), monkeypatch)
+    assert build_args["SERVICE"] == service.name
+    assert build_args["SERVICE_PORT"] == str(settings.port)
+    assert build_args["APP_FACTORY"] == service.factory
+    assert (REPO_ROOT / "services" / service.name / "pyproject.toml").exists()
+    declared = {
+        args.split("=")[0]
+        for instruction, args in dockerfile_instructions(DOCKERFILE)
+        if instruction == "ARG"
+    }
+    assert set(build_args) <= declared
 
 
 @pytest.mark.parametrize("service", SERVICES, ids=lambda s: s.name)
@@ -181,16 +206,25 @@ def test_nova_state_lives_on_a_volume(compose: dict[str, Any], monkeypatch) -> N
 
 
 @pytest.mark.parametrize("service", SERVICES, ids=lambda s: s.name)
-def test_dockerfile_matches_compose_and_settings(
+def test_dockerfile_serves_what_compose_runs(
     compose: dict[str, Any], service: Service, monkeypatch: pytest.MonkeyPatch
 ) -> None:
+    """The image's CMD, EXPOSE and HEALTHCHECK, with the build arguments substituted, are the
+    compose command, the service's port and its /readyz."""
     spec = compose["services"][service.name]
-    instructions = dockerfile_instructions(service.dockerfile)
+    build_args = {str(k): str(v) for k, v in spec["build"]["args"].items()}
+    instructions = dockerfile_instructions(DOCKERFILE)
 
     def arguments(name: str) -> list[str]:
-        return [args for instruction, args in instructions if instruction == name]
+        return [
+            substitute(args, build_args)
+            for instruction, args in instructions
+            if instruction == name
+        ]
 
-    assert [json.loads(cmd) for cmd in arguments("CMD")] == [spec["command"]]
+    [cmd] = [json.loads(cmd) for cmd in arguments("CMD")]
+    assert cmd[:2] == ["sh", "-c"] and cmd[2].startswith("exec ")
+    assert cmd[2].removeprefix("exec ").replace('"', "").split() == spec["command"]
     settings = settings_from(service, dict(spec["environment"]), monkeypatch)
     assert arguments("EXPOSE") == [str(settings.port)]
     [healthcheck] = arguments("HEALTHCHECK")
@@ -198,21 +232,48 @@ def test_dockerfile_matches_compose_and_settings(
     [user] = arguments("USER")
     assert user not in ("root", "0")
     image_env = dict(re.findall(r"(\w+)=(\"[^\"]*\"|\S+)", " ".join(arguments("ENV")[-1:])))
-    service_env = {
-        k for k in image_env if k.startswith(service.settings.model_config["env_prefix"])
-    }
-    assert service_env <= env_names(service.settings)
-    assert image_env[f"{service.name.upper()}_HOST"] == "0.0.0.0"
-    assert image_env[f"{service.name.upper()}_PORT"] == str(settings.port)
-    syncs = [args for args in arguments("RUN") if args.startswith("uv sync")]
-    assert syncs and all(f"--frozen --no-dev --package {service.name}" in s for s in syncs)
+    prefix = str(service.settings.model_config["env_prefix"])
+    assert {k for k in image_env if k.startswith(prefix)} <= env_names(service.settings)
+    assert image_env[f"{prefix}HOST"] == "0.0.0.0"
+    assert image_env[f"{prefix}PORT"] == str(settings.port)
+    syncs = [args for args in arguments("RUN") if "uv sync" in args]
+    assert syncs and all(
+        f"--frozen --no-dev --package {service.name}" in " ".join(s.replace('"', "").split())
+        for s in syncs
+    )
     assert len([instruction for instruction, _ in instructions if instruction == "FROM"]) == 2
 
 
+def substitute(text: str, build_args: dict[str, str]) -> str:
+    """`${NAME}` and `$NAME` replaced by the build argument's value, as the builder does for
+    the build stage (the runtime ENV copies SERVICE_PORT and APP_FACTORY from them)."""
+    for name, value in build_args.items():
+        text = text.replace(f"${{{name}}}", value).replace(f"${name}", value)
+    return text
+
+
 @pytest.mark.parametrize("service", SERVICES, ids=lambda s: s.name)
-def test_dockerfile_copies_only_what_exists(service: Service) -> None:
-    for instruction, arguments in dockerfile_instructions(service.dockerfile):
+def test_dockerfile_copies_only_what_exists(compose: dict[str, Any], service: Service) -> None:
+    build_args = {
+        str(k): str(v) for k, v in compose["services"][service.name]["build"]["args"].items()
+    }
+    for instruction, arguments in dockerfile_instructions(DOCKERFILE):
         if instruction == "COPY" and not arguments.startswith("--from"):
-            *sources, _destination = arguments.split()
+            *sources, _destination = substitute(arguments, build_args).split()
             for source in sources:
-                assert (REPO_ROOT / source).exists(), f"{service.dockerfile.name}: {source}"
+                assert (REPO_ROOT / source).exists(), f"{DOCKERFILE.name}: {source}"
+
+
+def test_every_workspace_member_is_in_the_dependency_layer() -> None:
+    """uv needs every member's pyproject.toml to resolve the frozen workspace."""
+    import tomllib
+
+    members = tomllib.loads((REPO_ROOT / "pyproject.toml").read_text())["tool"]["uv"]["workspace"][
+        "members"
+    ]
+    copied = {
+        args.split()[0]
+        for instruction, args in dockerfile_instructions(DOCKERFILE)
+        if instruction == "COPY" and args.endswith("/") and "pyproject.toml" in args
+    }
+    assert {f"{member}/pyproject.toml" for member in members} <= copied

@@ -7,11 +7,8 @@ test reads.
 
 from __future__ import annotations
 
-import importlib.util
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from pathlib import Path
-from types import ModuleType
-from typing import Any
 
 import httpx
 import pytest
@@ -19,7 +16,6 @@ import pytest
 from nova.evaluation.launched import LaunchedServices, launched_services
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
-VALIDATOR_TOOL = REPO_ROOT / "services" / "animator" / "tests" / "tools" / "gltf_validator.py"
 
 
 @pytest.fixture(scope="module")
@@ -39,19 +35,3 @@ def nova(services: LaunchedServices) -> Iterator[httpx.Client]:
 def animator(services: LaunchedServices) -> Iterator[httpx.Client]:
     with httpx.Client(base_url=services.animator_url, timeout=120, trust_env=False) as client:
         yield client
-
-
-def _load(path: Path, name: str) -> ModuleType:
-    spec = importlib.util.spec_from_file_location(name, path)
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-@pytest.fixture(scope="session")
-def gltf_validator() -> Callable[[bytes], dict[str, Any]]:
-    """The animator's wrapper of the Khronos glTF-Validator (npm `gltf-validator`)."""
-    tool = _load(VALIDATOR_TOOL, "e2e_gltf_validator_tool")
-    validate: Callable[[bytes], dict[str, Any]] = tool.require_validator()
-    return validate
