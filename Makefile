@@ -11,7 +11,7 @@ MAKEFLAGS += --no-builtin-rules
 # (=) so that it is looked up again after `uv-install` has installed it.
 UV = $(or $(shell command -v uv 2>/dev/null),$(wildcard $(HOME)/.local/bin/uv),python3 -m uv)
 RUN = $(UV) run --frozen
-SRC_DIRS := api-schemas/src services/common/src services/nova/src services/animator/src
+SRC_DIRS := api-schemas/src services/common/src services/nova/src services/animator/src tools/src
 NODE_STAMP := node_modules/.package-lock.json
 
 .PHONY: help bootstrap uv-install python-env node-tools system-packages run test check fmt schemas \
@@ -78,7 +78,7 @@ schemas: bootstrap
 	$(RUN) python -m gesture_schemas.export
 
 eval: bootstrap
-	$(RUN) python -m nova.evaluation
+	$(RUN) python -m gesture_tools.evaluation
 
 bench: bootstrap
 	$(RUN) python -m bench

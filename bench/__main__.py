@@ -39,8 +39,8 @@ def _guarded(label: str, measure: Callable[[int], list[Row]], repeats: int) -> l
 
 
 def _http_rows(requests: int) -> list[Row]:
-    from nova.evaluation.errors import ServicesError
-    from nova.evaluation.launched import launched_services
+    from gesture_tools.launch.errors import ServicesError
+    from gesture_tools.launch.launched import launched_services
 
     # NOVA's data directory: a fresh one, so that no user-built profile is in the way.
     with tempfile.TemporaryDirectory(prefix="bench-nova-") as data_dir:

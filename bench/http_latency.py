@@ -35,7 +35,7 @@ SPEAKER = "jl"
 
 
 def request_body(seed: int) -> dict[str, Any]:
-    from nova.evaluation.texts import speech_from_text
+    from gesture_tools.evaluation.texts import speech_from_text
 
     speech = speech_from_text(UTTERANCE, "en")
     return {
@@ -50,8 +50,8 @@ def request_body(seed: int) -> dict[str, Any]:
 def animatable_seeds(count: int) -> list[int]:
     """Seeds whose script of `UTTERANCE` the animator can realize (NOVA plans the same script
     for the same request, so this is decided here with NOVA's planner and shipped profile)."""
-    from nova.evaluation.animatable import first_animatable_seeds
-    from nova.evaluation.texts import speech_from_text
+    from gesture_tools.evaluation.animatable import first_animatable_seeds
+    from gesture_tools.evaluation.texts import speech_from_text
     from nova.planner.generate import generate_script
     from nova.planner.options import GenerationOptions
     from nova.profile.shipped import shipped_profiles

@@ -1,27 +1,23 @@
 """The in-process figures, each measured with the process pinned to one core.
 
-* planning: NOVA's `bench_generation` (a 58 s, ~150-word speech, shipped `jl` profile; the
-  time after speech analysis), median and p95;
+* planning: `gesture_tools.bench_support.planning.bench_generation` (a 58 s, ~150-word speech,
+  shipped `jl` profile; the time after speech analysis), median and p95;
 * kinematic: `realize_kinematic` + `encode_glb` of a 58 s script at 30 fps (that speech
   planned by NOVA, see `_bench_script`), timed together as one measurement (what
   `POST /v1/clips` computes for a kinematic .glb);
-* dynamic: the animator's `bench_dynamic` (58 s simulated in MuJoCo: wall time, bare
-  `mj_step` time for the same steps, and their ratio).
-
-A figure whose component is not in this build becomes a `Missing` row naming it.
+* dynamic: `gesture_tools.bench_support.dynamic.bench_dynamic` (58 s simulated in MuJoCo: wall
+  time, bare `mj_step` time for the same steps, and their ratio).
 """
 
 from __future__ import annotations
 
-import importlib
 import statistics
 import time
-from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 
-from bench.figures import Figure, Missing, Row
+from bench.figures import Figure, Row
 
 PLANNING_TARGET_MS = 20.0
 KINEMATIC_TARGET_MS = 50.0
@@ -31,19 +27,9 @@ KINEMATIC_FPS = 30
 KINEMATIC_CHARACTER = "jl"
 
 
-def _optional(module: str, name: str) -> Callable[..., Any] | None:
-    """`module.name` if this build has it, else None."""
-    try:
-        found = getattr(importlib.import_module(module), name, None)
-    except ModuleNotFoundError:
-        return None
-    return found if callable(found) else None
-
-
 def planning_figures(repeats: int) -> list[Row]:
-    bench_generation = _optional("nova.planner.bench", "bench_generation")
-    if bench_generation is None:
-        return [Missing("planning 58 s speech", "nova.planner.bench.bench_generation")]
+    from gesture_tools.bench_support.planning import bench_generation
+
     result = bench_generation(repeats)
     words, duration_s = int(result["words"]), result["duration_s"]
     label = f"planning {duration_s:.0f} s, {words}-word speech"
@@ -63,13 +49,15 @@ def _bench_script() -> tuple[Any, str]:
     """A 58 s script to realize, and where it came from.
 
     NOVA's benchmark speech (shipped jl profile) planned with `selection="sample"` and the
-    first seed whose script uses only animated lexemes (`nova.evaluation.animatable`; with the
-    paper's `map` selection the seed does not change the lexemes, and jl's always include one
-    the animator does not model). If no seed of `SEED_SEARCH` gives one, the animator's own
-    busy 58 s script (`animator.sim.bench.busy_script`, the appendix unit tiled).
+    first seed whose script uses only animated lexemes (`gesture_tools.evaluation.animatable`;
+    with the paper's `map` selection the seed does not change the lexemes, and jl's always
+    include one the animator does not model). If no seed of `SEED_SEARCH` gives one, the busy
+    58 s script of the dynamic benchmark (`gesture_tools.bench_support.dynamic.busy_script`,
+    the appendix unit tiled).
     """
-    from nova.evaluation.animatable import first_animatable_seeds
-    from nova.planner.bench import bench_analyzer, bench_profile, bench_speech
+    from gesture_tools.bench_support.planning import bench_analyzer, bench_profile
+    from gesture_tools.evaluation.animatable import first_animatable_seeds
+    from gesture_tools.synthetic.speech import bench_speech
     from nova.planner.generate import generate_script
     from nova.planner.options import GenerationOptions
 
@@ -83,19 +71,15 @@ def _bench_script() -> tuple[Any, str]:
     seeds = first_animatable_seeds(generate, 1, SEED_SEARCH)
     if seeds:
         return generate(seeds[0]), f"NOVA script, {profile_name}, seed {seeds[0]}"
-    from animator.sim.bench import busy_script
+    from gesture_tools.bench_support.dynamic import busy_script
 
     return busy_script(), "the appendix unit tiled"
 
 
 def kinematic_figures(repeats: int) -> list[Row]:
-    realize = _optional("animator.planning", "realize_kinematic") or _optional(
-        "animator.planning.realize", "realize_kinematic"
-    )
-    if realize is None:
-        return [Missing("kinematic 58 s → .glb", "animator.planning.realize_kinematic")]
     from animator.character.character import load_character
     from animator.export.gltf import encode_glb
+    from animator.planning.realize import realize_kinematic as realize
 
     script, source = _bench_script()
     character = load_character(KINEMATIC_CHARACTER)
@@ -120,26 +104,21 @@ def kinematic_figures(repeats: int) -> list[Row]:
 
 def _kinematic_parts(repeats: int) -> list[Row]:
     """The animator's own benchmarks of the two halves (their own 58 s inputs), for context."""
-    rows: list[Row] = []
-    bench_kinematic = _optional("animator.planning.bench", "bench_kinematic")
-    if bench_kinematic is not None:
-        result = bench_kinematic(repeats)
-        rows.append(Figure("kinematic_realize_median_ms",
-                           "  realize only (animator.planning.bench, dense script), median",
-                           result["median_ms"], "ms", pinned=True))  # fmt: skip
-    bench_export = _optional("animator.export.bench", "bench_export")
-    if bench_export is not None:
-        result = bench_export(repeats)
-        rows.append(Figure("glb_encode_median_ms",
-                           "  .glb encoding only (animator.export.bench, demo motion), median",
-                           result["glb_median_ms"], "ms", pinned=True))  # fmt: skip
-    return rows
+    from gesture_tools.bench_support.export import bench_export
+    from gesture_tools.bench_support.kinematic import bench_kinematic
+
+    realized, encoded = bench_kinematic(repeats), bench_export(repeats)
+    return [
+        Figure("kinematic_realize_median_ms", "  realize only (dense script), median",
+               realized["median_ms"], "ms", pinned=True),
+        Figure("glb_encode_median_ms", "  .glb encoding only (synthetic motion), median",
+               encoded["glb_median_ms"], "ms", pinned=True),
+    ]  # fmt: skip
 
 
 def dynamic_figures(repeats: int) -> list[Row]:
-    bench_dynamic = _optional("animator.sim.bench", "bench_dynamic")
-    if bench_dynamic is None:
-        return [Missing("dynamic 58 s simulation", "animator.sim.bench.bench_dynamic")]
+    from gesture_tools.bench_support.dynamic import bench_dynamic
+
     result = bench_dynamic(repeats)
     simulated_s = result["simulated_s"]
     label = f"dynamic {simulated_s:.0f} s simulation"

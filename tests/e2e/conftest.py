@@ -16,7 +16,7 @@ from typing import Any
 import httpx
 import pytest
 
-from nova.evaluation.launched import LaunchedServices, launched_services
+from gesture_tools.launch.launched import LaunchedServices, launched_services
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
 VALIDATOR_TOOL = REPO_ROOT / "services" / "animator" / "tests" / "tools" / "gltf_validator.py"

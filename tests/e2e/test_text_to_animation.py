@@ -5,7 +5,7 @@ input) and checks the result with its real consumer: the Khronos validator reads
 the `bvh` package the .bvh, the contract's parser the text form.
 
 Seeds: NOVA's shipped profiles give some probability to lexemes the animation lexicon does not
-model, and the animator refuses scripts that use one (see `nova.evaluation.animatable`), so
+model, and the animator refuses scripts that use one (see `gesture_tools.evaluation.animatable`), so
 `animatable_seed` asks `/v1/scripts` for scripts (`selection: sample`) until one uses animated
 lexemes only, and the tests use that seed.
 """
@@ -26,9 +26,9 @@ from bvh import Bvh
 from gesture_schemas.clip import CLIP_MEDIA_TYPES, ClipFormat
 from gesture_schemas.script import GestureScript
 from gesture_schemas.text_form import parse_text_script
+from gesture_tools.evaluation.animatable import is_animatable
+from gesture_tools.launch.launched import LaunchedServices
 from nova.api.examples import ANIMATE_EXAMPLES
-from nova.evaluation.animatable import is_animatable
-from nova.evaluation.launched import LaunchedServices
 
 TEXT = (
     "Good evening. Tonight we will look at the whole idea of a faster train, "

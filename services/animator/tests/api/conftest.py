@@ -17,10 +17,10 @@ from fastapi import FastAPI
 from animator.api.app import create_app
 from animator.api.routes_clips import Realizers, get_realizers
 from animator.character.character import Character
-from animator.export.bench import demo_motion
 from animator.motion.sampled import Marker, SampledMotion
 from animator.settings import AnimatorSettings
 from gesture_schemas import GestureScript, RealizationMode
+from gesture_tools.synthetic.motion import demo_motion
 
 EXAMPLE = Path(__file__).parents[4] / "api-schemas" / "examples" / "clip-request.appendix.json"
 

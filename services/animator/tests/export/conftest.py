@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from animator.export.bench import demo_motion
 from animator.motion.sampled import SampledMotion
+from gesture_tools.synthetic.motion import demo_motion
 
 
 @pytest.fixture(scope="session")

@@ -11,10 +11,10 @@ from bvh import Bvh
 
 from animator import quaternion as quat
 from animator.character.skeleton import load_skeleton
-from animator.export.bench import demo_motion
 from animator.export.bvh import BvhExportError, encode_bvh, euler_zxy_deg
 from animator.export.frames import vectors_to_y_up
 from animator.motion.sampled import SampledMotion
+from gesture_tools.synthetic.motion import demo_motion
 
 _AXIS = {
     "X": np.array([1.0, 0.0, 0.0]),

@@ -17,10 +17,10 @@ from animator import quaternion as quat
 from animator.character.mesh import body_mesh
 from animator.character.skeleton import load_skeleton
 from animator.character.skinning import skin_vertices
-from animator.export.bench import demo_motion
 from animator.export.frames import vectors_to_y_up
 from animator.export.gltf import GltfExportError, encode_glb
 from animator.motion.sampled import SampledMotion
+from gesture_tools.synthetic.motion import demo_motion
 
 _NUMPY_OF_COMPONENT = {
     pygltflib.FLOAT: np.float32,

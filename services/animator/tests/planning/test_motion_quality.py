@@ -12,13 +12,6 @@ from animator import quaternion as quat
 from animator.character.character import Character, load_character
 from animator.motion.motion_tracks import MotionTracks
 from animator.planning.collar_offsets import TABLE_VIII_BASE_OFFSET_DEG
-from animator.planning.demo_scripts import (
-    dense_script,
-    gesture,
-    position,
-    script_of,
-    single_gesture_script,
-)
 from animator.planning.planner import plan_tracks
 from animator.planning.realize import realize_kinematic
 from gesture_schemas.enums import (
@@ -32,6 +25,13 @@ from gesture_schemas.enums import (
     Trajectory,
 )
 from gesture_schemas.script import Gesture, GestureScript, RotationEvent
+from gesture_tools.synthetic.scripts import (
+    dense_script,
+    gesture,
+    position,
+    script_of,
+    single_gesture_script,
+)
 
 EXAMPLE = Path(__file__).parents[4] / "api-schemas" / "examples" / "gesture-script.appendix.json"
 SEED = 7

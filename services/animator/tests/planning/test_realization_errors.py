@@ -9,7 +9,6 @@ import pytest
 from animator.character.character import load_character
 from animator.character.hands import HandTable, load_hand_table
 from animator.lexicon.animation_lexicon import load_animation_lexicon
-from animator.planning.demo_scripts import gesture, script_of
 from animator.planning.errors import (
     ContradictoryTimingError,
     HandshapeUnavailableError,
@@ -18,6 +17,7 @@ from animator.planning.errors import (
 )
 from animator.planning.planner import plan_tracks, validate_for_animation
 from gesture_schemas.enums import Handshape, RestPose
+from gesture_tools.synthetic.scripts import gesture, script_of
 
 
 def test_an_unanimated_lexeme_names_the_gesture_and_the_animated_ones() -> None:

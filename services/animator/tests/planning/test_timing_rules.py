@@ -17,11 +17,11 @@ from animator.planning.collar_offsets import (
     TABLE_VIII_BASE_OFFSET_DEG,
     collar_elevation_offset_rad,
 )
-from animator.planning.demo_scripts import gesture, script_of
 from animator.planning.timing import complete_unit_timing, rotation_timing
 from animator.planning.timing_adjust import DYNAMIC_TIMING, KINEMATIC_TIMING, TimingAdjust
 from gesture_schemas.enums import Height, RestPose, RotationDirection
 from gesture_schemas.script import RotationEvent
+from gesture_tools.synthetic.scripts import gesture, script_of
 
 
 def test_eq7_prep_starts_within_a_unit_and_after_rest() -> None:

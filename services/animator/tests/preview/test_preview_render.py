@@ -16,7 +16,6 @@ from PIL import Image
 
 from animator import quaternion as quat
 from animator.character.skeleton import load_skeleton
-from animator.export.bench import demo_motion
 from animator.motion.sampled import Marker, SampledMotion
 from animator.preview.contact_sheet import (
     LABEL_HEIGHT_PX,
@@ -27,6 +26,7 @@ from animator.preview.contact_sheet import (
 )
 from animator.preview.render import View, render_frames
 from animator.preview.video import encode_mp4
+from gesture_tools.synthetic.motion import demo_motion
 
 pytestmark = pytest.mark.skipif(
     ctypes.util.find_library("OSMesa") is None,

@@ -9,18 +9,18 @@ import numpy as np
 import pytest
 
 from animator.character.character import load_character
-from animator.planning.demo_scripts import dense_script
 from animator.planning.planner import plan_tracks
 from animator.sim import ClipTooLongError, realize_dynamic
 from animator.sim.characters import character_sim
 from animator.sim.dynamic import plan_dynamic, simulate_tracks
-from animator.sim.report import (
+from gesture_schemas import GestureScript
+from gesture_tools.sim.report import (
     angle_rms_deg_by_part,
     foot_drift_m,
     movement_end_errors_s,
     stroke_end_times_s,
 )
-from gesture_schemas import GestureScript
+from gesture_tools.synthetic.scripts import dense_script
 
 ScriptBuilder = Callable[[Sequence[float]], GestureScript]
 

@@ -20,7 +20,7 @@ from animator.sim.gains import (
     parse_table,
     reference_pose_rad,
 )
-from animator.sim.tuning import measure_overshoot_deg, prototype_movement, tune_dof
+from gesture_tools.sim.tuning import measure_overshoot_deg, prototype_movement, tune_dof
 
 
 def _prototype_overshoot(sim: CharacterSim, name: str) -> float:

@@ -11,10 +11,10 @@ from animator.motion.sampled import SampledMotion
 from animator.quaternion import FloatArray
 from animator.sim.characters import CharacterSim
 from animator.sim.dynamic import resample
-from animator.sim.report import foot_drift_m, pendular_overshoot_m
 from animator.sim.simulate import Trajectory, control_times_s, simulate_targets
 from animator.sim.targets import ControlTargets, Move, minimum_jerk_targets
 from gesture_schemas.enums import RestPose
+from gesture_tools.sim.report import foot_drift_m, pendular_overshoot_m
 
 FPS = 100
 

@@ -21,9 +21,10 @@ from starlette.responses import Response
 
 from gesture_schemas.problem import FieldError
 from gesture_schemas.speech import TaggedSpeech
+from gesture_tools.synthetic.profile import synthetic_profile
+from gesture_tools.synthetic.speech import bench_speech
 from nova.animator_client import AnimatorClient, AnimatorClientSettings
 from nova.api.app import create_app
-from nova.planner.bench import bench_speech, synthetic_profile
 from nova.profile.store import ProfileStore
 from nova.settings import NovaSettings
 from service_common.app_factory import build_app
@@ -128,8 +129,8 @@ async def nova(
 ) -> AsyncIterator[httpx.AsyncClient]:
     """A client of NOVA whose animator client talks to the fake animator through `transport`.
 
-    The speaker is `synthetic` (`nova.planner.bench.synthetic_profile`), so the tests do not
-    depend on which profiles are shipped.
+    The speaker is `synthetic` (`gesture_tools.synthetic.profile.synthetic_profile`), so the
+    tests do not depend on which profiles are shipped.
     """
     async with nova_app.router.lifespan_context(nova_app):
         nova_app.state.profile_store = ProfileStore(

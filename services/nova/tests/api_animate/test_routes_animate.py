@@ -12,9 +12,9 @@ from fastapi import FastAPI
 from gesture_schemas.clip import AnimationOptions, ClipRequest
 from gesture_schemas.script import GestureScript
 from gesture_schemas.speech import TaggedSpeech
+from gesture_tools.synthetic.profile import synthetic_profile
 from nova.animator_client import AnimatorClient, AnimatorClientSettings
 from nova.api.routes_animate import clip_request_json
-from nova.planner.bench import synthetic_profile
 from nova.planner.generate import generate_script
 from nova.speech import SpeechAnalyzer
 

@@ -16,9 +16,9 @@ from gesture_schemas.problem import PROBLEM_MEDIA_TYPE
 from gesture_schemas.profile import GestureProfile
 from gesture_schemas.script import GestureScript
 from gesture_schemas.text_form import parse_text_script
+from gesture_tools.synthetic.speech import bench_speech
 from nova.api.app import create_app
 from nova.api.examples import ANIMATE_EXAMPLES, SCRIPT_EXAMPLES
-from nova.planner.bench import bench_speech
 from nova.planner.generate import generate_script
 from nova.planner.lexicon import gesture_lexicon
 from nova.planner.options import GenerationOptions

@@ -15,7 +15,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-from nova.planner.bench import bench_speech
+from gesture_tools.synthetic.speech import bench_speech
 
 PROFILE_FILE = Path(__file__).parents[1] / "planner" / "data" / "profile_small.json"
 DIGEST_LINE = re.compile(r"^[0-9a-f]{64} \d+$")

@@ -11,7 +11,8 @@ import pytest
 
 from gesture_schemas.enums import PhaseStructure
 from gesture_schemas.script import GestureScript
-from nova.planner.bench import BENCH_PHRASES, bench_speech, synthetic_profile
+from gesture_tools.synthetic.profile import synthetic_profile
+from gesture_tools.synthetic.speech import BENCH_PHRASES, bench_speech
 from nova.planner.generate import generate_script, plan
 from nova.planner.lexicon import gesture_lexicon
 from nova.planner.lookup_analyzer import LookupAnalyzer
@@ -172,7 +173,8 @@ def test_same_request_and_seed_give_the_same_bytes(profile, speech_maker, analyz
 
 FRESH_PROCESS = """
 import sys
-from nova.planner.bench import BENCH_PHRASES, bench_speech, synthetic_profile
+from gesture_tools.synthetic.profile import synthetic_profile
+from gesture_tools.synthetic.speech import BENCH_PHRASES, bench_speech
 from nova.planner.generate import generate_script
 from nova.planner.lookup_analyzer import LookupAnalyzer
 script = generate_script(bench_speech(), synthetic_profile(), LookupAnalyzer(BENCH_PHRASES), seed=7)

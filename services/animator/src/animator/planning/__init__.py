@@ -1,7 +1,7 @@
 """Animation planning (paper §6.2-6.6): from a GestureScript to keyed motion tracks.
 
 Public entry points: `plan_tracks` (keyed tracks, with §6.6's `TimingAdjust` for the dynamic
-path), `realize_kinematic` (plan + sample), `bench_kinematic` (in `animator.planning.bench`).
+path), `realize_kinematic` (plan + sample).
 """
 
 from animator.planning.errors import (

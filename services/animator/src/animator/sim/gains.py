@@ -3,7 +3,7 @@
 §6.6: "The inertia weighting technique presented by Zordan and Hodgins [2002] provides a good
 initial estimate for joint gains. We augmented this by an automatic sampling procedure ...
 This yields tables of tension and damping values ... done once per character". The sampling
-procedure is `animator.sim.tuning`; its output ships as `data/gains/<character>.json` and is
+procedure is `gesture_tools.sim.tuning`; its output ships as `data/gains/<character>.json` and is
 loaded here.
 
 Inertia weighting: each DOF's stiffness is proportional to the inertia it moves,
@@ -391,7 +391,7 @@ def _table_document(character: str) -> dict[str, Any]:
     if character not in valid:
         raise GainTableError(
             f"no gain table for character {character!r}; tables: {', '.join(valid)} "
-            "(compute one with `python -m animator.sim.tuning --character ID -o FILE`)"
+            "(compute one with `python -m gesture_tools.sim.tuning --character ID -o FILE`)"
         )
     text = resources.files("animator").joinpath(f"{TABLE_DIR}/{character}.json").read_text("utf-8")
     document: dict[str, Any] = json.loads(text)

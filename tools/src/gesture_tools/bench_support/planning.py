@@ -1,0 +1,96 @@
+"""Benchmark of generation: the benchmark speech planned with the shipped `jl` profile.
+
+    uv run python -m gesture_tools.bench_support.planning [REPEATS]
+
+The speech is `gesture_tools.synthetic.speech.bench_speech` (58 s, ~150 words), analysed once
+with the real `SpeechAnalyzer`; the timed part is everything after analysis (graph, creation,
+selection, handedness, handshape, units, unit planning, rotations and the contract
+GestureScript), which is what the ≤ 20 ms budget is about. Analysis is timed separately.
+"""
+
+from __future__ import annotations
+
+import statistics
+import sys
+import time
+from collections.abc import Sequence
+
+from gesture_schemas.profile import GestureProfile
+from gesture_tools.synthetic.speech import bench_speech
+from nova.planner.analysis import AnalysisLike, Analyzer
+from nova.planner.generate import generate_script
+from nova.profile.shipped import shipped_profiles
+from nova.speech import SpeechAnalyzer
+
+BENCH_SPEAKER = "jl"
+
+
+def bench_analyzer() -> Analyzer:
+    """NOVA's speech analysis, as the service runs it."""
+    analyzer: Analyzer = SpeechAnalyzer.load()
+    return analyzer
+
+
+def bench_profile() -> tuple[GestureProfile, str]:
+    """The shipped profile of `BENCH_SPEAKER`, and its name for the report."""
+    return shipped_profiles()[BENCH_SPEAKER], f"shipped {BENCH_SPEAKER}"
+
+
+class _Precomputed:
+    """An analyzer that returns one stored analysis (so that analysis is not timed)."""
+
+    def __init__(self, analysis: AnalysisLike) -> None:
+        self._analysis = analysis
+
+    def analyze(self, words: Sequence[str], language: str) -> AnalysisLike:
+        return self._analysis
+
+
+def bench_generation(repeats: int = 50) -> dict[str, float]:
+    """Median and 95th percentile in ms of planning the benchmark speech, over `repeats`.
+
+    Keys: median_ms, p95_ms (planning after analysis), analysis_median_ms, words,
+    duration_s, gestures (of the last run).
+    """
+    speech = bench_speech()
+    profile, _ = bench_profile()
+    analyzer = bench_analyzer()
+    texts = [w.text for w in speech.words]
+    analysis_ms: list[float] = []
+    for _ in range(max(3, repeats // 5)):
+        t0 = time.perf_counter()
+        analysis = analyzer.analyze(texts, speech.language)
+        analysis_ms.append((time.perf_counter() - t0) * 1e3)
+    fixed = _Precomputed(analysis)
+    generate_script(speech, profile, fixed, seed=0)  # warm caches (data files, imports)
+    planning_ms: list[float] = []
+    gestures = 0
+    for seed in range(repeats):
+        t0 = time.perf_counter()
+        script = generate_script(speech, profile, fixed, seed=seed)
+        planning_ms.append((time.perf_counter() - t0) * 1e3)
+        gestures = len(script.gestures())
+    ordered = sorted(planning_ms)
+    p95 = ordered[min(len(ordered) - 1, round(0.95 * (len(ordered) - 1)))]
+    return {
+        "median_ms": statistics.median(planning_ms),
+        "p95_ms": p95,
+        "analysis_median_ms": statistics.median(analysis_ms),
+        "words": float(len(speech.words)),
+        "duration_s": speech.duration,
+        "gestures": float(gestures),
+    }
+
+
+def main(argv: Sequence[str] | None = None) -> None:
+    args = list(sys.argv[1:] if argv is None else argv)
+    repeats = int(args[0]) if args else 50
+    _, profile_name = bench_profile()
+    result = bench_generation(repeats)
+    print(f"profile: {profile_name}; analyzer: {type(bench_analyzer()).__name__}")
+    for key, value in result.items():
+        print(f"{key}: {value:.3f}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,19 @@
+"""Evaluation of generated gestures on novel text: style, fidelity, timing (`make eval`).
+
+    python -m gesture_tools.evaluation [--seeds N] [--no-timing] [--json PATH]    the table (README)
+
+Modules, one idea each:
+
+    texts            the novel texts (tests/data/evaluation) as TaggedSpeech
+    style_model      log L(script | profile): lexeme and handedness bigrams, unit sizes
+    recognizability  §7.1's Test 1 (one script) and Test 2 (side by side) by that classifier
+    fidelity         total variation of generated vs profile (and Table I) distributions
+    stroke_timing    stroke ends measured in the wrist motion of a clip vs the script
+    timing_summary   pooled stroke-end errors
+    animatable       whether the animator can realize a script (animated lexemes only)
+    paper_results    Table I and §7.1's rates (data/paper_results.json)
+    run, report      one run and its printed table
+    errors           EvaluationError and its subclasses
+
+The timing part runs both services with `gesture_tools.launch`.
+"""

@@ -1,0 +1,114 @@
+"""`python -m gesture_tools.evaluation` (what `make eval` runs): the evaluation table on stdout.
+
+Run from the repository root (the texts are in `tests/data/evaluation`). Options:
+
+    --seeds N           scripts per text and speaker (default 20)
+    --selection MODE    'sample' (default: seeds differ) or 'map' (the paper's argmax)
+    --timing-seeds N    how many of the seeds are also animated for the timing (default 1)
+    --modes LIST        realization modes timed (default kinematic,dynamic)
+    --animator-url URL  use a running animator instead of starting both services
+    --no-timing         skip the timing part (no services needed)
+    --json PATH         also write the figures as JSON
+    --write-speech      regenerate tests/data/evaluation/speech from the .txt files and exit
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from gesture_schemas.profile import GestureProfile
+from gesture_tools.evaluation.errors import EvaluationError
+from gesture_tools.evaluation.report import render
+from gesture_tools.evaluation.run import MODES, EvaluationConfig, EvaluationResult, run
+from gesture_tools.evaluation.texts import SPEECH_DIRECTORY, TEXTS_DIRECTORY, write_speech_files
+from gesture_tools.launch.errors import ServicesError
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="python -m gesture_tools.evaluation",
+        description="Evaluate style recognizability, fidelity and stroke timing on novel texts.",
+    )
+    parser.add_argument("--speech-dir", type=Path, default=SPEECH_DIRECTORY)
+    parser.add_argument("--texts-dir", type=Path, default=TEXTS_DIRECTORY)
+    parser.add_argument("--speakers", default="jl,mr", help="comma-separated profile ids")
+    parser.add_argument("--seeds", type=int, default=20)
+    parser.add_argument("--selection", choices=("sample", "map"), default="sample")
+    parser.add_argument("--timing-seeds", type=int, default=1)
+    parser.add_argument("--timing-fps", type=int, default=60)
+    parser.add_argument("--modes", default=",".join(MODES))
+    parser.add_argument("--animator-url", default=None)
+    parser.add_argument("--no-timing", action="store_true")
+    parser.add_argument("--json", type=Path, default=None, help="write the figures here too")
+    parser.add_argument("--write-speech", action="store_true")
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
+    try:
+        if args.write_speech:
+            for path in write_speech_files(args.texts_dir, args.speech_dir):
+                print(f"wrote {path}")
+            return 0
+        if args.seeds < 1 or args.timing_seeds < 0:
+            raise EvaluationError("--seeds must be >= 1 and --timing-seeds >= 0")
+        modes = tuple(m for m in args.modes.split(",") if m)
+        unknown = [m for m in modes if m not in MODES]
+        if unknown:
+            raise EvaluationError(f"unknown mode(s) {unknown}; modes: {', '.join(MODES)}")
+        profiles = _profiles(tuple(s for s in args.speakers.split(",") if s))
+        config = EvaluationConfig(
+            speech_dir=args.speech_dir,
+            speakers=tuple(profiles),
+            seeds=args.seeds,
+            selection=args.selection,
+            timing_seeds=args.timing_seeds,
+            timing_fps=args.timing_fps,
+            modes=modes,
+            animator_url=args.animator_url,
+        )
+        from nova.speech import SpeechAnalyzer
+
+        result = run(config, profiles, SpeechAnalyzer.load(), timing=not args.no_timing)
+    except (EvaluationError, ServicesError) as error:
+        print(f"gesture_tools.evaluation: error: {error}", file=sys.stderr)
+        return 2
+    print(render(result))
+    if args.json is not None:
+        args.json.write_text(json.dumps(_jsonable(result), indent=2, default=str) + "\n")
+    return 0
+
+
+def _profiles(speakers: tuple[str, ...]) -> dict[str, GestureProfile]:
+    from nova.profile.shipped import shipped_profiles
+
+    shipped = shipped_profiles()
+    missing = [s for s in speakers if s not in shipped]
+    if missing:
+        raise EvaluationError(
+            f"no shipped profile for {', '.join(missing)} (nova/data/profiles); shipped: "
+            f"{', '.join(shipped) or 'none yet'}"
+        )
+    return {s: shipped[s] for s in speakers}
+
+
+def _jsonable(result: EvaluationResult) -> dict[str, Any]:
+    return {
+        "config": dataclasses.asdict(result.config),
+        "texts": [t.name for t in result.texts],
+        "recognizability": dataclasses.asdict(result.recognizability),
+        "fidelity": [dataclasses.asdict(f) for f in result.fidelity],
+        "timing": [dataclasses.asdict(t) for t in result.timing],
+        "timing_unavailable": dict(result.timing_unavailable),
+    }
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
