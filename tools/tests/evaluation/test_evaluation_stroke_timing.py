@@ -53,8 +53,8 @@ def test_a_hand_reversing_ends_its_movement_at_the_reversal() -> None:
     path = np.stack((np.sin(2 * np.pi * 0.5 * (times - 1.234)), zero, zero), axis=-1)
     speed = np.linalg.norm(np.diff(path, axis=0), axis=-1) * FPS
     found = movement_ends_s(speed, FPS)
-    # sin reverses (speed 0) at t = 1.234 + 0.5 + k: 1.734, 2.734, 3.734
-    assert found == pytest.approx([0.734, 1.734, 2.734, 3.734][-len(found) :], abs=0.002)
+    # sin reverses (speed 0) at t = 1.234 ± 0.5 + k: every reversal inside the 4 s is found
+    assert found == pytest.approx([0.734, 1.734, 2.734, 3.734], abs=0.002)
 
 
 def test_jitter_while_at_rest_is_no_movement_end() -> None:

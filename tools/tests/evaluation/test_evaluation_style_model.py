@@ -16,10 +16,7 @@ from gesture_tools.evaluation.paper_results import (
 )
 from gesture_tools.evaluation.recognizability import LabelledScript, pair_score, recognizability
 from gesture_tools.evaluation.style_model import (
-    BIGRAM_WEIGHT,
-    FLAT_WEIGHT,
     HANDS,
-    UNIGRAM_WEIGHT,
     InterpolatedBigram,
     ScriptFeatures,
     StyleModel,
@@ -60,10 +57,11 @@ def test_a_probability_by_hand() -> None:
     table = InterpolatedBigram.of(
         HANDS, {"LH": 0.2, "RH": 0.5, "2H": 0.3}, {"RH": {"RH": 0.8, "LH": 0.2}}
     )
-    expected = BIGRAM_WEIGHT * 0.8 + UNIGRAM_WEIGHT * 0.5 + FLAT_WEIGHT / 3
+    # the interpolation weights (ours): bigram 0.7, unigram 0.25, uniform over 3 hands 0.05
+    expected = 0.7 * 0.8 + 0.25 * 0.5 + 0.05 / 3
     assert table.probability("RH", "RH") == pytest.approx(expected)
     # No row for '^': the bigram weight is dropped and the others renormalized.
-    unseen = (UNIGRAM_WEIGHT * 0.3 + FLAT_WEIGHT / 3) / (UNIGRAM_WEIGHT + FLAT_WEIGHT)
+    unseen = (0.25 * 0.3 + 0.05 / 3) / (0.25 + 0.05)
     assert table.probability("2H", "^") == pytest.approx(unseen)
 
 
@@ -153,8 +151,16 @@ def test_empty_scripts_are_guesses(profile: GestureProfile, other: GestureProfil
 
 def test_table_i_rows_are_shares_and_buckets_cover_every_size() -> None:
     results = paper_results()
-    for row in results.unit_size_shares.values():
-        assert tuple(row) == UNIT_SIZE_BUCKETS and sum(row.values()) == pytest.approx(1.0)
+    table_i_percent = {  # Table I: g-units of 1, 2, ..., 6 and more than 6 gestures
+        "jl": (35.7, 15.7, 17.1, 5.7, 11.4, 5.7, 8.6),
+        "mr": (33.3, 16.7, 11.1, 14.8, 9.3, 3.7, 11.1),
+    }
+    assert results.unit_size_shares.keys() == table_i_percent.keys()
+    for speaker, percent in table_i_percent.items():
+        row = results.unit_size_shares[speaker]
+        assert tuple(row) == ("1", "2", "3", "4", "5", "6", ">6")
+        assert sum(row.values()) == pytest.approx(1.0)
+        assert tuple(row.values()) == pytest.approx(np.array(percent) / sum(percent))
     assert [unit_size_bucket(n) for n in (1, 6, 7, 40)] == ["1", "6", ">6", ">6"]
     with pytest.raises(ValueError, match="at least one gesture"):
         unit_size_bucket(0)

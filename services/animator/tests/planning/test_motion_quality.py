@@ -11,7 +11,6 @@ import pytest
 from animator import quaternion as quat
 from animator.character.character import Character, load_character
 from animator.motion.motion_tracks import MotionTracks
-from animator.planning.collar_offsets import TABLE_VIII_BASE_OFFSET_DEG
 from animator.planning.planner import plan_tracks
 from animator.planning.realize import realize_kinematic
 from gesture_schemas.enums import (
@@ -35,6 +34,16 @@ from gesture_tools.synthetic.scripts import (
 
 EXAMPLE = Path(__file__).parents[4] / "api-schemas" / "examples" / "gesture-script.appendix.json"
 SEED = 7
+TABLE_VIII_DEG = {
+    Height.ABOVE_HEAD: -5,
+    Height.HEAD: -3,
+    Height.SHOULDER: -1,
+    Height.CHEST: 2,
+    Height.ABDOMEN: 3,
+    Height.BELT: 5,
+    Height.BELOW_BELT: 7,
+}
+"""Table VIII: base collarbone offset in degrees per hand height (negative raises the shoulder)."""
 
 
 def appendix() -> GestureScript:
@@ -305,7 +314,7 @@ def test_collar_offsets_follow_table_viii(cid: str) -> None:
     for g, h in zip(gs, heights, strict=True):
         assert g.stroke is not None
         frame = round(g.stroke.end * 100)
-        expected = -np.radians(TABLE_VIII_BASE_OFFSET_DEG[h]) * c.collarbone_gain
+        expected = -np.radians(TABLE_VIII_DEG[h]) * c.collarbone_gain
         assert d.offset_rad[frame, k] == pytest.approx(expected, abs=1e-9)
         assert d.main_rad[frame, k] == pytest.approx(c.default_posture.collar.elevation_rad)
 

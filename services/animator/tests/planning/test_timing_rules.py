@@ -7,8 +7,6 @@ import pytest
 
 from animator.lexicon.animation_lexicon import AfterStrokePose, AfterStrokeTiming
 from animator.planning.after_strokes import (
-    MAX_AFTER_STROKE_ANGULAR_SPEED_RAD_S,
-    MAX_AFTER_STROKE_SPEED_M_S,
     ZERO_OFFSET,
     after_stroke_times,
     limit_after_stroke,
@@ -92,8 +90,9 @@ def test_after_stroke_times_fill_each_interval() -> None:
 def test_after_stroke_ranges_shrink_to_respect_the_velocity_limits() -> None:
     pose = AfterStrokePose(0.1, 0.0, 0.0, 1.0, 0.0, 0.0)
     fast = limit_after_stroke(pose, ZERO_OFFSET, 0.05)
-    assert fast.vertical_m / 0.05 == pytest.approx(MAX_AFTER_STROKE_SPEED_M_S)
-    assert fast.wrist_flexion_rad / 0.05 == pytest.approx(MAX_AFTER_STROKE_ANGULAR_SPEED_RAD_S)
+    # §6.5 limits the average speeds but names no values; ours: 0.6 m/s and 5 rad/s
+    assert fast.vertical_m / 0.05 == pytest.approx(0.6)
+    assert fast.wrist_flexion_rad / 0.05 == pytest.approx(5.0)
     assert limit_after_stroke(pose, ZERO_OFFSET, 2.0) == pose
 
 

@@ -17,8 +17,9 @@ from nova.planner.generate import generate_script, plan
 from nova.planner.lexicon import gesture_lexicon
 from nova.planner.lookup_analyzer import LookupAnalyzer
 from nova.planner.options import GenerationOptions
+from nova.planner.positions import distances_to
 from nova.planner.selection import desired_count, max_non_overlapping
-from nova.planner.unit_planning import AFTER_STROKE_OFFSET_S, MIN_AFTER_STROKE_S, retraction_pose
+from nova.planner.unit_planning import MIN_AFTER_STROKE_S, retraction_pose
 from nova.planner.units import unit_gap_s
 from nova.script.assemble import assemble_script
 
@@ -46,7 +47,7 @@ def check(trace, script: GestureScript, profile, rate_per_min: float | None = No
         assert a.end <= b.start + EPS, "gestures overlap"
     for a, b in itertools.pairwise(trace.formed_units):
         assert unit_gap_s(graph, a, b) >= profile.theta_unit
-    targets = graph.word_ends_s - AFTER_STROKE_OFFSET_S
+    targets = graph.word_ends_s - 0.12  # §5.2.4: after-strokes end 0.12 s before a word end
     for index, unit in enumerate(script.units):
         assert unit.gestures[0].phase_structure.has_preparation
         if index + 1 < len(script.units):
@@ -62,9 +63,14 @@ def check(trace, script: GestureScript, profile, rate_per_min: float | None = No
             assert prov.trigger_words == graph.text(p.frame.selected.candidate.tag)
             assert prov.semantic_tag == p.frame.selected.candidate.tag.label
             assert prov.sync_words == graph.text(p.frame.arc) and prov.sample == p.sample.index
-            assert prov.sample_choice == ("random" if position == 0 else prov.sample_choice)
+            if position == 0:
+                assert prov.sample_choice == "random"  # a unit's first gesture is prepared
+            else:
+                assert prov.sample_choice in ("random", "best-match")
             if prov.sample_choice == "random":
                 assert g.phase_structure.has_preparation
+            else:
+                check_best_match(profile, p, trace.units[index].gestures[position - 1])
             arc_end, arc_start = graph.end_s(p.frame.arc), graph.start_s(p.frame.arc)
             if g.stroke is not None:
                 assert prov.stroke_end_offset == pytest.approx(g.stroke.end - arc_end)
@@ -87,6 +93,21 @@ def check(trace, script: GestureScript, profile, rate_per_min: float | None = No
                 assert g.hold.start + g.hold.duration == pytest.approx(
                     unit.gestures[position + 1].start
                 )
+
+
+def check_best_match(profile, planned, previous) -> None:
+    """§5.2.4: a gesture that follows G_{i-1} without a preparation takes, of the GestureDB samples
+    of its lexeme (and handedness, when there are any), one whose start position is nearest to
+    where G_{i-1}'s sample ends; s-gesture samples are preferred."""
+    before = previous.sample
+    end = before.end_position if before.kind == "s" and before.end_position else None
+    end = end or before.start_position
+    lexeme = [s for s in profile.gesture_db if s.lexeme == planned.frame.lexeme]
+    pool = [s for s in lexeme if s.handedness is planned.frame.handedness] or lexeme
+    candidates = [s for s in pool if s.kind == "s"] or pool
+    assert planned.sample in candidates
+    nearest = distances_to(end, [s.start_position for s in candidates]).min()
+    assert distances_to(end, [planned.sample.start_position])[0] == nearest
 
 
 def speeches(speech_maker):

@@ -11,11 +11,8 @@ from nova.planner.frames import CandidateFrame, HandednessChoice, SelectedFrame,
 from nova.planner.graph import Arc, ArcKind, build_graph
 from nova.planner.positions import position_distance
 from nova.planner.unit_planning import (
-    AFTER_STROKE_OFFSET_S,
-    MAIN_STROKE_OFFSET_S,
     MIN_AFTER_STROKE_S,
     MIN_PREPARATION_S,
-    PREPARATION_DURATION_S,
     PlanningContext,
     plan_units,
     retraction_pose,
@@ -57,13 +54,14 @@ def test_main_stroke_ends_at_the_trigger_end_minus_delta_t_end_minus_0_3(
     delta = profile.delta_t_end["Cup"].mean
     assert gesture.stroke is not None
     assert gesture.stroke.end == pytest.approx(graph.end_s(Arc(3, 5, ArcKind.WORD)) - delta - 0.3)
-    assert gesture.stroke_end_offset_s == pytest.approx(-delta - MAIN_STROKE_OFFSET_S)
+    assert gesture.stroke_end_offset_s == pytest.approx(-delta - 0.3)
     # the unit's first gesture is prepared with a random sample of its lexeme and handedness
     assert gesture.phase_structure is PhaseStructure.PREP_STROKE
     assert gesture.sample_choice == "random"
     assert (gesture.sample.lexeme, gesture.sample.handedness) == ("Cup", Handedness.RH)
     assert gesture.stroke.duration == gesture.sample.stroke_duration
-    assert gesture.start_s == pytest.approx(gesture.stroke.start - PREPARATION_DURATION_S)
+    # a full preparation lasts 0.5 s, as both preparations of the paper's appendix
+    assert gesture.start_s == pytest.approx(gesture.stroke.start - 0.5)
     assert gesture.end_s == gesture.stroke.end and gesture.notes == ()
     assert units[0].retraction_start_s == gesture.end_s
     assert units[0].retraction_pose is RestPose.IN_POCKETS  # the last unit
@@ -134,7 +132,7 @@ def test_after_strokes_end_at_word_ends_minus_0_12(seed, profile, speech_maker, 
     (gesture,) = units[0].gestures
     stroke = gesture.stroke
     assert stroke is not None and stroke.count == 1 + len(stroke.after_stroke_ends)
-    targets = graph.word_ends_s - AFTER_STROKE_OFFSET_S
+    targets = graph.word_ends_s - 0.12  # §5.2.4
     previous = stroke.end
     for end in stroke.after_stroke_ends:
         assert np.isclose(targets, end, atol=1e-12).any()
@@ -284,5 +282,5 @@ def test_a_units_first_gesture_is_always_prepared_even_without_half_a_second(
     assert follower.phase_structure is PhaseStructure.PREP_STROKE
     assert follower.sample_choice == "random" and follower.stroke is not None
     preparation_s = follower.stroke.start - follower.start_s
-    assert MIN_PREPARATION_S - 1e-9 <= preparation_s < PREPARATION_DURATION_S
+    assert MIN_PREPARATION_S - 1e-9 <= preparation_s < 0.5
     assert follower.start_s >= lead.end_s - 1e-9

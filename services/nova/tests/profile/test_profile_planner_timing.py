@@ -1,7 +1,7 @@
 """ΔT_end and ΔT_start as the generator reads them: the profile's offsets fed to the planner's
 own timing rule (§5.2.4, `nova.planner.unit_planning.nominal_timing`) put a stroke (or hold) of
-a lexeme with one sample exactly MAIN_STROKE_OFFSET_S before where the corpus annotated it, when
-the trigger words are the annotated lexical affiliate."""
+a lexeme with one sample exactly 0.3 s (§5.2.4's conservative offset) before where the corpus
+annotated it, when the trigger words are the annotated lexical affiliate."""
 
 from __future__ import annotations
 
@@ -12,7 +12,7 @@ from gesture_schemas.enums import Handedness, Handshape
 from gesture_schemas.speech import TaggedSpeech, Utterance
 from nova.planner.frames import CandidateFrame, HandednessChoice, SelectedFrame, SpecifiedFrame
 from nova.planner.graph import Arc, ArcKind, build_graph
-from nova.planner.unit_planning import MAIN_STROKE_OFFSET_S, PlanningContext, nominal_timing
+from nova.planner.unit_planning import PlanningContext, nominal_timing
 from nova.profile.builder import build_profile
 from nova.profile.gestures import annotated_gestures
 from nova.speech import SpeechAnalyzer
@@ -56,7 +56,7 @@ def test_planner_timing_from_the_profile_reproduces_the_annotation(phrase_index:
     if gesture.kind == "s":
         # ΔT_end > 0 means the annotated stroke ended before the affiliate word did
         assert profile.delta_t_end[phrase.lexeme].mean > 0
-        assert timing.main_end_s + MAIN_STROKE_OFFSET_S == pytest.approx(gesture.main_stroke_end_s)
+        assert timing.main_end_s + 0.3 == pytest.approx(gesture.main_stroke_end_s)
     else:
         assert timing.kind == "h"
-        assert timing.main_start_s + MAIN_STROKE_OFFSET_S == pytest.approx(gesture.hold_start_s)
+        assert timing.main_start_s + 0.3 == pytest.approx(gesture.hold_start_s)

@@ -12,8 +12,6 @@ from gesture_schemas.profile import RetractionSample, Smoothing
 from gesture_schemas.speech import WordSpan
 from nova.profile.smoothing import conditional_table, distribution
 from nova.profile.statistics import (
-    DEFAULT_CLASPED_BELOW_S,
-    DEFAULT_IN_POCKETS_ABOVE_S,
     AffiliateTagIndex,
     affiliate_tag,
     mean_std,
@@ -41,10 +39,7 @@ def test_thresholds_are_midpoints_of_pose_medians() -> None:
 
 def test_thresholds_fall_back_to_defaults() -> None:
     t = retraction_thresholds(_samples((S, 4.0)))
-    assert (t.clasped_below, t.in_pockets_above) == (
-        DEFAULT_CLASPED_BELOW_S,
-        DEFAULT_IN_POCKETS_ABOVE_S,
-    )
+    assert (t.clasped_below, t.in_pockets_above) == (2.0, 6.0)  # ours: §5.2.4 gives no value
     t = retraction_thresholds([], default_clasped_below_s=1.0, default_in_pockets_above_s=3.0)
     assert (t.clasped_below, t.in_pockets_above) == (1.0, 3.0)
     # no at-side retraction: one boundary between clasped and in-pockets
