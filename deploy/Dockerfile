@@ -41,6 +41,7 @@ COPY api-schemas/pyproject.toml api-schemas/
 COPY services/common/pyproject.toml services/common/
 COPY services/nova/pyproject.toml services/nova/
 COPY services/animator/pyproject.toml services/animator/
+COPY tools/pyproject.toml tools/
 RUN UV_PYTHON="$(command -v python3)" /opt/uv/bin/uv sync --frozen --no-dev --all-packages \
       --no-install-workspace
 # From here on per service: an exact sync keeps only what this service needs (no download).

@@ -236,11 +236,12 @@ def test_dockerfile_serves_what_compose_runs(
     assert {k for k in image_env if k.startswith(prefix)} <= env_names(service.settings)
     assert image_env[f"{prefix}HOST"] == "0.0.0.0"
     assert image_env[f"{prefix}PORT"] == str(settings.port)
-    syncs = [args for args in arguments("RUN") if "uv sync" in args]
-    assert syncs and all(
-        f"--frozen --no-dev --package {service.name}" in " ".join(s.replace('"', "").split())
-        for s in syncs
-    )
+    syncs = [" ".join(a.replace('"', "").split()) for a in arguments("RUN") if "uv sync" in a]
+    # The shared dependency layer, then an exact sync down to this service, then its packages.
+    assert len(syncs) == 3
+    assert "--frozen --no-dev --all-packages --no-install-workspace" in syncs[0]
+    assert f"--frozen --no-dev --package {service.name} --no-install-workspace" in syncs[1]
+    assert syncs[2].endswith(f"--frozen --no-dev --package {service.name} --no-editable")
     assert len([instruction for instruction, _ in instructions if instruction == "FROM"]) == 2
 
 

@@ -13,7 +13,7 @@ from pathlib import Path
 import httpx
 import pytest
 
-from nova.evaluation.launched import LaunchedServices, launched_services
+from gesture_tools.launch.launched import LaunchedServices, launched_services
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
 
