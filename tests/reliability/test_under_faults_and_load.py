@@ -26,7 +26,7 @@ import httpx
 import numpy as np
 import pytest
 
-from nova.evaluation.launched import LaunchedServices, launched_services
+from gesture_tools.launch.launched import LaunchedServices, launched_services
 
 pytestmark = pytest.mark.slow
 
@@ -150,6 +150,8 @@ class Load:
     statuses: list[int] = field(default_factory=list)
     errors: list[str] = field(default_factory=list)
     longest_s: float = 0.0
+    drain_s: float = 0.0
+    """How long requests in flight at the stop may still finish before they are abandoned."""
     _stop: threading.Event = field(default_factory=threading.Event)
 
     def run(self) -> None:
@@ -168,7 +170,12 @@ class Load:
                     self.longest_s = max(self.longest_s, time.monotonic() - start)
 
         async def main() -> None:
-            await asyncio.gather(*(client() for _ in range(self.clients)))
+            tasks = [asyncio.create_task(client()) for _ in range(self.clients)]
+            await asyncio.to_thread(self._stop.wait)
+            await asyncio.sleep(self.drain_s)
+            for task in tasks:  # what is still waiting is abandoned: its connection closes
+                task.cancel()
+            await asyncio.gather(*tasks, return_exceptions=True)
 
         asyncio.run(main())
 
@@ -266,10 +273,23 @@ def test_64_clients_get_their_latency_or_a_503_with_retry_after(stack: Stack) ->
         assert rss_bytes(pid) < before + 150_000_000
 
 
+def test_metrics_count_every_workers_requests(stack: Stack) -> None:
+    def served() -> float:
+        text = httpx.get(stack.animator + "/metrics", timeout=5, trust_env=False).text
+        pattern = r'^http_requests_total{method="GET",route="/v1/lexicon",status="200"} (\S+)$'
+        match = re.search(pattern, text, re.MULTILINE)
+        return float(match[1]) if match else 0.0
+
+    before = served()
+    for _ in range(20):  # new connections: the kernel spreads them over both workers
+        httpx.get(stack.animator + "/v1/lexicon", timeout=30, trust_env=False)
+    assert served() == before + 20
+
+
 def test_queued_mp4s_do_not_delay_a_glb(stack: Stack) -> None:
     script = script_of(stack, SPEECH["document"].replace("[", "").replace("]", ""), 7)
     glb = {"script": script, "format": "glb"}
-    mp4 = {"script": script, "format": "mp4"}
+    mp4 = {"script": script, "format": "mp4", "fps": 10}
     url = stack.animator + "/v1/clips"
     with httpx.Client(timeout=60, trust_env=False) as client:
 
@@ -283,8 +303,10 @@ def test_queued_mp4s_do_not_delay_a_glb(stack: Stack) -> None:
         with load.running():
             wait_until(lambda: gauge(stack.animator, "work_in_progress", "render") >= 1, 30)
             loaded = float(np.median([glb_latency_s() for _ in range(5)]))
+            refused = load.statuses.count(503)
     assert loaded <= 3 * alone, (loaded, alone)
-    assert set(load.statuses) <= {200, 503} and 503 in load.statuses
+    # Two workers render one each and queue one each; the other 44 were told to come back.
+    assert set(load.statuses) <= {200, 503} and refused >= 40
 
 
 def test_a_disconnected_clients_render_stops_within_a_second(stack: Stack) -> None:
@@ -337,7 +359,7 @@ def test_a_hung_animator_gives_504_within_the_deadline(stack: Stack) -> None:
 @pytest.mark.parametrize(("victim", "other"), [("Animator", "NOVA"), ("NOVA", "Animator")])
 def test_killing_a_services_workers_under_load(stack: Stack, victim: str, other: str) -> None:
     urls = {"NOVA": stack.nova, "Animator": stack.animator}
-    load = Load(stack.nova + "/v1/animate", animate_body(), clients=4)
+    load = Load(stack.nova + "/v1/animate", animate_body(), clients=4, drain_s=20.0)
     with load.running():
         wait_until(lambda: 200 in load.statuses, 30)
         for pid in stack.worker_pids(victim):

@@ -8,9 +8,6 @@ from pydantic_settings import SettingsConfigDict
 from service_common.settings import ServiceSettings, cpu_count
 from service_common.work_lanes import LaneSpec
 
-RENDER_NICE = 10
-"""Render threads run this much nicer, so a kinematic clip is not slowed by renders."""
-
 
 class AnimatorSettings(ServiceSettings):
     """`ANIMATOR_HOST`, `ANIMATOR_PORT`, `ANIMATOR_MAX_BODY_BYTES`, `ANIMATOR_LOG_LEVEL`,
@@ -63,6 +60,14 @@ class AnimatorSettings(ServiceSettings):
     dynamic_queue: int = Field(
         default=1, ge=0, le=1000, description="Simulated clips waiting per worker."
     )
+    render_nice: int = Field(
+        default=10,
+        ge=0,
+        le=19,
+        description="Niceness added to render threads (Linux, per thread), so kinematic and "
+        "dynamic clips are not slowed by renders; on a machine busy with other programs, "
+        "renders then get little CPU (0 turns it off).",
+    )
     render_queue: int = Field(
         default=1, ge=0, le=1000, description="png/mp4 renders waiting per worker."
     )
@@ -73,5 +78,5 @@ class AnimatorSettings(ServiceSettings):
         return (
             LaneSpec("kinematic", threads, self.kinematic_queue),
             LaneSpec("dynamic", threads, self.dynamic_queue, retry_after_s=2.0),
-            LaneSpec("render", 1, self.render_queue, retry_after_s=5.0, nice=RENDER_NICE),
+            LaneSpec("render", 1, self.render_queue, retry_after_s=5.0, nice=self.render_nice),
         )

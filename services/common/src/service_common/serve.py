@@ -197,9 +197,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("factory", help="module:function returning the app")
     parser.add_argument("--settings", help="module:Class of its settings (faster start)")
     args = parser.parse_args(argv)
+    # Before anything imports prometheus_client (the settings module may): it reads this then.
+    metrics_dir = Path(tempfile.mkdtemp(prefix="service-metrics-"))
+    os.environ[MULTIPROCESS_DIR_ENV] = str(metrics_dir)
     try:
         settings = load_settings(args.factory, args.settings)
     except (TypeError, ImportError, ValueError) as error:
+        shutil.rmtree(metrics_dir, ignore_errors=True)
         parser.error(str(error))
     configure_logging(settings.log_level)
     stop = threading.Event()
@@ -213,9 +217,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         listener = bind_listener(settings.host, settings.port)
     except OSError as error:
         logger.error("Cannot listen on %s:%d: %s", settings.host, settings.port, error.strerror)
+        shutil.rmtree(metrics_dir, ignore_errors=True)
         return 2
-    metrics_dir = Path(tempfile.mkdtemp(prefix="service-metrics-"))
-    os.environ[MULTIPROCESS_DIR_ENV] = str(metrics_dir)
     supervisor = WorkerSupervisor(args.factory, listener, settings.workers, metrics_dir)
     try:
         _preload(args.factory)

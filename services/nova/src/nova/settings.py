@@ -9,6 +9,7 @@ from typing import Self
 from pydantic import AliasChoices, Field, field_validator, model_validator
 from pydantic_settings import SettingsConfigDict
 
+from service_common.admission import RequestGate
 from service_common.ownership import Quota
 from service_common.settings import ServiceSettings, cpu_count
 from service_common.work_lanes import LaneSpec
@@ -72,6 +73,13 @@ class NovaSettings(ServiceSettings):
     plan_queue: int = Field(
         default=1, ge=0, le=1000, description="Plans waiting per worker beyond its threads."
     )
+    animate_in_flight: int | None = Field(
+        default=None,
+        ge=1,
+        le=1000,
+        description="POST /v1/animate requests one worker serves at once, planning and waiting "
+        "for the animator together; default the plan lane's threads plus its queue.",
+    )
     build_queue: int = Field(
         default=1, ge=0, le=1000, description="Profile builds waiting per worker (one runs)."
     )
@@ -89,6 +97,10 @@ class NovaSettings(ServiceSettings):
             LaneSpec("plan", threads, self.plan_queue),
             LaneSpec("build", 1, self.build_queue, retry_after_s=5.0),
         )
+
+    def animate_gate(self) -> RequestGate:
+        threads = self.lane_threads or max(1, cpu_count() // self.workers)
+        return RequestGate("animate", self.animate_in_flight or threads + self.plan_queue)
 
     def profile_quota(self) -> Quota:
         return Quota(self.max_profiles_per_key, self.max_profile_bytes_per_key)

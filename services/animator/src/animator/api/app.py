@@ -47,6 +47,14 @@ def not_ready(app: FastAPI) -> Iterable[str]:
     return ()
 
 
+PRELOAD_SCRIPT = {
+    "speaker": "preload",
+    "generator": {"name": "animator.preload", "version": "1", "seed": 0},
+    "duration": 1.0,
+}
+"""A second of rest: realizing and exporting it loads every module and table a clip needs."""
+
+
 def preload() -> None:
     """Load what every clip needs (characters, the body mesh, the lexicon) and run one small
     kinematic clip in this process: `service_common.serve` calls it before it forks the workers,
@@ -55,12 +63,11 @@ def preload() -> None:
     from animator.character.mesh import body_mesh
     from animator.export.clip_formats import encode_clip
     from animator.planning import realize_kinematic
-    from animator.planning.demo_scripts import single_gesture_script
-    from gesture_schemas import ClipFormat, lexeme_registry
+    from gesture_schemas import ClipFormat, GestureScript, lexeme_registry
 
     lexeme_registry()
     body_mesh()
-    script = single_gesture_script("Cup")
+    script = GestureScript.model_validate(PRELOAD_SCRIPT)
     for character_id in character_ids():
         motion = realize_kinematic(script, load_character(character_id), fps=30, seed=0)
         for clip_format in (ClipFormat.GLB, ClipFormat.BVH):

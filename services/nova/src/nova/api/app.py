@@ -102,7 +102,7 @@ def preload() -> None:
 def create_app(settings: NovaSettings | None = None) -> FastAPI:
     """Build NOVA; `settings` default to the environment, read now (not at import)."""
     settings = settings if settings is not None else NovaSettings()
-    return build_app(
+    app = build_app(
         title="NOVA gesture planner",
         version=version("nova"),
         description=DESCRIPTION,
@@ -113,3 +113,5 @@ def create_app(settings: NovaSettings | None = None) -> FastAPI:
         routers=ROUTERS,
         lifespan=lifespan,
     )
+    app.state.animate_gate = settings.animate_gate()
+    return app

@@ -42,6 +42,7 @@ from nova.animator_deadline import clip_deadline_s
 from nova.api import routes_scripts
 from nova.api.examples import ANIMATE_EXAMPLES
 from nova.api.routes_scripts import JSON_MEDIA_TYPE, PLAN_LANE, ScriptRequest
+from service_common.admission import RequestGate
 from service_common.errors import ServiceError, ServiceUnavailableError
 from service_common.work_lanes import work_lane
 
@@ -173,6 +174,12 @@ async def animate(
 ) -> Response:
     """Plan a script as `POST /v1/scripts` does, then have the animator realize it."""
     client = _animator_client(request)
+    gate: RequestGate = request.app.state.animate_gate
+    with gate.admitted():
+        return await _animate(body, request, client)
+
+
+async def _animate(body: AnimateRequest, request: Request, client: AnimatorClient) -> Response:
     planned = await work_lane(request, PLAN_LANE).run(
         request, routes_scripts.plan_script, body, request, JSON_MEDIA_TYPE
     )
