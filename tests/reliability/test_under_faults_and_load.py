@@ -42,10 +42,6 @@ SPEECH = {
     "ultimate weapon, *the Death Star*.]",
 }
 """The markup example of NOVA's /docs (seed 7 animates): about five seconds of speech."""
-LONG_TEXT = " ".join(
-    ["Tonight we look at three small ideas that changed the way people travel."] * 6
-)
-"""About 25 s of speech: a video of it renders for far longer than the tests wait."""
 _PROCESS_LINE = re.compile(r"^(?:Started|Restarted) (NOVA|Animator) \(pid (\d+)\)")
 
 
@@ -163,7 +159,9 @@ class Load:
                         response = await http.post(self.url, json=self.body)
                         self.statuses.append(response.status_code)
                         if response.status_code == 503:
-                            assert "retry-after" in response.headers
+                            # A polite client waits as Retry-After says (here at most 1 s).
+                            retry_after_s = float(response.headers["retry-after"])
+                            await asyncio.sleep(min(1.0, retry_after_s))
                     except httpx.HTTPError as error:
                         self.errors.append(type(error).__name__)
                         await asyncio.sleep(0.1)
@@ -310,11 +308,12 @@ def test_queued_mp4s_do_not_delay_a_glb(stack: Stack) -> None:
 
 
 def test_a_disconnected_clients_render_stops_within_a_second(stack: Stack) -> None:
-    script = script_of(stack, LONG_TEXT, 1)
+    script = script_of(stack, SPEECH["document"].replace("[", "").replace("]", ""), 7)
     wait_until(lambda: gauge(stack.animator, "work_in_progress", "render") == 0, 60)
     host, port = stack.animator.removeprefix("http://").split(":")
+    # 120 fps: 600 frames to render, far more than the test waits for.
     body = httpx.Request("POST", stack.animator + "/v1/clips", json={"script": script,
-                         "format": "mp4"})  # fmt: skip
+                         "format": "mp4", "fps": 120})  # fmt: skip
     payload = body.read()
     sock = socket.create_connection((host, int(port)))
     head = (
@@ -323,7 +322,7 @@ def test_a_disconnected_clients_render_stops_within_a_second(stack: Stack) -> No
     ).encode()
     sock.sendall(head + payload)
     wait_until(lambda: gauge(stack.animator, "work_in_progress", "render") >= 1, 30)
-    time.sleep(0.5)
+    time.sleep(3.0)  # past the realization: frames are being rendered
     sock.close()
     stopped_after_s = wait_until(
         lambda: gauge(stack.animator, "work_in_progress", "render") == 0, 10, interval_s=0.02

@@ -18,10 +18,11 @@ from service_common.api_keys import owner_of_key, request_owner
 from service_common.app_factory import build_app
 from service_common.body_limit import BodyLimitMiddleware
 from service_common.cancellation import raise_if_cancelled
+from service_common.errors import ServiceUnavailableError
 from service_common.json_depth import JsonDepthScanner, JsonTooDeepError, json_depth
 from service_common.ownership import NotOwnerError, OwnershipLedger, Quota, QuotaExceededError
 from service_common.settings import ServiceSettings
-from service_common.work_lanes import ClientGoneError, LaneFullError, LaneSpec, work_lane
+from service_common.work_lanes import ClientGoneError, LaneSpec, work_lane
 
 pytestmark = pytest.mark.anyio
 
@@ -247,7 +248,7 @@ async def test_work_stops_when_its_client_disconnects() -> None:
 
 def test_a_request_gate_admits_up_to_its_bound() -> None:
     gate = RequestGate("animate", 1, retry_after_s=2)
-    with gate.admitted(), pytest.raises(LaneFullError) as caught, gate.admitted():
+    with gate.admitted(), pytest.raises(ServiceUnavailableError) as caught, gate.admitted():
         pass
     assert caught.value.headers["Retry-After"] == "2" and gate.in_flight == 0
 

@@ -11,30 +11,55 @@ from __future__ import annotations
 
 import contextlib
 import math
-from collections.abc import Iterator
+from collections.abc import Iterator, Mapping
 
 from starlette.types import ASGIApp, Receive, Scope, Send
 
-from service_common.problems import problem_response
+from service_common.errors import ServiceUnavailableError
+from service_common.problems import problem_response, service_error_response
 
 UNCOUNTED_PATHS = frozenset({"/healthz", "/readyz", "/metrics"})
 
 
-class InFlightLimitMiddleware:
-    """Pure ASGI middleware: at most `max_in_flight` requests in this process."""
+RouteGates = Mapping[tuple[str, str], "RequestGate"]
+"""Gates by (method, path), e.g. `{("POST", "/v1/animate"): RequestGate("animate", 2)}`."""
 
-    def __init__(self, app: ASGIApp, max_in_flight: int, retry_after_s: float = 1.0) -> None:
+
+class InFlightLimitMiddleware:
+    """Pure ASGI middleware: at most `max_in_flight` requests in this process, and at most each
+    gate's bound of the requests of its route. A refused request costs no body parsing, so a
+    flood of refusals leaves the CPU to the requests that were accepted."""
+
+    def __init__(
+        self,
+        app: ASGIApp,
+        max_in_flight: int,
+        retry_after_s: float = 1.0,
+        route_gates: RouteGates | None = None,
+    ) -> None:
         if max_in_flight < 1:
             raise ValueError(f"max_in_flight must be >= 1, got {max_in_flight}")
         self.app = app
         self.max_in_flight = max_in_flight
         self.retry_after_s = retry_after_s
+        self.route_gates = dict(route_gates or {})
         self.in_flight = 0
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         if scope["type"] != "http" or scope["path"] in UNCOUNTED_PATHS:
             await self.app(scope, receive, send)
             return
+        gate = self.route_gates.get((scope["method"], scope["path"]))
+        if gate is not None:
+            try:
+                with gate.admitted():
+                    await self._limited(scope, receive, send)
+            except ServiceUnavailableError as error:
+                await service_error_response(error, instance=scope["path"])(scope, receive, send)
+            return
+        await self._limited(scope, receive, send)
+
+    async def _limited(self, scope: Scope, receive: Receive, send: Send) -> None:
         if self.in_flight >= self.max_in_flight:
             response = problem_response(
                 503,
@@ -69,13 +94,12 @@ class RequestGate:
 
     @contextlib.contextmanager
     def admitted(self) -> Iterator[None]:
-        """Hold a place for the enclosed request; LaneFullError (503) when none is free."""
-        from service_common.work_lanes import LaneFullError
-
+        """Hold a place for the enclosed request; a 503 error when none is free."""
         if self.in_flight >= self.max_in_flight:
-            raise LaneFullError(
+            raise ServiceUnavailableError(
                 f"The server is serving {self.in_flight} {self.name} requests, the most one "
                 f"worker takes; try again after {self.retry_after_s:g} s.",
+                title="Busy",
                 retry_after_s=self.retry_after_s,
                 lane=self.name,
             )

@@ -21,7 +21,7 @@ from starlette.middleware import Middleware
 from starlette.middleware.cors import CORSMiddleware
 
 from service_common.access_log import AccessLogMiddleware
-from service_common.admission import InFlightLimitMiddleware
+from service_common.admission import InFlightLimitMiddleware, RouteGates
 from service_common.api_keys import ApiKeyMiddleware
 from service_common.body_limit import BodyLimitMiddleware
 from service_common.health import ReadinessCheck, always_ready, health_router
@@ -62,11 +62,14 @@ def build_app(
     configure_logs: bool = True,
     lanes: Sequence[LaneSpec] = (),
     extra_health: ReadinessCheck | None = None,
+    route_gates: RouteGates | None = None,
 ) -> FastAPI:
     """Build a service app. Settings are stored at `app.state.settings`, metrics at
     `app.state.metrics` (see `metrics_registry`), the work lanes `lanes` at
-    `app.state.work_lanes`; `ready(app)` backs `/readyz`, and `extra_health(app)` names
-    dependencies that are down without making the service unready (`degraded`).
+    `app.state.work_lanes`; `route_gates` bound whole requests of some routes (before
+    their body is read, see `service_common.admission`); `ready(app)` backs `/readyz`, and
+    `extra_health(app)` names dependencies that are down without making the service unready
+    (`degraded`).
 
     `configure_logs` installs the JSON log handler at `settings.log_level` (the default; an
     embedding program that configures logging itself passes False).
@@ -108,7 +111,11 @@ def build_app(
                 keys_for_reads=settings.keys_for_reads,
                 allowed_origins=settings.cors_origins,
             ),
-            Middleware(InFlightLimitMiddleware, max_in_flight=settings.max_in_flight),
+            Middleware(
+                InFlightLimitMiddleware,
+                max_in_flight=settings.max_in_flight,
+                route_gates=route_gates,
+            ),
             Middleware(
                 BodyLimitMiddleware,
                 max_body_bytes=settings.max_body_bytes,

@@ -182,8 +182,8 @@ async def _last_resort_handler(request: Request, exc: Exception) -> Response:
 
 async def _service_error_handler(request: Request, exc: ServiceError) -> Response:
     if exc.status == 503:
-        # Busy or a dependency down: expected under load, so no traceback.
-        logger.warning("Service unavailable: %s", exc.detail)
+        # Busy or a dependency down: expected under load (the access log has the 503).
+        logger.info("Service unavailable: %s", exc.detail)
     elif exc.status >= 500:
         logger.error("Service error %d: %s", exc.status, exc.detail, exc_info=exc)
     return service_error_response(exc, instance=request.url.path)

@@ -190,6 +190,17 @@ def load_settings(factory: str, settings_path: str | None) -> ServiceSettings:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    previous = os.environ.get(MULTIPROCESS_DIR_ENV)
+    try:
+        return _main(argv)
+    finally:  # an embedding process (a test) keeps its own metrics mode
+        if previous is None:
+            os.environ.pop(MULTIPROCESS_DIR_ENV, None)
+        else:
+            os.environ[MULTIPROCESS_DIR_ENV] = previous
+
+
+def _main(argv: Sequence[str] | None) -> int:
     parser = argparse.ArgumentParser(
         prog="python -m service_common.serve",
         description="Run one service as worker processes on one port.",

@@ -11,6 +11,7 @@ from animator.export.gltf import encode_glb
 from animator.export.json_clip import encode_json_clip
 from animator.motion.sampled import SampledMotion
 from gesture_schemas import ClipFormat
+from service_common.cancellation import raise_if_cancelled
 
 FILE_EXTENSIONS: dict[ClipFormat, str] = {f: f.value for f in ClipFormat}
 """File name extension of each format (the format's own name)."""
@@ -18,6 +19,7 @@ FILE_EXTENSIONS: dict[ClipFormat, str] = {f: f.value for f in ClipFormat}
 
 def encode_clip(motion: SampledMotion, clip_format: ClipFormat) -> bytes:
     """The motion in `clip_format`. CPU-bound: run it off the event loop."""
+    raise_if_cancelled()  # realizing took a while: is anyone still waiting?
     if clip_format is ClipFormat.GLB:
         return encode_glb(motion)
     if clip_format is ClipFormat.BVH:

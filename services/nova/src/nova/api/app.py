@@ -102,7 +102,7 @@ def preload() -> None:
 def create_app(settings: NovaSettings | None = None) -> FastAPI:
     """Build NOVA; `settings` default to the environment, read now (not at import)."""
     settings = settings if settings is not None else NovaSettings()
-    app = build_app(
+    return build_app(
         title="NOVA gesture planner",
         version=version("nova"),
         description=DESCRIPTION,
@@ -112,6 +112,5 @@ def create_app(settings: NovaSettings | None = None) -> FastAPI:
         extra_health=degraded,
         routers=ROUTERS,
         lifespan=lifespan,
+        route_gates={("POST", "/v1/animate"): settings.animate_gate()},
     )
-    app.state.animate_gate = settings.animate_gate()
-    return app

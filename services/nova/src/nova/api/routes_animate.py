@@ -42,7 +42,6 @@ from nova.animator_deadline import clip_deadline_s
 from nova.api import routes_scripts
 from nova.api.examples import ANIMATE_EXAMPLES
 from nova.api.routes_scripts import JSON_MEDIA_TYPE, PLAN_LANE, ScriptRequest
-from service_common.admission import RequestGate
 from service_common.errors import ServiceError, ServiceUnavailableError
 from service_common.work_lanes import work_lane
 
@@ -173,13 +172,9 @@ async def animate(
     body: Annotated[AnimateRequest, Body(openapi_examples=ANIMATE_EXAMPLES)], request: Request
 ) -> Response:
     """Plan a script as `POST /v1/scripts` does, then have the animator realize it."""
+    # The number of these requests in flight is bounded before their body is read (the
+    # `animate` gate of `nova.api.app`); the plan lane bounds the planning part.
     client = _animator_client(request)
-    gate: RequestGate = request.app.state.animate_gate
-    with gate.admitted():
-        return await _animate(body, request, client)
-
-
-async def _animate(body: AnimateRequest, request: Request, client: AnimatorClient) -> Response:
     planned = await work_lane(request, PLAN_LANE).run(
         request, routes_scripts.plan_script, body, request, JSON_MEDIA_TYPE
     )
