@@ -29,6 +29,8 @@ UTTERANCE = (
 """33 words, 9.9 s by the duration model."""
 WARMUP = 2
 TIMEOUT_S = 300.0
+THROUGHPUT_SCALING_TARGET = 1.7
+"""Four clients get at least this many times the requests per second of one, on 2 cores."""
 
 
 SPEAKER = "jl"
@@ -72,6 +74,10 @@ def animatable_seeds(count: int) -> list[int]:
 async def _one(client: httpx.AsyncClient, body: dict[str, Any]) -> float:
     start = time.perf_counter()
     response = await client.post("/v1/animate", json=body)
+    while response.status_code == 503 and "retry-after" in response.headers:
+        # Busy (admission control): a polite client comes back as told; it counts as latency.
+        await asyncio.sleep(float(response.headers["retry-after"]))
+        response = await client.post("/v1/animate", json=body)
     elapsed = time.perf_counter() - start
     if response.status_code != 200:
         raise RuntimeError(
@@ -104,10 +110,22 @@ def latency_figures(nova_url: str, requests: int) -> list[Row]:
     seeds = animatable_seeds(WARMUP + 2 * requests)
     asyncio.run(_run(nova_url, seeds[:WARMUP], 1))
     rows: list[Row] = []
+    throughput: dict[int, float] = {}
     for k, clients in enumerate((1, 4)):
         batch = seeds[WARMUP + k * requests : WARMUP + (k + 1) * requests]
         latencies, wall_s = asyncio.run(_run(nova_url, batch, clients))
         rows += _figures(latencies, wall_s, clients, clip_s)
+        throughput[clients] = len(latencies) / wall_s
+    rows.append(
+        Figure(
+            "animate_throughput_4c_over_1c",
+            "/v1/animate throughput, 4 clients over 1 client (worker processes, issue 16)",
+            throughput[4] / throughput[1],
+            "×",
+            target=THROUGHPUT_SCALING_TARGET,
+            better="higher",
+        )
+    )
     return rows
 
 

@@ -72,6 +72,7 @@ def launch(repo_root: Path) -> Iterator[Callable[..., Launched]]:
 
     def start(*args: str) -> Launched:
         env = {k: v for k, v in os.environ.items() if not k.endswith(("_PORT", "_URL"))}
+        env.update(NOVA_WORKERS="1", ANIMATOR_WORKERS="1")
         process = subprocess.Popen(
             [sys.executable, "-m", "service_common.launcher", *args],
             cwd=repo_root,
@@ -150,14 +151,22 @@ def test_serves_both_then_stops_both_on_sigterm(launch, get) -> None:
     assert all(refuses_connections(port) for port in ports.values())
 
 
-def test_a_child_that_dies_stops_the_other_and_fails(launch) -> None:
+def test_a_service_that_dies_is_restarted_and_the_other_keeps_serving(launch, get) -> None:
     launched = launch("--nova-port", "free", "--animator-port", "free")
-    launched.read_stdout_until("Press Ctrl-C to stop")
+    lines = launched.read_stdout_until("Press Ctrl-C to stop")
+    urls = {m[1]: m[2].removesuffix("/docs") for m in map(SWAGGER_LINE.match, lines) if m}
     pids = launched.child_pids()
     os.kill(pids["Animator"], signal.SIGKILL)
-    assert launched.process.wait(timeout=EXIT_TIMEOUT_S) == 1
-    assert not alive(pids["NOVA"])
-    assert any("Animator exited" in line["msg"] for line in launched.log())
+    deadline = time.monotonic() + READY_TIMEOUT_S
+    while launched.child_pids()["Animator"] == pids["Animator"]:
+        assert time.monotonic() < deadline and launched.process.poll() is None
+        assert get(urls["NOVA"] + "/healthz")[0] == 200  # NOVA goes on serving
+        time.sleep(0.2)
+    assert alive(pids["NOVA"]) and launched.child_pids()["NOVA"] == pids["NOVA"]
+    while get(urls["Animator"] + "/readyz")[0] != 200:
+        assert time.monotonic() < deadline
+        time.sleep(0.5)
+    assert any("restarting it in" in line["msg"] for line in launched.log())
 
 
 def test_a_port_in_use_is_refused_with_what_to_change(launch) -> None:

@@ -43,6 +43,10 @@ class NovaSettings(ServiceSettings):
         validation_alias=AliasChoices("ANIMATOR_URL", "NOVA_ANIMATOR_URL"),
         description="Base URL of the animator service, without a trailing slash.",
     )
+    animator_api_key: str | None = Field(
+        default=None,
+        description="The API key NOVA presents to the animator (one of its ANIMATOR_API_KEYS).",
+    )
     data_dir: Path = Field(
         default_factory=default_data_dir,
         description="Writable directory for NOVA's state (built speaker profiles live below).",

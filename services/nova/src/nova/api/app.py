@@ -15,7 +15,7 @@ from importlib.metadata import version
 
 from fastapi import APIRouter, FastAPI
 
-from nova.animator_client import AnimatorClient, open_animator_client
+from nova.animator_client import AnimatorClient, AnimatorClientSettings, open_animator_client
 from nova.api import (
     routes_animate,
     routes_lexicon,
@@ -45,7 +45,11 @@ DESCRIPTION = (
 async def lifespan(app: FastAPI) -> AsyncIterator[None]:
     """Open the animator client and probe the animator in the background; at the end, stop
     both and the work lanes' threads."""
-    async with open_animator_client(app.state.settings.animator_url) as animator_client:
+    settings: NovaSettings = app.state.settings
+    client_settings = AnimatorClientSettings()
+    if settings.animator_api_key:
+        client_settings = client_settings.model_copy(update={"api_key": settings.animator_api_key})
+    async with open_animator_client(settings.animator_url, client_settings) as animator_client:
         app.state.animator_client = animator_client
         probing = asyncio.create_task(_probe_forever(animator_client))
         try:
