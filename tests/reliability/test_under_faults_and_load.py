@@ -85,6 +85,9 @@ def stack(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Stack]:
         "ANIMATOR_WORKERS": str(WORKERS),
         "NOVA_HEADER_TIMEOUT_S": str(HEADER_TIMEOUT_S),
         "NOVA_ANIMATOR_PROBE_INTERVAL_S": "0.5",
+        # Render threads at normal priority: on a machine shared with other work, niced
+        # renders (the default) can wait tens of seconds for a core.
+        "ANIMATOR_RENDER_NICE": "0",
     }
     with launched_services(env=env, cwd=REPO_ROOT) as launched:
         yield Stack(launched)
