@@ -9,8 +9,6 @@
 #   PIP_INDEX_URL        a private package index for the build stage (where pip finds uv)
 #   BUILD_NETWORK        the build containers' network (`host` to resolve names as the host does)
 #   NOVA_PUBLISH_PORT, ANIMATOR_PUBLISH_PORT   host ports (default 8001, 8002)
-#   NOVA_API_KEYS        keys that may write to NOVA (comma-separated; set your own: the
-#                        default is a placeholder), ANIMATOR_API_KEYS the key NOVA uses
 # The project name is the folder's; set COMPOSE_PROJECT_NAME (or -p) for another.
 
 x-build-args: &build-args
@@ -35,8 +33,6 @@ services:
       ANIMATOR_HOST: 0.0.0.0
       ANIMATOR_PORT: "8002"
       ANIMATOR_LOG_LEVEL: INFO
-      # Writes need a key; NOVA presents its own. Set real keys in the environment.
-      ANIMATOR_API_KEYS: ${ANIMATOR_API_KEYS:-compose-nova-to-animator-key}
       ANIMATOR_ALLOWED_HOSTS: animator,127.0.0.1,localhost
     ports:
       - "127.0.0.1:${ANIMATOR_PUBLISH_PORT:-8002}:8002"
@@ -73,9 +69,6 @@ services:
       NOVA_LOG_LEVEL: INFO
       NOVA_DATA_DIR: /data
       ANIMATOR_URL: http://animator:8002
-      NOVA_ANIMATOR_API_KEY: ${ANIMATOR_API_KEYS:-compose-nova-to-animator-key}
-      # Every write (building a profile, planning, animating) needs one of these keys.
-      NOVA_API_KEYS: ${NOVA_API_KEYS:-compose-local-key}
     ports:
       - "127.0.0.1:${NOVA_PUBLISH_PORT:-8001}:8001"
     volumes:
