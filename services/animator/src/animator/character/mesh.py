@@ -2,8 +2,9 @@
 
 One body of smooth parts in the rest pose (VRM T-pose), internal frame (Z up, facing +X, left +Y,
 metres): a lofted torso, lofted limbs with rounded caps that overlap at the joints, capsule
-fingers, feet, and an ellipsoid head with eyes, nose and ears. Every part is a closed surface
-with outward (counter-clockwise) faces.
+fingers, feet, and an ellipsoid head with eyes, nose and ears, and a face (lips, mouth,
+brows, eyelids: `animator.face.face_mesh`) that the morph targets move. Every part is a closed
+surface with outward (counter-clockwise) faces.
 
 Skin weights: a vertex belongs to its part's bone; within `blend_m` of the part's joint it
 blends with the parent bone, within `blend_m` of the part's end with the end joint (a smoothstep,
@@ -28,6 +29,7 @@ import trimesh
 from numpy.typing import NDArray
 
 from animator.character.skeleton import Skeleton, load_skeleton
+from animator.face.face_mesh import face_parts
 from animator.quaternion import FloatArray
 
 MAX_INFLUENCES = 4
@@ -335,6 +337,13 @@ class _Builder:
                 parts.append(part)
             else:
                 raise _entry_error(where, f"side {feature['side']!r} must be 'left' or 'centre'")
+        # The face (lips, mouth, brows, eyelids) that the morph targets move: animator.face.
+        for face_part in face_parts(centre, np.asarray(spec["semi_axes_m"], dtype=np.float64)):
+            n = len(face_part.vertices_m)
+            parts.append(
+                _Part(face_part.name, face_part.vertices_m, face_part.faces,
+                      self.one_hot(n, head), face_part.colors)
+            )  # fmt: skip
         return parts
 
     def limb(self, spec: dict[str, Any]) -> _Part:

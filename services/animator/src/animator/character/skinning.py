@@ -20,18 +20,22 @@ def skin_vertices(
     skeleton: Skeleton,
     positions_w: FloatArray,
     rotations_w: FloatArray,
+    rest_vertices_m: FloatArray | None = None,
 ) -> tuple[FloatArray, FloatArray]:
     """Posed vertex positions and normals.
 
-    positions_w: (..., J, 3) and rotations_w: (..., J, 4) from `Skeleton.forward_kinematics`.
-    Returns vertices_w (..., V, 3) in metres and unit normals (..., V, 3).
+    positions_w: (..., J, 3) and rotations_w: (..., J, 4) from `Skeleton.forward_kinematics`;
+    rest_vertices_m: (..., V, 3) rest positions with morph targets applied (glTF morphs before
+    it skins), default the mesh's own. Returns vertices_w (..., V, 3) in metres and unit
+    normals (..., V, 3).
     """
     rot = quat.to_matrix(rotations_w)  # (..., J, 3, 3)
     shift = positions_w - np.einsum("...jab,jb->...ja", rot, skeleton.rest_positions_w)
     w = mesh.weights  # (V, 4)
     blended_rot = np.einsum("vk,...vkab->...vab", w, rot[..., mesh.joints, :, :])
     blended_shift = np.einsum("vk,...vka->...va", w, shift[..., mesh.joints, :])
-    vertices = np.einsum("...vab,vb->...va", blended_rot, mesh.vertices_m) + blended_shift
+    rest = mesh.vertices_m if rest_vertices_m is None else rest_vertices_m
+    vertices = np.einsum("...vab,...vb->...va", blended_rot, rest) + blended_shift
     normals = np.einsum("...vab,vb->...va", blended_rot, mesh.normals)
     normals /= np.maximum(np.linalg.norm(normals, axis=-1, keepdims=True), 1e-12)
     return vertices, normals

@@ -11,6 +11,9 @@ Layout of the document (glTF is Y up, the asset faces +Z; `animator.export.frame
 * One animation: a LINEAR rotation channel per joint, (x, y, z, w) unit quaternions made
   hemisphere-continuous frame to frame, and the root's translation channel; times k / fps as a
   float32 accessor with min and max.
+* The face: the body mesh has the head's morph targets (ARKit names in
+  `mesh.extras.targetNames`), and a clip with a face animates them in a `weights` channel of
+  the body node (`animator.export.gltf_morph`).
 
 Speed: the static part (the JSON of mesh, skin, nodes and its binary buffer) is built once per
 process with pygltflib and kept as bytes; per clip only the animation accessors are encoded,
@@ -32,6 +35,8 @@ import pygltflib
 from animator.character.mesh import BodyMesh, body_mesh
 from animator.character.skeleton import Skeleton, load_skeleton
 from animator.export.frames import quaternions_to_gltf_xyzw, vectors_to_y_up
+from animator.export.gltf_morph import add_morph_targets, weights_channel
+from animator.face.face_mesh import face_morph_targets
 from animator.motion.sampled import SampledMotion
 from animator.quaternion import FloatArray
 
@@ -205,7 +210,9 @@ def _build_static(skeleton: Skeleton, mesh: BodyMesh) -> _StaticDocument:
 
 @cache
 def _static_document() -> _StaticDocument:
-    return _build_static(load_skeleton(), body_mesh())
+    static = _build_static(load_skeleton(), body_mesh())
+    gltf, binary = add_morph_targets(static.gltf, static.binary, face_morph_targets())
+    return _StaticDocument(gltf, binary, static.skeleton)
 
 
 def _continuous(q: FloatArray) -> FloatArray:
@@ -299,6 +306,21 @@ def encode_glb(motion: SampledMotion) -> bytes:
         {"sampler": j, "target": {"node": j, "path": "rotation"}} for j in range(joint_count)
     ]
     channels.append({"sampler": joint_count, "target": {"node": root, "path": "translation"}})
+    if motion.face is not None:
+        names = gltf["meshes"][0]["extras"]["targetNames"]
+        if list(motion.face.target_names) != names:
+            raise GltfExportError(
+                f"the clip's face targets {list(motion.face.target_names)} differ from the "
+                f"mesh's {names}"
+            )
+        data, accessor, sampler, channel = weights_channel(
+            motion.face.weights, times_accessor, joint_count, len(animation_binary), view_index
+        )
+        animation_binary += data
+        buffer_views[-1]["byteLength"] = len(animation_binary)
+        samplers.append({**sampler, "output": len(accessors)})
+        channels.append({**channel, "sampler": len(samplers) - 1})
+        accessors.append(accessor)
     binary = static.binary + _pad4(animation_binary)
     document = {
         **gltf,

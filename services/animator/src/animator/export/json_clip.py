@@ -6,7 +6,9 @@ seconds, unit quaternions (w, x, y, z), frame k at time k / fps. Per frame it ca
 joint's local rotation (relative to its parent; the root's is its world orientation), the
 root's world position, and every joint's world position from forward kinematics; plus the
 skeleton (names, parents, rest offsets) and the clip's markers (stroke ends with their lexeme).
-Numbers are rounded to `DECIMALS` places.
+Version 1.1 adds `face` (null for a clip without one): the head's morph-target names (ARKit
+blendshapes) and their per-frame weights in [0, 1], plus the coarticulated articulator tracks
+the mouth weights come from. Numbers are rounded to `DECIMALS` places.
 """
 
 from __future__ import annotations
@@ -16,10 +18,11 @@ from typing import Any
 
 import numpy as np
 
+from animator.face.face_tracks import FaceTracks
 from animator.motion.sampled import SampledMotion
 
 FORMAT = "gesture-clip"
-VERSION = "1.0"
+VERSION = "1.1"
 DECIMALS = 6
 """Decimal places written (1 µm, 1e-6 in quaternion components)."""
 
@@ -57,6 +60,17 @@ def clip_document(motion: SampledMotion) -> dict[str, Any]:
         "local_rotations_wxyz": _rounded(motion.local_rotations),
         "root_position_m": _rounded(motion.root_position_w),
         "world_positions_m": _rounded(motion.world_positions()),
+        "face": None if motion.face is None else _face_document(motion.face),
+    }
+
+
+def _face_document(face: FaceTracks) -> dict[str, Any]:
+    return {
+        "target_names": list(face.target_names),
+        "naming": "ARKit blendshapes (as VRM 1.0 presets: GET /v1/face)",
+        "weights": _rounded(face.weights),
+        "articulator_names": list(face.parameter_names),
+        "articulators": _rounded(face.articulators),
     }
 
 

@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from animator.character.skeleton import Skeleton
+from animator.face.face_tracks import FaceTracks
 from animator.quaternion import FloatArray
 
 
@@ -35,9 +36,13 @@ class SampledMotion:
     root_position_w: FloatArray = field(repr=False)
     """(T, 3) world position of the root joint (hips), metres."""
     markers: tuple[Marker, ...] = ()
+    face: FaceTracks | None = None
+    """Morph-target weights of the head at the same frames (None: a clip without a face)."""
 
     def __post_init__(self) -> None:
         t = self.local_rotations.shape[0]
+        if self.face is not None and self.face.frame_count != t:
+            raise ValueError(f"face weights have {self.face.frame_count} frames, the motion {t}")
         j = len(self.skeleton.joints)
         if self.local_rotations.shape != (t, j, 4):
             raise ValueError(

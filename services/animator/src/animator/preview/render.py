@@ -1,5 +1,9 @@
 """Render frames of a clip: the skinned body seen from the front, lit softly, on a floor.
 
+`View.camera` "body" frames the whole character from a fixed point; "face" is a close-up that
+follows the head (translation only), for the lip-sync and the brows. The head's morph targets
+are applied at their weights before skinning, as a glTF viewer does.
+
 World frame is the internal one (Z up, the character faces +X). The camera stands on the +X
 side looking back along -X, so the character faces it; pyrender cameras look along their local
 -Z with +Y up, hence the camera's axes below are (x, y, z) = (world +Y, world +Z, world +X),
@@ -9,12 +13,14 @@ and the character's left hand appears on the right of the image, as when facing 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 from numpy.typing import NDArray
 
 from animator.character.mesh import body_mesh
 from animator.character.skinning import skin_vertices
+from animator.face.face_mesh import face_morph_targets
 from animator.motion.sampled import SampledMotion
 from animator.preview.osmesa import offscreen_renderer
 from animator.quaternion import FloatArray
@@ -45,6 +51,12 @@ class View:
     background: tuple[float, float, float] = (0.93, 0.94, 0.96)
     batch_frames: int = 64
     """Frames skinned per numpy batch (bounds memory)."""
+    camera: Literal["body", "face"] = "body"
+    face_distance_m: float = 0.62
+    """Close-up: camera distance in front of the head."""
+    face_yfov_deg: float = 26.0
+    face_above_head_joint_m: float = 0.075
+    """Close-up: height of the point looked at above the head joint (about the eyes' level)."""
 
 
 def _look_at_pose(eye: FloatArray, target: FloatArray) -> FloatArray:
@@ -82,10 +94,13 @@ def render_frames(
         scene = pyrender.Scene(bg_color=(*view.background, 1.0), ambient_light=(0.28, 0.28, 0.30))
         target = np.array([centre[0], centre[1], view.target_height_m])
         eye = np.array([centre[0] + view.distance_m, centre[1], view.camera_height_m])
+        close_up = view.camera == "face"
         camera = pyrender.PerspectiveCamera(
-            yfov=np.radians(view.yfov_deg), aspectRatio=view.width_px / view.height_px
+            yfov=np.radians(view.face_yfov_deg if close_up else view.yfov_deg),
+            aspectRatio=view.width_px / view.height_px,
         )
-        scene.add(camera, pose=_look_at_pose(eye, target))
+        camera_node = scene.add(camera, pose=_look_at_pose(eye, target))
+        head = skeleton.joint_index("head")
         # Soft key light from front-left above, a fill from front-right, a rim from behind.
         for direction, intensity in (
             ((1.0, 0.6, 1.4), 2.6),
@@ -124,8 +139,17 @@ def render_frames(
             positions, rotations = skeleton.forward_kinematics(
                 motion.local_rotations[batch], motion.root_position_w[batch]
             )
-            vertices, normals = skin_vertices(mesh, skeleton, positions, rotations)
+            rest = None
+            if motion.face is not None:
+                targets = face_morph_targets()
+                rest = np.repeat(mesh.vertices_m[None], len(batch), axis=0)
+                rest[:, targets.vertex_indices] += targets.offsets_at(motion.face.weights[batch])
+            vertices, normals = skin_vertices(mesh, skeleton, positions, rotations, rest)
             for i in range(len(batch)):
+                if close_up:
+                    look = positions[i, head] + np.array([0.0, 0.0, view.face_above_head_joint_m])
+                    eye_i = look + np.array([view.face_distance_m, 0.0, 0.0])
+                    scene.set_pose(camera_node, _look_at_pose(eye_i, look))
                 primitive = pyrender.Primitive(
                     positions=vertices[i].astype(np.float32),
                     normals=normals[i].astype(np.float32),

@@ -28,6 +28,7 @@ import numpy as np
 
 from animator import quaternion as quat
 from animator.character.character import Character
+from animator.face.script_face import attach_face
 from animator.lexicon.animation_lexicon import Tension
 from animator.motion.motion_tracks import MotionTracks
 from animator.motion.sampled import SampledMotion
@@ -218,4 +219,6 @@ def realize_dynamic(
     tracks = plan_dynamic(
         script, character, seed=seed, max_duration_s=max_duration_s, compensation=compensation
     )
-    return simulate_tracks(tracks, character_sim(character.id), fps).motion
+    motion = simulate_tracks(tracks, character_sim(character.id), fps).motion
+    # The face is kinematic on top of the simulated body (the same weights as mode kinematic).
+    return attach_face(motion, script)
