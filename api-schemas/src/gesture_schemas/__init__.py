@@ -32,6 +32,14 @@ from gesture_schemas.enums import (
     RotationDirection,
     Trajectory,
 )
+from gesture_schemas.face import (
+    Blink,
+    BlinkReason,
+    EyebrowRaise,
+    FacePlan,
+    FaceStyle,
+    FaceStyleProvenance,
+)
 from gesture_schemas.lexemes import (
     Lexeme,
     LexemeCategory,
@@ -39,6 +47,17 @@ from gesture_schemas.lexemes import (
     check_lexeme,
     lexeme_names,
     lexeme_registry,
+)
+from gesture_schemas.phonemes import (
+    PHONEME_SOURCES,
+    PHONEME_SPAN_TOLERANCE_S,
+    Phoneme,
+    PhonemeClass,
+    PhonemeEntry,
+    PhonemeInventory,
+    PhonemeSource,
+    canonical_symbol,
+    phoneme_inventory,
 )
 from gesture_schemas.position import Position
 from gesture_schemas.problem import PROBLEM_MEDIA_TYPE, FieldError, Problem
@@ -78,12 +97,20 @@ __all__ = [
     "KNOWN_VERSIONS",
     "MAX_FPS",
     "MIN_FPS",
+    "PHONEME_SOURCES",
+    "PHONEME_SPAN_TOLERANCE_S",
     "PROBLEM_MEDIA_TYPE",
     "SUPPORTED_MAJOR",
     "AnimationOptions",
+    "Blink",
+    "BlinkReason",
     "ClipFormat",
     "ClipRequest",
     "Distance",
+    "EyebrowRaise",
+    "FacePlan",
+    "FaceStyle",
+    "FaceStyleProvenance",
     "FieldError",
     "Generator",
     "Gesture",
@@ -102,6 +129,11 @@ __all__ = [
     "MonologueLabel",
     "MonologueSegment",
     "PhaseStructure",
+    "Phoneme",
+    "PhonemeClass",
+    "PhonemeEntry",
+    "PhonemeInventory",
+    "PhonemeSource",
     "Position",
     "Problem",
     "Provenance",
@@ -119,8 +151,10 @@ __all__ = [
     "Utterance",
     "Word",
     "WordSpan",
+    "canonical_symbol",
     "check_lexeme",
     "check_schema_version",
     "lexeme_names",
     "lexeme_registry",
+    "phoneme_inventory",
 ]

@@ -2,20 +2,26 @@
 
 Built from an AnnotatedCorpus by NOVA's profile builder and read by its generator. Conditional
 tables are nested mappings `condition -> outcome -> probability`.
+
+Contract 1.1 (additive) adds the optional `face` (`gesture_schemas.face.FaceStyle`):
+`{eyebrow_raise_rate_per_min, eyebrow_raise_probability, eyebrow_amplitude_mean,
+eyebrow_amplitude_sd, eyebrow_rise_s, eyebrow_hold_s, eyebrow_decay_s, blink_rate_per_min,
+provenance: {source, citation, raise_count, blink_count}}`.
 """
 
 from __future__ import annotations
 
-from typing import Final, Literal
+from typing import Any, Final, Literal
 
-from pydantic import Field
+from pydantic import Field, SerializerFunctionWrapHandler, model_serializer
 
 from gesture_schemas.base import ContractModel, DurationSeconds, Seconds
 from gesture_schemas.corpus import SPEAKER_ID_PATTERN
 from gesture_schemas.enums import Handedness, PhaseStructure, RestPose, Trajectory
+from gesture_schemas.face import FaceStyle
 from gesture_schemas.position import Position
 
-GESTURE_PROFILE_VERSION: Final = "1.0"
+GESTURE_PROFILE_VERSION: Final = "1.1"
 SEQUENCE_START = "^"
 """Condition key of bigram tables for the first element of a sequence."""
 
@@ -98,8 +104,9 @@ class ProfileProvenance(ContractModel):
 class GestureProfile(ContractModel):
     """A speaker's gesture profile: statistics, averages and the GestureDB (paper §4.2)."""
 
-    schema_version: Literal["1.0"] = Field(
-        default=GESTURE_PROFILE_VERSION, description="GestureProfile schema version."
+    schema_version: Literal["1.0", "1.1"] = Field(
+        default=GESTURE_PROFILE_VERSION,
+        description="GestureProfile schema version; 1.1 adds the optional face style.",
     )
     speaker: str = Field(pattern=SPEAKER_ID_PATTERN, description="Speaker id.")
     display_name: str | None = Field(default=None, description="Human-readable name.")
@@ -147,3 +154,19 @@ class GestureProfile(ContractModel):
         default="mr", description="Name of the head/body rotation rule set (§5.3)."
     )
     gesture_db: tuple[GestureSample, ...] = Field(description="Every annotated gesture.")
+    face: FaceStyle | None = Field(
+        default=None,
+        description=(
+            "Contract 1.1: eyebrow raise frequency and amplitude and blink rate (paper §6), "
+            "learned from a corpus face track or a demo constant; absent: the planner's neutral "
+            "defaults."
+        ),
+    )
+
+    @model_serializer(mode="wrap")
+    def _omit_absent_face(self, handler: SerializerFunctionWrapHandler) -> dict[str, Any]:
+        # A profile without a face serializes exactly as in 1.0 (no null field).
+        data: dict[str, Any] = handler(self)
+        if self.face is None:
+            data.pop("face", None)
+        return data

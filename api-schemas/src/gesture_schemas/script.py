@@ -4,13 +4,24 @@ It carries what §5.3 of the paper lists for each gesture (lexeme, handedness, h
 structure, stroke and hold timing, after-stroke end times, stroke start and end positions) grouped
 into g-units with a retraction pose, plus the preamble of body and head rotations. The appendix of
 the paper shows the same content in its text form (see `gesture_schemas.text_form`).
+
+Contract 1.1 (additive; NOVA writes "1.1", readers accept every 1.x): the echoed `words` may carry
+their `phonemes` (`gesture_schemas.phonemes`), and the optional `face` (`gesture_schemas.face`)
+holds `{eyebrow_raises: [{start, apex, release, end, amplitude, word_index, phoneme_index}],
+blinks: [{start, duration_s, reason}]}`.
 """
 
 from __future__ import annotations
 
-from typing import Literal, Self
+from typing import Any, Literal, Self
 
-from pydantic import Field, field_validator, model_validator
+from pydantic import (
+    Field,
+    SerializerFunctionWrapHandler,
+    field_validator,
+    model_serializer,
+    model_validator,
+)
 
 from gesture_schemas.base import TIME_TOLERANCE_S, ContractModel, DurationSeconds, Seconds
 from gesture_schemas.enums import (
@@ -22,11 +33,12 @@ from gesture_schemas.enums import (
     RotationDirection,
     Trajectory,
 )
+from gesture_schemas.face import FacePlan
 from gesture_schemas.lexemes import check_lexeme
 from gesture_schemas.position import Position
 from gesture_schemas.speech import Word, check_words_ordered
 
-GESTURE_SCRIPT_VERSION = "1.0"
+GESTURE_SCRIPT_VERSION = "1.1"
 _EPS = TIME_TOLERANCE_S
 
 
@@ -264,6 +276,25 @@ def _check_events(events: tuple[RotationEvent, ...], where: str) -> None:
             )
 
 
+def _check_face_indices(face: FacePlan, words: tuple[Word, ...]) -> None:
+    """Each raise names an echoed word and, when given, a vowel among its phonemes."""
+    for i, raise_ in enumerate(face.eyebrow_raises):
+        if raise_.word_index >= len(words):
+            raise ValueError(
+                f"face.eyebrow_raises[{i}].word_index = {raise_.word_index} but the script echoes "
+                f"{len(words)} words (word_index must be < {len(words)})"
+            )
+        if raise_.phoneme_index is None:
+            continue
+        word = words[raise_.word_index]
+        n = len(word.phonemes or ())
+        if raise_.phoneme_index >= n:
+            raise ValueError(
+                f"face.eyebrow_raises[{i}].phoneme_index = {raise_.phoneme_index} but word "
+                f"{raise_.word_index} ({word.text!r}) has {n} phonemes"
+            )
+
+
 class GestureScript(ContractModel):
     """A gesture script (§5.3): rotations, then g-units of gestures, over the echoed words."""
 
@@ -289,10 +320,27 @@ class GestureScript(ContractModel):
         default=(), description="Head turns (five gaze directions) in time order."
     )
     units: tuple[GestureUnit, ...] = Field(default=(), description="G-units in time order.")
+    face: FacePlan | None = Field(
+        default=None,
+        description=(
+            "Contract 1.1: eyebrow raises and blinks planned by NOVA (the animator adds the "
+            "lip-sync from the words' phonemes). Absent: no face plan."
+        ),
+    )
+
+    @model_serializer(mode="wrap")
+    def _omit_absent_face(self, handler: SerializerFunctionWrapHandler) -> dict[str, Any]:
+        # A script without a face serializes exactly as in 1.0 (no null field).
+        data: dict[str, Any] = handler(self)
+        if self.face is None:
+            data.pop("face", None)
+        return data
 
     @model_validator(mode="after")
     def _consistent(self) -> Self:
         check_words_ordered(self.words)
+        if self.face is not None:
+            _check_face_indices(self.face, self.words)
         _check_events(self.body_rotations, "body_rotations")
         _check_events(self.head_rotations, "head_rotations")
         for i, event in enumerate(self.body_rotations):

@@ -2,27 +2,64 @@
 
 The input of gesture generation (paper §5): every word has begin and end times, the text is
 segmented into utterances (§4.1.1) and tagged with theme, rheme and focus.
+
+Contract 1.1 (additive) lets a word carry its phonemes: `Word.phonemes` (a list of
+`{symbol, start, end, stress}`, see `gesture_schemas.phonemes`) and `Word.phoneme_source`
+(`"vendor" | "espeak" | "g2p"`). Every 1.0 document stays valid.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Final, Literal, Self
+from typing import Any, Final, Literal, Self
 
-from pydantic import Field, model_validator
+from pydantic import Field, SerializerFunctionWrapHandler, model_serializer, model_validator
 
 from gesture_schemas.base import TIME_TOLERANCE_S, ContractModel, Seconds, WordIndex
 from gesture_schemas.enums import InformationKind, MonologueLabel
+from gesture_schemas.phonemes import Phoneme, PhonemeSource, check_phonemes_in_word
 
-TAGGED_SPEECH_VERSION: Final = "1.0"
+TAGGED_SPEECH_VERSION: Final = "1.1"
 
 
 class Word(ContractModel):
-    """One spoken word with its begin and end time as the TTS (or an aligner) reports them."""
+    """One spoken word with its begin and end time as the TTS (or an aligner) reports them.
+
+    Fields: `text`, `start`, `end` (seconds); since 1.1 optionally `phonemes` (ordered,
+    non-overlapping, inside [start, end] within 1 ms, symbols from the inventory) and
+    `phoneme_source` (`"vendor" | "espeak" | "g2p"`), present exactly when `phonemes` is.
+    """
 
     text: str = Field(min_length=1, max_length=200, description="The word as written.")
     start: Seconds = Field(description="Word begin time in seconds.")
     end: Seconds = Field(description="Word end time in seconds; end >= start.")
+    phonemes: tuple[Phoneme, ...] | None = Field(
+        default=None,
+        min_length=1,
+        max_length=64,
+        description=(
+            "Contract 1.1: the word's phonemes with absolute times in seconds, in order, not "
+            "overlapping, inside the word's span (1 ms tolerance). Absent: not known."
+        ),
+    )
+    phoneme_source: PhonemeSource | None = Field(
+        default=None,
+        description=(
+            "Contract 1.1: where the phonemes came from: 'vendor' (the TTS's own viseme or "
+            "phoneme marks), 'espeak' (a local espeak-ng synthesis, its own events), 'g2p' "
+            "(grapheme-to-phoneme with durations distributed inside the word). Given exactly "
+            "when phonemes are."
+        ),
+    )
+
+    @model_serializer(mode="wrap")
+    def _omit_absent_phonemes(self, handler: SerializerFunctionWrapHandler) -> dict[str, Any]:
+        # A word without phonemes serializes exactly as in 1.0 (no null fields).
+        data: dict[str, Any] = handler(self)
+        if self.phonemes is None:
+            data.pop("phonemes", None)
+            data.pop("phoneme_source", None)
+        return data
 
     @model_validator(mode="after")
     def _end_after_start(self) -> Self:
@@ -30,6 +67,13 @@ class Word(ContractModel):
             raise ValueError(
                 f"word {self.text!r}: end ({self.end} s) must be >= start ({self.start} s)"
             )
+        if (self.phonemes is None) != (self.phoneme_source is None):
+            raise ValueError(
+                f"word {self.text!r}: phoneme_source must be given exactly when phonemes are "
+                "(one of 'vendor', 'espeak', 'g2p')"
+            )
+        if self.phonemes is not None:
+            check_phonemes_in_word(self.phonemes, self.text, self.start, self.end)
         return self
 
 
@@ -104,8 +148,9 @@ class TaggedSpeech(ContractModel):
     focus on the last content word (the generator applies this default).
     """
 
-    schema_version: Literal["1.0"] = Field(
-        default=TAGGED_SPEECH_VERSION, description="TaggedSpeech schema version."
+    schema_version: Literal["1.0", "1.1"] = Field(
+        default=TAGGED_SPEECH_VERSION,
+        description="TaggedSpeech schema version; 1.1 adds the words' optional phonemes.",
     )
     language: str = Field(
         pattern=r"^[a-z]{2}(-[A-Z]{2})?$",

@@ -5,7 +5,7 @@ from __future__ import annotations
 from typing import Any
 
 SUPPORTED_MAJOR = 1
-KNOWN_VERSIONS = ("1.0",)
+KNOWN_VERSIONS = ("1.0", "1.1")
 
 
 class UnsupportedVersionError(ValueError):
