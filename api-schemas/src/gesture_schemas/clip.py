@@ -58,6 +58,13 @@ class AnimationOptions(ContractModel):
     seed: int | None = Field(
         default=None, ge=0, description="Seed for the animator's own random choices."
     )
+    camera: Literal["body", "face"] = Field(
+        default="body",
+        description=(
+            "Previews (png, mp4) only: 'body' frames the whole character, 'face' is a close-up "
+            "of the head that follows it (lip-sync, brows, blinks). Ignored by glb, bvh, json."
+        ),
+    )
     dynamic_timing: Literal["lag", "paper"] = Field(
         default="lag",
         description=(

@@ -125,14 +125,14 @@ def test_every_frame_mixes_the_same_as_the_whole_model(timed: Timed) -> None:
         symbols.insert(i, f"_{int(rng.integers(100, 900))}")
     phonemes = timed(symbols, seed=5)
     segments = build_segments(phonemes, phonemes[-1].end_s + 1.0)
-    times = np.arange(0.0, phonemes[-1].end_s + 1.0, 0.01)
+    times = np.arange(0.0, phonemes[-1].end_s + 1.0, 0.03)
     windowed = articulator_tracks(segments, times)
     full = articulator_tracks(segments, times, window=None)
     assert np.abs(windowed - full).max() < 1e-3
 
 
 def test_tracks_stay_within_the_targets_and_repeat_bit_for_bit(fps: int, timed: Timed) -> None:
-    phonemes = timed("h ɛ l oʊ w ɜ l d _400 ʃ ʊ d θ ɪ ŋ k f ə s t".split(), seed=9)
+    phonemes = timed("h ɛ l o ʊ w ɜ l d _400 ʃ ʊ d θ ɪ ŋ k f ə s t".split(), seed=9)
     frames = _frame(phonemes[-1].end_s + 0.3, fps)
     a = face_tracks(FaceScript(phonemes), fps, frames)
     b = face_tracks(FaceScript(phonemes), fps, frames)

@@ -288,7 +288,7 @@ def _realize_and_encode(
         {"compensation": options.dynamic_timing} if options.mode is RealizationMode.DYNAMIC else {}
     )
     motion = realize(script, character, fps=options.fps, seed=seed, **extra)
-    return encode_clip(motion, options.format)
+    return encode_clip(motion, options.format, options.camera)
 
 
 _CLIP_RESPONSES: dict[int | str, dict[str, Any]] = {
@@ -346,6 +346,9 @@ async def create_clip(
     dynamic_timing: Annotated[
         Literal["lag", "paper"] | None, Query(description="Text form only; lag.")
     ] = None,
+    camera: Annotated[
+        Literal["body", "face"] | None, Query(description="Text form only; body.")
+    ] = None,
 ) -> Response:
     media_type = request.headers.get("content-type", "").split(";", 1)[0].strip().lower()
     query_options = {
@@ -355,6 +358,7 @@ async def create_clip(
         "character": character,
         "seed": seed,
         "dynamic_timing": dynamic_timing,
+        "camera": camera,
     }
     body = await request.body()
     if media_type == JSON_MEDIA_TYPE or (

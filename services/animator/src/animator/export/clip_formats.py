@@ -6,6 +6,8 @@ imported only when asked for (they start an OpenGL context).
 
 from __future__ import annotations
 
+from typing import Literal
+
 from animator.export.bvh import encode_bvh
 from animator.export.gltf import encode_glb
 from animator.export.json_clip import encode_json_clip
@@ -16,8 +18,11 @@ FILE_EXTENSIONS: dict[ClipFormat, str] = {f: f.value for f in ClipFormat}
 """File name extension of each format (the format's own name)."""
 
 
-def encode_clip(motion: SampledMotion, clip_format: ClipFormat) -> bytes:
-    """The motion in `clip_format`. CPU-bound: run it off the event loop."""
+def encode_clip(
+    motion: SampledMotion, clip_format: ClipFormat, camera: Literal["body", "face"] = "body"
+) -> bytes:
+    """The motion in `clip_format`; `camera` frames the previews (png, mp4): the whole body
+    or a close-up of the face. CPU-bound: run it off the event loop."""
     if clip_format is ClipFormat.GLB:
         return encode_glb(motion)
     if clip_format is ClipFormat.BVH:
@@ -26,10 +31,13 @@ def encode_clip(motion: SampledMotion, clip_format: ClipFormat) -> bytes:
         return encode_json_clip(motion)
     if clip_format is ClipFormat.PNG:
         from animator.preview.contact_sheet import encode_contact_sheet
+        from animator.preview.render import View
 
-        return encode_contact_sheet(motion)
+        return encode_contact_sheet(motion, View(camera=camera))
     if clip_format is ClipFormat.MP4:
-        from animator.preview.video import encode_mp4
+        from dataclasses import replace
 
-        return encode_mp4(motion)
+        from animator.preview.video import VIDEO_VIEW, encode_mp4
+
+        return encode_mp4(motion, replace(VIDEO_VIEW, camera=camera))
     raise ValueError(f"unknown clip format {clip_format!r}; formats: {', '.join(ClipFormat)}")

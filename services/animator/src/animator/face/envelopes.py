@@ -54,11 +54,12 @@ def brow_raise_curve(times_s: FloatArray, raises: tuple[BrowRaise, ...]) -> Floa
 def blink_curve(times_s: FloatArray, blinks: tuple[Blink, ...], shape: BlinkShape) -> FloatArray:
     """(T,) lid closure in [0, 1] of every blink, combined by max."""
     start = np.array([b.start_s for b in blinks], dtype=np.float64)
-    closing = np.array(
-        [shape.closing_s if b.closing_s is None else b.closing_s for b in blinks],
+    default_s = shape.closing_s + shape.closed_s + shape.opening_s
+    scale = np.array(
+        [1.0 if b.duration_s is None else b.duration_s / default_s for b in blinks],
         dtype=np.float64,
     )
     amplitude = np.array([b.amplitude for b in blinks], dtype=np.float64)
-    apex = start + closing
-    release = apex + shape.closed_s
-    return trapezoid(times_s, start, apex, release, release + shape.opening_s, amplitude)
+    apex = start + scale * shape.closing_s
+    release = apex + scale * shape.closed_s
+    return trapezoid(times_s, start, apex, release, release + scale * shape.opening_s, amplitude)

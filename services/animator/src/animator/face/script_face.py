@@ -1,47 +1,51 @@
 """The face of a gesture script, and a motion with its face attached.
 
-A script (contract 1.1) carries phonemes per word (`Word.phonemes`) and NOVA's plan for the
-face (`face.eyebrow_raises`, `face.blinks`); a 1.0 script has neither, and its clip gets a
-face at rest. The face is kinematic in every mode (`attach_face` works on any motion).
+A script of contract 1.1 carries phonemes per word (`Word.phonemes`) and NOVA's plan for the
+face (`face.eyebrow_raises`, `face.blinks`); a 1.0 script has neither, and its clip gets a face
+at rest. Affricates and diphthongs (symbols with `components` in the contract's inventory) are
+animated as their components in turn, each an equal share of the span, so that /aɪ/ opens then
+spreads and /pf/ closes the lips then tucks the lower one. The face is kinematic in every mode:
+`attach_face` works on any motion.
 """
 
 from __future__ import annotations
 
 from dataclasses import replace
-from typing import Any
+
+import numpy as np
 
 from animator.face.face_tracks import face_tracks
 from animator.face.segments import Blink, BrowRaise, FaceScript, PhonemeSegment
 from animator.motion.sampled import SampledMotion
+from gesture_schemas.phonemes import Phoneme, phoneme_inventory
 from gesture_schemas.script import GestureScript
 
 
-def _phonemes(script: GestureScript) -> tuple[PhonemeSegment, ...]:
-    out = []
-    for word in script.words:
-        for phoneme in getattr(word, "phonemes", None) or ():
-            out.append(
-                PhonemeSegment(
-                    phoneme.symbol, phoneme.start, phoneme.end, int(phoneme.stress or 0)
-                )
-            )
-    return tuple(out)
-
-
-def _brow_raise(event: Any) -> BrowRaise:
-    return BrowRaise(event.start, event.apex, event.release, event.end, event.amplitude)
-
-
-def _blink(event: Any) -> Blink:
-    return Blink(event.start, getattr(event, "closing", None), getattr(event, "amplitude", 1.0))
+def _segments(phoneme: Phoneme) -> list[PhonemeSegment]:
+    parts = phoneme_inventory().get(phoneme.symbol).components or (phoneme.symbol,)
+    edges = np.linspace(phoneme.start, phoneme.end, len(parts) + 1)
+    return [
+        PhonemeSegment(symbol, float(a), float(b), phoneme.stress)
+        for symbol, a, b in zip(parts, edges[:-1], edges[1:], strict=True)
+    ]
 
 
 def face_script(script: GestureScript) -> FaceScript:
     """What the script says about the face, as the animator's value objects."""
-    face = getattr(script, "face", None)
-    raises = tuple(_brow_raise(e) for e in getattr(face, "eyebrow_raises", ()) or ())
-    blinks = tuple(_blink(e) for e in getattr(face, "blinks", ()) or ())
-    return FaceScript(_phonemes(script), raises, blinks)
+    phonemes = tuple(
+        segment
+        for word in script.words
+        for phoneme in word.phonemes or ()
+        for segment in _segments(phoneme)
+    )
+    face = script.face
+    if face is None:
+        return FaceScript(phonemes)
+    raises = tuple(
+        BrowRaise(e.start, e.apex, e.release, e.end, e.amplitude) for e in face.eyebrow_raises
+    )
+    blinks = tuple(Blink(e.start, e.duration_s) for e in face.blinks)
+    return FaceScript(phonemes, raises, blinks)
 
 
 def attach_face(motion: SampledMotion, script: GestureScript) -> SampledMotion:

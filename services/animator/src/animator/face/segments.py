@@ -63,17 +63,22 @@ class BrowRaise:
 
 @dataclass(frozen=True)
 class Blink:
-    """A blink starting (eyelids begin to close) at `start_s`."""
+    """A blink: the lids begin to close at `start_s` and are open again `duration_s` later."""
 
     start_s: float
-    closing_s: float | None = None
-    """Closing time, seconds; None: the shapes' default (`face_shapes.json`)."""
+    duration_s: float | None = None
+    """Closing + closed + opening, seconds; None: the shapes' default (`face_shapes.json`),
+    whose phases are scaled in proportion when a duration is given."""
     amplitude: float = 1.0
     """1 closes the lids fully."""
 
     def __post_init__(self) -> None:
         if not math.isfinite(self.start_s):
             raise FaceInputError(f"blink start must be finite, got {self.start_s}")
+        if self.duration_s is not None and not (
+            math.isfinite(self.duration_s) and self.duration_s > 0
+        ):
+            raise FaceInputError(f"blink duration must be > 0 s, got {self.duration_s}")
         if not 0.0 <= self.amplitude <= 1.0:
             raise FaceInputError(f"blink amplitude must be in [0, 1], got {self.amplitude}")
 
