@@ -4,7 +4,8 @@
   time after speech analysis), median and p95;
 * kinematic: `realize_kinematic` + `encode_glb` of a 58 s script at 30 fps (that speech
   planned by NOVA, see `_bench_script`), timed together as one measurement (what
-  `POST /v1/clips` computes for a kinematic .glb);
+  `POST /v1/clips` computes for a kinematic .glb); and the same with and without the face
+  (`bench.face`);
 * dynamic: the animator's `bench_dynamic` (58 s simulated in MuJoCo: wall time, bare
   `mj_step` time for the same steps, and their ratio).
 
@@ -21,6 +22,7 @@ from typing import Any
 
 import numpy as np
 
+from bench.face import face_figures
 from bench.figures import Figure, Missing, Row
 
 PLANNING_TARGET_MS = 20.0
@@ -114,6 +116,7 @@ def kinematic_figures(repeats: int) -> list[Row]:
         Figure("kinematic_glb_p95_ms", f"{label}, p95",
                float(np.percentile(samples_ms, 95)), "ms", pinned=True),
         Figure("kinematic_glb_mb", f"  size of that .glb ({source})", size / 1e6, "MB"),
+        *face_figures(script, character, KINEMATIC_FPS, repeats),
         *_kinematic_parts(repeats),
     ]  # fmt: skip
 

@@ -30,6 +30,10 @@ from animator.face.segments import FaceInputError, PhonemeSegment
 from animator.quaternion import FloatArray
 
 
+FAR_S = 1000.0
+"""Distance given to window slots beyond the first or last segment (dominance exp(-1000 θ) = 0)."""
+
+
 @dataclass(frozen=True)
 class Segments:
     """The segments a clip's mouth is mixed from, rest segments included, in time order."""
@@ -61,22 +65,34 @@ def build_segments(
     after the last phoneme) tiled by rest segments of at most `rest_segment_max_s`."""
     tables = tables or coarticulation_tables()
     data = tables.data
-    spans: list[tuple[float, float, int]] = []
-    cursor = 0.0
-    for phoneme in phonemes:
-        try:
-            row = tables.row(phoneme.symbol)
-        except KeyError as error:
-            raise FaceInputError(str(error.args[0])) from None
-        if phoneme.start_s - cursor >= data.min_pause_s or (not spans and phoneme.start_s > 0):
-            spans += [(a, b, 0) for a, b in _rest_tiles(cursor, phoneme.start_s, data.rest_segment_max_s)]
-        spans.append((phoneme.start_s, phoneme.end_s, row))
-        cursor = max(cursor, phoneme.end_s)
-    end = max(duration_s, cursor)
-    if end > cursor or not spans:
-        spans += [(a, b, 0) for a, b in _rest_tiles(cursor, max(end, cursor + 1e-3), data.rest_segment_max_s)]
-    array = np.asarray([(a, b) for a, b, _ in spans], dtype=np.float64)
-    return Segments(array[:, 0], array[:, 1], np.asarray([r for _, _, r in spans], dtype=np.int64))
+    try:
+        rows = [tables.row(p.symbol) for p in phonemes]
+    except KeyError as error:
+        raise FaceInputError(str(error.args[0])) from None
+    starts = np.array([p.start_s for p in phonemes], dtype=np.float64)
+    ends = np.array([p.end_s for p in phonemes], dtype=np.float64)
+    last_end = float(ends.max()) if len(ends) else 0.0
+    # Pauses: [previous end, start] before each phoneme, and [last end, clip end] after them.
+    gap_from = np.concatenate(([0.0], ends))
+    gap_to = np.concatenate((starts, [max(duration_s, last_end + 1e-3)]))
+    gap = gap_to - gap_from
+    is_pause = gap >= data.min_pause_s
+    is_pause[0] |= gap[0] > 0  # the mouth rests before the first phoneme, however soon it comes
+    is_pause[-1] |= gap[-1] > 0
+    tiles = np.where(is_pause, np.maximum(1, np.ceil(gap / data.rest_segment_max_s - 1e-9)), 0)
+    tiles = tiles.astype(np.int64)
+    pause = np.repeat(np.arange(len(gap)), tiles)  # the gap each rest tile lies in
+    j = np.arange(len(pause)) - np.repeat(np.cumsum(tiles) - tiles, tiles)
+    step = gap[pause] / tiles[pause]
+    rest_start = gap_from[pause] + j * step
+    rest_end = np.where(j == tiles[pause] - 1, gap_to[pause], rest_start + step)
+    # Order: the rest tiles of gap k come right before phoneme k.
+    order_key = np.concatenate((pause - 0.5, np.arange(len(phonemes), dtype=np.float64)))
+    order = np.argsort(order_key, kind="stable")
+    all_start = np.concatenate((rest_start, starts))[order]
+    all_end = np.concatenate((rest_end, ends))[order]
+    all_rows = np.concatenate((np.zeros(len(pause), dtype=np.int64), np.asarray(rows, dtype=np.int64)))
+    return Segments(all_start, all_end, all_rows[order])
 
 
 def articulator_tracks(
@@ -89,31 +105,51 @@ def articulator_tracks(
     """F_p(t) at the given times. times_s: (T,) -> (T, P), P = len(tables.parameters).
 
     `window`: segments mixed on each side of a frame; -1 (default) the data's
-    `window_segments`, None every segment.
+    `window_segments`, None every segment. Segments whose centre lies before a frame are seen
+    with their carryover rate, the others with their anticipatory rate.
     """
     tables = tables or coarticulation_tables()
     t = np.asarray(times_s, dtype=np.float64)
     centres = segments.centre_s
     n = len(centres)
+    p = len(tables.parameters)
     if window == -1:
         window = tables.data.window_segments
-    if window is None or 2 * window >= n:
-        candidates = np.broadcast_to(np.arange(n), (len(t), n))
-        valid = np.ones(candidates.shape, dtype=bool)
+    if window is None:
+        tau = t[:, None] - centres[None, :]  # (T, N), > 0 after the centre
+        entry = tables.packed[segments.rows][None]  # (1, N, 5P)
+        log_alpha, theta_ant, theta_car, exponent, target = (
+            entry[..., k * p : (k + 1) * p] for k in range(5)
+        )
+        theta = np.where((tau < 0)[..., None], theta_ant, theta_car)
+        log_d = log_alpha - theta * np.abs(tau)[..., None] ** exponent
+        # Normalize in log space: far from every segment the dominances underflow, not their ratio.
+        d = np.exp(log_d - log_d.max(axis=1, keepdims=True))
+        return np.asarray((d * target).sum(axis=1) / d.sum(axis=1), dtype=np.float64)
+    # Frames lie between centres i-1 < t <= i: the `window` segments on either side, those
+    # before the frame (seen after their centre: carryover) then those at or after it.
+    nearest = np.searchsorted(centres, t)
+    candidates = nearest[:, None] + np.arange(-window, window)[None, :]  # (T, 2H)
+    valid = (candidates >= 0) & (candidates < n)
+    candidates = np.clip(candidates, 0, n - 1)
+    # float32 inside the window: half the memory traffic; the weights need 6 digits, not 15.
+    entry = tables.packed[segments.rows].astype(np.float32)[candidates]  # (T, 2H, 5P)
+    log_alpha, theta_ant, theta_car, exponent, target = (
+        entry[..., k * p : (k + 1) * p] for k in range(5)
+    )
+    theta = np.concatenate((theta_car[:, :window], theta_ant[:, window:]), axis=1)
+    # An invalid slot lies FAR_S away: its dominance is 0 next to any real segment's.
+    tau = np.where(valid, np.abs(t[:, None] - centres[candidates]), FAR_S).astype(np.float32)
+    tau = tau[..., None]
+    if tables.exponents_1_or_2:  # |tau|^c for c in {1, 2} without a general power
+        powered = tau + (exponent - 1.0) * (tau * tau - tau)
     else:
-        nearest = np.searchsorted(centres, t)
-        raw = nearest[:, None] + np.arange(-window, window)[None, :]
-        valid = (raw >= 0) & (raw < n)
-        candidates = np.clip(raw, 0, n - 1)
-    rows = segments.rows[candidates]  # (T, W)
-    tau = t[:, None] - centres[candidates]  # (T, W), > 0 after the centre
-    theta = np.where(
-        (tau < 0)[..., None], tables.theta_ant[rows], tables.theta_car[rows]
-    )  # (T, W, P)
-    log_d = np.log(tables.alpha[rows]) - theta * np.abs(tau)[..., None] ** tables.exponent[rows]
-    log_d = np.where(valid[..., None], log_d, -np.inf)
-    # Normalize in log space: far from every segment the dominances underflow, their ratio not.
-    d = np.exp(log_d - log_d.max(axis=1, keepdims=True))
+        powered = tau**exponent
+    log_d = log_alpha - theta * powered
+    # Normalize by the larger dominance of the two segments around the frame (the nearest in
+    # time): deep inside a long segment every dominance underflows, their ratio does not.
+    reference = log_d[:, window - 1 : window + 1].max(axis=1, keepdims=True)
+    d = np.exp(log_d - reference)
     return np.asarray(
-        np.sum(d * tables.targets[rows], axis=1) / np.sum(d, axis=1), dtype=np.float64
+        np.einsum("twp,twp->tp", d, target) / d.sum(axis=1), dtype=np.float64
     )

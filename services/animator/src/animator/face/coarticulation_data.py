@@ -118,6 +118,12 @@ class CoarticulationTables:
         self.theta_ant: FloatArray = np.array([[d.theta_anticipatory_per_s for d in row] for row in doms])
         self.theta_car: FloatArray = np.array([[d.theta_carryover_per_s for d in row] for row in doms])
         self.exponent: FloatArray = np.array([[d.c for d in row] for row in doms])
+        self.packed: FloatArray = np.concatenate(
+            (np.log(self.alpha), self.theta_ant, self.theta_car, self.exponent, self.targets),
+            axis=1,
+        )
+        """(S+1, 5P): log alpha, theta_ant, theta_car, c, target side by side (one gather)."""
+        self.exponents_1_or_2 = bool(np.all((self.exponent == 1.0) | (self.exponent == 2.0)))
 
     def row(self, symbol: str) -> int:
         """Table row of an IPA symbol (KeyError naming the known symbols)."""

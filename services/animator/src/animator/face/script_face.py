@@ -11,8 +11,7 @@ spreads and /pf/ closes the lips then tucks the lower one. The face is kinematic
 from __future__ import annotations
 
 from dataclasses import replace
-
-import numpy as np
+from functools import cache
 
 from animator.face.face_tracks import face_tracks
 from animator.face.segments import Blink, BrowRaise, FaceScript, PhonemeSegment
@@ -21,12 +20,25 @@ from gesture_schemas.phonemes import Phoneme, phoneme_inventory
 from gesture_schemas.script import GestureScript
 
 
+@cache
+def _components() -> dict[str, tuple[str, ...]]:
+    """Affricates and diphthongs of the contract's inventory -> their parts."""
+    return {p.symbol: p.components for p in phoneme_inventory().phonemes if p.components}
+
+
 def _segments(phoneme: Phoneme) -> list[PhonemeSegment]:
-    parts = phoneme_inventory().get(phoneme.symbol).components or (phoneme.symbol,)
-    edges = np.linspace(phoneme.start, phoneme.end, len(parts) + 1)
+    parts = _components().get(phoneme.symbol)
+    if parts is None:
+        return [PhonemeSegment(phoneme.symbol, phoneme.start, phoneme.end, phoneme.stress)]
+    step = (phoneme.end - phoneme.start) / len(parts)
     return [
-        PhonemeSegment(symbol, float(a), float(b), phoneme.stress)
-        for symbol, a, b in zip(parts, edges[:-1], edges[1:], strict=True)
+        PhonemeSegment(
+            symbol,
+            phoneme.start + i * step,
+            phoneme.end if i == len(parts) - 1 else phoneme.start + (i + 1) * step,
+            phoneme.stress,
+        )
+        for i, symbol in enumerate(parts)
     ]
 
 
