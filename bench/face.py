@@ -21,14 +21,15 @@ from bench.figures import Figure, Row
 
 FACE_OVERHEAD_TARGET_PCT = 10.0
 PHONEMES_PER_S = 12.0
-CYCLE = "h ɛ l ə w ɜ l d m a b i t ʊ k s p ɔ n f æ ʃ u ɹ ɪ ŋ z oː v".split()
+CYCLE_TEXT = "h ɛ l ə w ɜ l d m a b i t ʊ k s p ɔ n f æ ʃ u ɹ ɪ ŋ z oː v"
+"""The phonemes the stand-in cycles through (English sounds of every class)."""
 
 
 def _with_stand_in_face(script: Any) -> Any:
     from gesture_schemas.face import Blink, EyebrowRaise, FacePlan
     from gesture_schemas.phonemes import Phoneme
 
-    symbols = itertools.cycle(CYCLE)
+    symbols = itertools.cycle(CYCLE_TEXT.split())
     words = []
     for word in script.words:
         n = max(1, round((word.end - word.start) * PHONEMES_PER_S))

@@ -15,10 +15,16 @@ from animator.quaternion import FloatArray
 
 
 def timed(
-    symbols: list[str], start_s: float = 0.4, seed: int = 0, low_s: float = 0.06, high_s: float = 0.11
+    symbols: str | list[str],
+    start_s: float = 0.4,
+    seed: int = 0,
+    low_s: float = 0.06,
+    high_s: float = 0.11,
 ) -> tuple[PhonemeSegment, ...]:
-    """The symbols back to back from `start_s`, each 60-110 ms long (seeded); "_" followed by
-    a number of milliseconds, e.g. "_500", is a pause."""
+    """The symbols (a list, or a string split at spaces) back to back from `start_s`, each
+    60-110 ms long (seeded); "_" followed by milliseconds, e.g. "_500", is a pause."""
+    if isinstance(symbols, str):
+        symbols = symbols.split()
     rng = np.random.default_rng(seed)
     t = start_s
     out = []

@@ -3,6 +3,7 @@ fail if the dominance model, its data or the mapping to morph targets were wrong
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Callable
 
 import numpy as np
@@ -33,7 +34,7 @@ def _frame(t_s: float, fps: int) -> int:
 def test_lips_close_at_the_middle_of_every_bilabial_even_between_open_vowels(
     seed: int, fps: int, timed: Timed, lip_gap_m: LipGap
 ) -> None:
-    symbols = "a m a b ɑ p æ m a p ɑ b a m ɑ".split()
+    symbols = ["a", "m", "a", "b", "ɑ", "p", "æ", "m", "a", "p", "ɑ", "b", "a", "m", "ɑ"]
     phonemes = timed(symbols, seed=seed)
     tracks = face_tracks(FaceScript(phonemes), fps, _frame(phonemes[-1].end_s + 0.5, fps))
     gap = lip_gap_m(tracks.weights, tracks.target_names)
@@ -54,7 +55,7 @@ def test_lips_close_at_the_middle_of_every_bilabial_even_between_open_vowels(
 
 @pytest.mark.parametrize("seed", [0, 3])
 def test_jaw_opening_peaks_inside_each_open_vowel(seed: int, fps: int, timed: Timed) -> None:
-    symbols = "t a k s ɑ t d æ s k a n t ɑ k".split()
+    symbols = ["t", "a", "k", "s", "ɑ", "t", "d", "æ", "s", "k", "a", "n", "t", "ɑ", "k"]
     phonemes = timed(symbols, seed=seed)
     tracks = face_tracks(FaceScript(phonemes), fps, _frame(phonemes[-1].end_s + 0.5, fps))
     jaw = tracks.weight("jawOpen")
@@ -93,17 +94,15 @@ def test_rounding_anticipates_a_rounded_vowel_across_the_consonants_before_it(
     assert spread[k] < pucker[k] - 0.1
 
 
-def test_the_mouth_rests_in_pauses_of_300_ms_or_more(
-    fps: int, timed: Timed
-) -> None:
-    symbols = "b a m _300 s u p _500 m a t ɑ _1000 f ɔ m i".split()
+def test_the_mouth_rests_in_pauses_of_300_ms_or_more(fps: int, timed: Timed) -> None:
+    symbols = "b a m _300 s u p _500 m a t ɑ _1000 f ɔ m i"
     phonemes = timed(symbols)
     frames = _frame(phonemes[-1].end_s + 0.8, fps)
     tracks = face_tracks(FaceScript(phonemes), fps, frames)
     mouth = np.stack([tracks.weight(n) for n in MOUTH], axis=1)
     pauses = [
         (a.end_s, b.start_s)
-        for a, b in zip(phonemes, phonemes[1:], strict=False)
+        for a, b in itertools.pairwise(phonemes)
         if b.start_s - a.end_s >= 0.3 - 1e-9
     ]
     pauses += [(0.0, phonemes[0].start_s), (phonemes[-1].end_s, (frames - 1) / fps)]
@@ -132,7 +131,7 @@ def test_every_frame_mixes_the_same_as_the_whole_model(timed: Timed) -> None:
 
 
 def test_tracks_stay_within_the_targets_and_repeat_bit_for_bit(fps: int, timed: Timed) -> None:
-    phonemes = timed("h ɛ l o ʊ w ɜ l d _400 ʃ ʊ d θ ɪ ŋ k f ə s t".split(), seed=9)
+    phonemes = timed("h ɛ l o ʊ w ɜ l d _400 ʃ ʊ d θ ɪ ŋ k f ə s t", seed=9)
     frames = _frame(phonemes[-1].end_s + 0.3, fps)
     a = face_tracks(FaceScript(phonemes), fps, frames)
     b = face_tracks(FaceScript(phonemes), fps, frames)
@@ -144,7 +143,7 @@ def test_tracks_stay_within_the_targets_and_repeat_bit_for_bit(fps: int, timed: 
 
 
 def test_an_unknown_phoneme_is_refused_by_name(timed: Timed) -> None:
-    with pytest.raises(FaceInputError, match="'ʘ'.*known: "):
+    with pytest.raises(FaceInputError, match=r"'ʘ'.*known: "):
         face_tracks(FaceScript(timed(["a", "ʘ"])), 30, 30)
 
 

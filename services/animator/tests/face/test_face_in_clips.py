@@ -66,7 +66,9 @@ def test_the_articulator_table_covers_the_contracts_phoneme_inventory() -> None:
     assert table <= set(inventory.symbols())  # nothing the contract cannot send
 
 
-def test_the_script_drives_lips_brows_and_lids(script: GestureScript, motion: SampledMotion) -> None:
+def test_the_script_drives_lips_brows_and_lids(
+    script: GestureScript, motion: SampledMotion
+) -> None:
     face = motion.face
     assert face is not None and face.frame_count == motion.frame_count
     plan = script.face
@@ -103,7 +105,13 @@ def test_the_script_drives_lips_brows_and_lids(script: GestureScript, motion: Sa
 
 def test_a_1_0_script_gets_a_face_at_rest(script: GestureScript) -> None:
     bare = script.model_copy(
-        update={"face": None, "words": tuple(w.model_copy(update={"phonemes": None, "phoneme_source": None}) for w in script.words)}
+        update={
+            "face": None,
+            "words": tuple(
+                w.model_copy(update={"phonemes": None, "phoneme_source": None})
+                for w in script.words
+            ),
+        }
     )
     assert face_script(bare).phonemes == ()
     face = realize_kinematic(bare, load_character("jl"), fps=FPS, seed=3).face

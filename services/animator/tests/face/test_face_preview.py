@@ -34,6 +34,7 @@ def test_the_close_up_sees_the_mouth_open_and_the_lids_close() -> None:
     rest, jaw, blink = render_frames(
         _still(weights), np.arange(3), View(width_px=160, height_px=160, camera="face")
     ).astype(np.int64)
+
     def dark(image: np.ndarray) -> np.ndarray:  # the mouth's interior, the eyes, the brows
         return np.asarray(image.sum(axis=-1) < 300)
 

@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 import pygltflib
+from numpy.typing import NDArray
 
 from animator.export.frames import vectors_to_y_up
 from animator.face.face_mesh import MorphTargets
@@ -30,11 +31,13 @@ def add_morph_targets(
 ) -> tuple[dict[str, Any], bytes]:
     """The document (a JSON dict) and its padded binary buffer, with `targets` on every
     primitive of mesh `mesh_index` (a new dict; `gltf` is not changed)."""
-    index_type = pygltflib.UNSIGNED_SHORT if targets.vertex_count < 65536 else pygltflib.UNSIGNED_INT
+    index_type = (
+        pygltflib.UNSIGNED_SHORT if targets.vertex_count < 65536 else pygltflib.UNSIGNED_INT
+    )
     index_dtype = np.uint16 if index_type == pygltflib.UNSIGNED_SHORT else np.uint32
     index_blob = b""
     value_blob = b""
-    sparse: list[tuple[int, int, int, FloatArray]] = []
+    sparse: list[tuple[int, int, int, NDArray[np.float32]]] = []
     for offsets in targets.offsets_m:
         moved = np.flatnonzero(np.any(np.abs(offsets) > 1e-9, axis=1))
         values = vectors_to_y_up(offsets[moved]).astype(np.float32)
@@ -52,8 +55,9 @@ def add_morph_targets(
     accessors = list(gltf["accessors"])
     first = len(accessors)
     for count, index_offset, value_offset, values in sparse:
-        low = np.minimum(values.min(axis=0), 0.0) if count else np.zeros(3)
-        high = np.maximum(values.max(axis=0), 0.0) if count else np.zeros(3)
+        # min/max of every vertex's offset: the implicit zeros of the unmoved ones count.
+        low = np.minimum(values.min(axis=0, initial=0.0), 0.0)
+        high = np.maximum(values.max(axis=0, initial=0.0), 0.0)
         accessor: dict[str, Any] = {
             "componentType": _FLOAT,
             "count": targets.vertex_count,

@@ -19,7 +19,6 @@ exactly as written (a test checks that the two agree).
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -28,7 +27,6 @@ from numpy.typing import NDArray
 from animator.face.coarticulation_data import CoarticulationTables, coarticulation_tables
 from animator.face.segments import FaceInputError, PhonemeSegment
 from animator.quaternion import FloatArray
-
 
 FAR_S = 1000.0
 """Distance given to window slots beyond the first or last segment (dominance exp(-1000 θ) = 0)."""
@@ -48,12 +46,6 @@ class Segments:
     @property
     def centre_s(self) -> FloatArray:
         return np.asarray(0.5 * (self.start_s + self.end_s), dtype=np.float64)
-
-
-def _rest_tiles(start_s: float, end_s: float, max_s: float) -> list[tuple[float, float]]:
-    n = max(1, math.ceil((end_s - start_s) / max_s - 1e-9))
-    edges = np.linspace(start_s, end_s, n + 1)
-    return [(float(a), float(b)) for a, b in zip(edges[:-1], edges[1:], strict=True)]
 
 
 def build_segments(
@@ -91,7 +83,9 @@ def build_segments(
     order = np.argsort(order_key, kind="stable")
     all_start = np.concatenate((rest_start, starts))[order]
     all_end = np.concatenate((rest_end, ends))[order]
-    all_rows = np.concatenate((np.zeros(len(pause), dtype=np.int64), np.asarray(rows, dtype=np.int64)))
+    all_rows = np.concatenate(
+        (np.zeros(len(pause), dtype=np.int64), np.asarray(rows, dtype=np.int64))
+    )
     return Segments(all_start, all_end, all_rows[order])
 
 
@@ -150,6 +144,4 @@ def articulator_tracks(
     # time): deep inside a long segment every dominance underflows, their ratio does not.
     reference = log_d[:, window - 1 : window + 1].max(axis=1, keepdims=True)
     d = np.exp(log_d - reference)
-    return np.asarray(
-        np.einsum("twp,twp->tp", d, target) / d.sum(axis=1), dtype=np.float64
-    )
+    return np.asarray(np.einsum("twp,twp->tp", d, target) / d.sum(axis=1), dtype=np.float64)

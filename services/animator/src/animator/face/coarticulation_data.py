@@ -115,8 +115,12 @@ class CoarticulationTables:
         self.targets: FloatArray = np.asarray(targets, dtype=np.float64)
         doms = [[data.dominance(k, p) for p in data.parameters] for k in classes]
         self.alpha: FloatArray = np.array([[d.alpha for d in row] for row in doms])
-        self.theta_ant: FloatArray = np.array([[d.theta_anticipatory_per_s for d in row] for row in doms])
-        self.theta_car: FloatArray = np.array([[d.theta_carryover_per_s for d in row] for row in doms])
+        self.theta_ant: FloatArray = np.array(
+            [[d.theta_anticipatory_per_s for d in row] for row in doms]
+        )
+        self.theta_car: FloatArray = np.array(
+            [[d.theta_carryover_per_s for d in row] for row in doms]
+        )
         self.exponent: FloatArray = np.array([[d.c for d in row] for row in doms])
         self.packed: FloatArray = np.concatenate(
             (np.log(self.alpha), self.theta_ant, self.theta_car, self.exponent, self.targets),

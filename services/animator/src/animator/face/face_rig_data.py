@@ -1,4 +1,4 @@
-"""The authored face rig (`data/face/face_rig.json`): face parts and morph-target terms, validated."""
+"""The authored face rig (`data/face/face_rig.json`): face parts and morph-target terms."""
 
 from __future__ import annotations
 
@@ -99,9 +99,7 @@ class FaceRigData(_Strict):
                 if term.cancel is not None and term.cancel not in self.targets:
                     problems.append(f"targets[{target}]: cancels unknown target {term.cancel!r}")
         problems += [
-            f"mirror: {left!r} is not a target"
-            for left in self.mirror
-            if left not in self.targets
+            f"mirror: {left!r} is not a target" for left in self.mirror if left not in self.targets
         ]
         if problems:
             raise ValueError(f"{DATA_FILE}: " + "; ".join(problems))

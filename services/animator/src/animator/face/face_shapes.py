@@ -1,4 +1,6 @@
-"""How articulators, eyebrow raises and blinks drive the morph targets (`data/face/face_shapes.json`).
+"""How articulators, eyebrow raises and blinks drive the morph targets.
+
+The table is `data/face/face_shapes.json`.
 
 The targets carry ARKit blendshape names; `face_shapes()` loads and validates the table once.
 """
