@@ -93,3 +93,16 @@ def test_vrm_presets_bind_existing_targets() -> None:
     assert set(table.presets) <= set(VRM_PRESETS)
     names = set(face_morph_targets().names)
     assert all(set(binds) <= names for binds in table.presets.values())
+
+
+def test_the_documented_vrm_table_is_the_data() -> None:
+    import re
+    from pathlib import Path
+
+    doc = Path(__file__).parents[4] / "docs" / "face-animation.md"
+    rows = re.findall(r"^\| `(\w+)` \| (`.*) \|$", doc.read_text("utf-8"), flags=re.MULTILINE)
+    documented = {
+        preset: {name: float(w) for name, w in re.findall(r"`(\w+)` ([0-9.]+)", binds)}
+        for preset, binds in rows
+    }
+    assert documented == vrm_expression_table().presets
