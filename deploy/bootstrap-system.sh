@@ -24,6 +24,7 @@ TEST_PACKAGES=(
   docker.io       # tests/docker: the Docker engine that builds the images and runs the stack
   docker-compose  # tests/docker: Compose v1, used where the `docker compose` plugin is missing
   debootstrap     # tests/docker: the local base image (deploy/docker-base-image.sh)
+  chromium        # headless browser: three.js reads the face's morph targets (playwright-core drives it)
 )
 
 target="${1:-all}"
