@@ -191,3 +191,14 @@ async def test_same_request_same_bytes_and_dynamic_gets_the_same_face(
 @pytest.fixture
 def anyio_backend() -> str:
     return "asyncio"
+
+
+@pytest.mark.anyio
+async def test_get_face_names_the_targets_of_the_clips(
+    client: httpx.AsyncClient, script_document: dict[str, Any]
+) -> None:
+    face = (await client.get("/v1/face")).json()
+    clip = await client.post("/v1/clips", json={"script": script_document, "format": "json"})
+    assert face["target_names"] == clip.json()["face"]["target_names"]
+    assert face["vrm_presets"]["aa"]["jawOpen"] > 0
+    assert face["articulator_names"] == clip.json()["face"]["articulator_names"]

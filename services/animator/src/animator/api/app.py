@@ -13,7 +13,13 @@ from importlib.metadata import version
 
 from fastapi import APIRouter, FastAPI
 
-from animator.api import routes_characters, routes_clips, routes_lexicon, routes_mjcf
+from animator.api import (
+    routes_characters,
+    routes_clips,
+    routes_face,
+    routes_lexicon,
+    routes_mjcf,
+)
 from animator.settings import AnimatorSettings
 from service_common.app_factory import build_app
 
@@ -21,6 +27,7 @@ ROUTERS: tuple[APIRouter, ...] = (
     routes_characters.router,
     routes_mjcf.router,
     routes_lexicon.router,
+    routes_face.router,
     routes_clips.router,
 )
 """Every router the animator serves, in the order they appear in /docs."""

@@ -67,7 +67,7 @@ def clip_document(motion: SampledMotion) -> dict[str, Any]:
 def _face_document(face: FaceTracks) -> dict[str, Any]:
     return {
         "target_names": list(face.target_names),
-        "naming": "ARKit blendshapes (as VRM 1.0 presets: GET /v1/face)",
+        "naming": "ARKit blendshapes (their VRM 1.0 preset mapping: GET /v1/face)",
         "weights": _rounded(face.weights),
         "articulator_names": list(face.parameter_names),
         "articulators": _rounded(face.articulators),
