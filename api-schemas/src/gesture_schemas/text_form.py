@@ -47,8 +47,9 @@ Beyond the paper, so that render -> parse reproduces a script exactly: floats ar
 `repr` precision; `hold.time.start=` and `hold.position.*=` give an independent hold's start and
 position; header comments before the first block carry the script fields (`# speaker = "jl"`,
 `# generator = {...}`, `# language`, `# duration`, `# timing_source`, `# schema_version`, one
-`# word = {...}` per word, all JSON); and `# provenance.FIELD = JSON` carries provenance that the
-paper's comments cannot (source, scores, note, or a field whose companions are absent).
+`# word = {...}` per word (with its phonemes, contract 1.1), `# face = {...}` (the 1.1 face
+plan, which the paper's text form has no place for), all JSON); and `# provenance.FIELD =
+JSON` carries provenance that the paper's comments cannot (source, scores, note, or a field whose companions are absent).
 
 Reading is strict about structure and keys (unknown keys, duplicates, missing required data and
 invalid values are errors naming the line) and lenient about what the paper's own snippet
@@ -81,6 +82,7 @@ from gesture_schemas.enums import (
     RotationDirection,
     Trajectory,
 )
+from gesture_schemas.face import FacePlan
 from gesture_schemas.position import Position
 from gesture_schemas.script import (
     Generator,
@@ -113,7 +115,15 @@ _SEPARATOR = "#-----"
 _ELISION = "..."
 _POSITION_FIELDS = ("2h_distance", "height", "distance", "radial", "inclination")
 _PROVENANCE_FIELDS = tuple(Provenance.model_fields)
-_HEADER_FIELDS = ("schema_version", "speaker", "generator", "language", "duration", "timing_source")
+_HEADER_FIELDS = (
+    "schema_version",
+    "speaker",
+    "generator",
+    "language",
+    "duration",
+    "timing_source",
+    "face",
+)
 
 
 class TextScriptError(ValueError):
@@ -224,6 +234,8 @@ def render_text_script(script: GestureScript) -> str:
     out.append(f"# duration = {_num(script.duration)}")
     out.append(f"# timing_source = {_json(script.timing_source)}")
     out += [f"# word = {_json(word.model_dump(mode='json'))}" for word in script.words]
+    if script.face is not None:
+        out.append(f"# face = {_json(script.face.model_dump(mode='json'))}")
     out += ["", "BEGIN_BODY_ROTATIONS"]
     out += [
         f"{_INDENT}ROTATE_BODY {e.direction.value} {_num(e.start)}" for e in script.body_rotations
@@ -780,4 +792,9 @@ def _script(
     for name in ("schema_version", "timing_source"):
         if name in header:
             fields[name] = header[name][0]
+    if "face" in header:
+        raw, line = header["face"]
+        if not isinstance(raw, dict):
+            raise TextScriptError(line, "the face header must be a JSON object")
+        fields["face"] = _build(line, "face", FacePlan, raw)
     return _build(first_line, "script", GestureScript, fields)

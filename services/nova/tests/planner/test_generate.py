@@ -11,6 +11,7 @@ import pytest
 
 from gesture_schemas.enums import PhaseStructure
 from gesture_schemas.script import GestureScript
+from nova.phonetics import with_phonemes
 from nova.planner.bench import BENCH_PHRASES, bench_speech, synthetic_profile
 from nova.planner.generate import generate_script, plan
 from nova.planner.lexicon import gesture_lexicon
@@ -102,7 +103,7 @@ def test_generated_scripts_follow_the_rules(seed, profile, speech_maker, analyze
     ]
     for speech, lookup, prof in cases:
         trace = plan(speech, prof, lookup, seed=seed)
-        check(trace, assemble_script(trace, speech, speaker=prof.speaker), prof)
+        check(trace, assemble_script(trace, speaker=prof.speaker), prof)
 
 
 def test_every_phase_structure_is_reachable(profile, speech_maker, analyzer) -> None:
@@ -121,7 +122,7 @@ def test_rate_and_weights_are_per_request_options(profile, speech_maker, analyze
     speech = speech_maker(DENSE, word_s=0.25, gap_s=0.02, pause_s=0.3)
     few = GenerationOptions(gesture_rate_per_min=4.0)
     trace = plan(speech, profile, analyzer, seed=1, options=few)
-    check(trace, assemble_script(trace, speech, speaker="fixture"), profile, rate_per_min=4.0)
+    check(trace, assemble_script(trace, speaker="fixture"), profile, rate_per_min=4.0)
     assert len(trace.selected) == desired_count(4.0, speech.duration)
     strict = plan(
         speech, profile, analyzer, seed=1, options=GenerationOptions(creation_threshold=0.45)
@@ -144,7 +145,8 @@ def test_text_without_semantic_tags_gives_a_script_without_units(
 ) -> None:
     speech = speech_maker(["the cat sat on the mat", "it was a dog"])
     script = generate_script(speech, profile, analyzer, seed=4)
-    assert script.units == () and script.words == speech.words
+    # The words are echoed, with the G2P phonemes the face was planned on.
+    assert script.units == () and script.words == with_phonemes(speech).words
     assert script.duration == speech.duration
 
 
@@ -154,7 +156,7 @@ def test_sampled_selection_is_valid_and_seeded(profile, speech_maker, analyzer) 
     runs = {}
     for seed in range(8):
         trace = plan(speech, profile, analyzer, seed=seed, options=options)
-        check(trace, assemble_script(trace, speech, speaker="fixture"), profile)
+        check(trace, assemble_script(trace, speaker="fixture"), profile)
         runs[seed] = tuple((s.lexeme, s.arc) for s in trace.selected)
     again = plan(speech, profile, analyzer, seed=3, options=options)
     assert tuple((s.lexeme, s.arc) for s in again.selected) == runs[3]

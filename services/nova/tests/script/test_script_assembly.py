@@ -11,6 +11,7 @@ import pytest
 
 from gesture_schemas.script import GestureScript
 from gesture_schemas.text_form import parse_text_script, render_text_script
+from nova.phonetics import with_phonemes
 from nova.planner.bench import BENCH_PHRASES, bench_speech, synthetic_profile
 from nova.planner.generate import generate_script, plan
 from nova.planner.lookup_analyzer import LookupAnalyzer
@@ -27,13 +28,14 @@ def test_generator_names_nova_its_version_and_the_seed(small_profile) -> None:
     assert script.generator.version == version("nova")
     assert script.generator.seed == 42
     assert script.speaker == small_profile.speaker and script.language == "en"
-    assert script.words == bench_speech().words and script.timing_source == "estimated"
+    assert script.words == with_phonemes(bench_speech()).words
+    assert script.timing_source == "estimated"
 
 
 def test_every_gesture_says_why_it_exists(small_profile) -> None:
     speech = bench_speech()
     trace = plan(speech, small_profile, ANALYZER, seed=5)
-    script = assemble_script(trace, speech, speaker="fixture")
+    script = assemble_script(trace, speaker="fixture")
     planned = [g for unit in trace.units for g in unit.gestures]
     assert script.gestures()
     for gesture, p in zip(script.gestures(), planned, strict=True):

@@ -13,6 +13,7 @@ from fastapi import FastAPI
 from gesture_schemas.problem import PROBLEM_MEDIA_TYPE
 from gesture_schemas.script import GestureScript
 from nova.api.app import create_app
+from nova.phonetics import with_phonemes
 from nova.settings import NovaSettings
 from nova.speech_input import FORMATS
 
@@ -58,6 +59,11 @@ REQUESTS: dict[str, dict[str, Any]] = {
     },
     "text": {
         "format": "text",
+        "language": "en",
+        "document": "The Empire's sinister agents pursued Princess Leia. She raced home.",
+    },
+    "espeak": {
+        "format": "espeak",
         "language": "en",
         "document": "The Empire's sinister agents pursued Princess Leia. She raced home.",
     },
@@ -136,7 +142,8 @@ async def test_every_format_plans_a_script(client: httpx.AsyncClient, name: str)
     assert response.status_code == 200, response.text
     script = GestureScript.model_validate_json(response.content)
     converted, report = run(speech)
-    assert script.words == converted.words  # the script echoes the converted words
+    # The script echoes the converted words, with G2P phonemes where the input had none.
+    assert script.words == with_phonemes(converted).words
     assert script.timing_source == converted.timing_source  # estimated for markup and text
     assert response.headers["x-speech-format"] == speech["format"]
     assert response.headers["x-timing-source"] == converted.timing_source

@@ -20,6 +20,7 @@ from nova.api import (
     routes_recreations,
     routes_scripts,
     routes_speakers,
+    routes_speech,
 )
 from nova.settings import NovaSettings
 from service_common.app_factory import build_app
@@ -28,6 +29,7 @@ ROUTERS: tuple[APIRouter, ...] = (
     routes_speakers.router,
     routes_lexicon.router,
     routes_scripts.router,
+    routes_speech.router,
     routes_recreations.router,
     routes_animate.router,
 )

@@ -7,6 +7,9 @@ else the packaged `SpeechAnalyzer` (the one profiles are built with, §4.2).
 Errors: contract validation 422 (with JSON pointers), more words or a longer speech than the
 settings allow 413, unknown speaker 404 (listing the known ones), unsupported language 422
 (listing the supported ones), an `Accept` that allows neither JSON nor the text form 406.
+
+Headers: the speech input's (`X-Speech-Format`, `X-Timing-Source`, ...) and `X-Phoneme-Source`
+(where the words' phonemes came from: vendor, espeak, g2p, 'mixed; …' with counts, or none).
 """
 
 from __future__ import annotations
@@ -23,6 +26,8 @@ from gesture_schemas.speech import TaggedSpeech
 from gesture_schemas.text_form import TEXT_SCRIPT_MEDIA_TYPE, render_text_script
 from nova.api.examples import SCRIPT_EXAMPLES
 from nova.api.routes_speakers import get_profile_store
+from nova.phonetics import phoneme_source_summary
+from nova.phonetics.errors import PhoneticsError, UnsupportedPhoneticsLanguageError
 from nova.planner.analysis import Analyzer
 from nova.planner.content_words import primary_language
 from nova.planner.errors import PlanningError
@@ -40,6 +45,7 @@ from service_common.errors import (
 
 JSON_MEDIA_TYPE: Final = "application/json"
 OFFERED_MEDIA_TYPES: Final = (JSON_MEDIA_TYPE, TEXT_SCRIPT_MEDIA_TYPE)
+PHONEME_SOURCE_HEADER: Final = "X-Phoneme-Source"
 
 
 class LanguageAnalyzer(Analyzer, Protocol):
@@ -136,7 +142,7 @@ def get_speech_analyzer(request: Request) -> LanguageAnalyzer:
     return analyzer
 
 
-def _check_limits(speech: TaggedSpeech, settings: NovaSettings) -> None:
+def check_limits(speech: TaggedSpeech, settings: NovaSettings) -> None:
     max_words = settings.max_words
     if len(speech.words) > max_words:
         raise ContentTooLargeError(
@@ -187,7 +193,7 @@ def create_script(
     """
     media_type = _accepted_media_type(accept)
     speech, speech_report = tagged_speech_for(body.speech)
-    _check_limits(speech, request.app.state.settings)
+    check_limits(speech, request.app.state.settings)
     profile = get_profile_store(request).get(body.speaker)
     analyzer = get_speech_analyzer(request)
     supported = tuple(analyzer.supported_languages)
@@ -206,14 +212,25 @@ def create_script(
         raise GenerationFailedError(
             f"Speaker {body.speaker!r} cannot be used for generation: {error}"
         ) from error
+    except UnsupportedPhoneticsLanguageError as error:
+        raise UnprocessableError(
+            f"{error.detail} Send options.face = 'none' to plan without a face.",
+            supported=list(error.supported),
+        ) from error
+    except PhoneticsError as error:
+        raise GenerationFailedError(f"Phonemes for the face failed: {error.detail}") from error
+    headers = {
+        **speech_report.headers(),
+        PHONEME_SOURCE_HEADER: phoneme_source_summary(script.words),
+    }
     if media_type == TEXT_SCRIPT_MEDIA_TYPE:
         return Response(
             content=render_text_script(script),
             media_type=f"{TEXT_SCRIPT_MEDIA_TYPE}; charset=utf-8",
-            headers=speech_report.headers(),
+            headers=headers,
         )
     return Response(
         content=script.model_dump_json(),
         media_type=JSON_MEDIA_TYPE,
-        headers=speech_report.headers(),
+        headers=headers,
     )

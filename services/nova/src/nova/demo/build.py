@@ -52,7 +52,7 @@ def build_speaker_profile(
     spec: SpeakerSpec, corpus: AnnotatedCorpus, analyzer: SpeechAnalyzer
 ) -> GestureProfile:
     """The shipped profile of a demo speaker: the builder's profile of its corpus, with the
-    profile id, display name, description and rotation rules of ``speakers.json``."""
+    profile id, display name, description, rotation rules and face style of ``speakers.json``."""
     return build_profile(
         corpus,
         analyzer=analyzer,
@@ -61,6 +61,7 @@ def build_speaker_profile(
             display_name=spec.display_name,
             description=spec.description,
             rotation_rules=spec.rotation_rules,
+            face=spec.face,
         ),
     )
 

@@ -21,6 +21,7 @@ from typing import Self
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from gesture_schemas.enums import Distance, Handedness, Height, Inclination, Radial
+from gesture_schemas.face import FaceStyle
 from gesture_schemas.lexemes import check_lexeme
 
 HANDEDNESS_ORDER: tuple[Handedness, ...] = (Handedness.BOTH, Handedness.RH, Handedness.LH)
@@ -174,6 +175,7 @@ class SpeakerSpec(SpecModel):
     text_file: str
     seed: int = Field(ge=0)
     rotation_rules: str
+    face: FaceStyle = Field(description="Face style (paper §6: JL pronounced, MR less salient).")
     table_v: TableV
     table_i_percent: dict[str, float] = Field(description="Table I row, for the report.")
     unit_sizes: dict[int, int] = Field(description="Units with 1..6 gestures (Table I × units).")

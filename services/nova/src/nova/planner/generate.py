@@ -9,9 +9,13 @@ The four stages of §5 on the generation graph of §5.1, then head and body rota
     units      = form_units(specified, graph, θ_unit)                           §5.2.3
     planned    = plan_units(...)                                                §5.2.4
     rotations  = plan_rotations(rule set of the profile, graph, rng)            §5.3
+    face       = plan_face(words, accented words, head rotations, style, rng)  §6
+
+With `options.face == "plan"` the words first get their phonemes (`nova.phonetics`: those of
+the speech input, else G2P); the face plan (eyebrow raises, blinks) follows the rotations.
 
 Every random choice draws from one `numpy.random.Generator` seeded with `seed`, in this
-order: selection and handedness (only when sampling), unit planning, rotations.
+order: selection and handedness (only when sampling), unit planning, rotations, face.
 """
 
 from __future__ import annotations
@@ -20,10 +24,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from gesture_schemas.face import FacePlan
 from gesture_schemas.lexemes import lexeme_registry
 from gesture_schemas.profile import GestureProfile
 from gesture_schemas.script import GestureScript, RotationEvent
 from gesture_schemas.speech import TaggedSpeech
+from nova.face import face_rules, face_style, plan_face
+from nova.phonetics import with_phonemes
+from nova.planner.accents import accented_words
 from nova.planner.analysis import Analyzer
 from nova.planner.creation import create_frames
 from nova.planner.frames import CandidateFrame, SelectedFrame, SpecifiedFrame
@@ -44,6 +52,7 @@ class GenerationTrace:
     """Every stage's output of one generation, for provenance, tests and debugging."""
 
     seed: int
+    speech: TaggedSpeech
     graph: GenerationGraph
     candidates: tuple[CandidateFrame, ...]
     selected: tuple[SelectedFrame, ...]
@@ -53,6 +62,7 @@ class GenerationTrace:
     dropped: tuple[DroppedGesture, ...]
     body_rotations: tuple[RotationEvent, ...]
     head_rotations: tuple[RotationEvent, ...]
+    face: FacePlan | None = None
 
 
 def specify(
@@ -92,7 +102,10 @@ def plan(
         ProfileMismatchError: the profile uses lexemes the gesture lexicon lacks.
         UnknownRuleSetError: the profile names an unknown rotation rule set.
         Whatever `analyzer.analyze` raises (an unsupported language, say).
+        UnsupportedPhoneticsLanguageError: a face for a language without G2P.
     """
+    if options.face == "plan":
+        speech = with_phonemes(speech)
     rng = np.random.default_rng(seed)
     lexicon = gesture_lexicon()
     rules = rule_set(profile.rotation_rules) if options.rotations else None
@@ -131,8 +144,14 @@ def plan(
     context = PlanningContext(graph=graph, profile=profile, rng=rng)
     units = plan_units(context, formed)
     body, head = plan_rotations(rules, graph, rng) if rules is not None else ((), ())
+    face = None
+    if options.face == "plan":
+        face_data = face_rules()
+        accented = accented_words(graph, content_words_only=face_data.eyebrows.content_words_only)
+        face = plan_face(graph.words, accented, head, face_style(profile), rng, face_data)
     return GenerationTrace(
         seed=seed,
+        speech=speech,
         graph=graph,
         candidates=candidates,
         selected=selected,
@@ -142,6 +161,7 @@ def plan(
         dropped=tuple(context.dropped),
         body_rotations=body,
         head_rotations=head,
+        face=face,
     )
 
 
@@ -157,4 +177,4 @@ def generate_script(
     from nova.script.assemble import assemble_script
 
     trace = plan(speech, profile, analyzer, seed=seed, options=options)
-    return assemble_script(trace, speech, speaker=profile.speaker)
+    return assemble_script(trace, speaker=profile.speaker)

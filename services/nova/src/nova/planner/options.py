@@ -102,6 +102,14 @@ class GenerationOptions(BaseModel):
         description="θ_unit in s (§5.2.3): units closer than this merge; absent: the profile's.",
     )
     rotations: bool = Field(default=True, description="Generate head and body rotations (§5.3).")
+    face: Literal["plan", "none"] = Field(
+        default="plan",
+        description=(
+            "'plan' (paper §6): give every word its phonemes (those of the speech input, else "
+            "G2P in the word's span) and plan eyebrow raises and blinks in the speaker's face "
+            "style into the script's `face` (contract 1.1). 'none': no phonemes added, no face."
+        ),
+    )
 
     @model_validator(mode="after")
     def _weights_not_all_zero(self) -> Self:

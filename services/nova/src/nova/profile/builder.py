@@ -47,6 +47,7 @@ from pydantic import ValidationError
 
 from gesture_schemas.corpus import SPEAKER_ID_PATTERN, AnnotatedCorpus
 from gesture_schemas.enums import Handedness
+from gesture_schemas.face import FaceStyle
 from gesture_schemas.profile import (
     SEQUENCE_START,
     GestureProfile,
@@ -98,6 +99,8 @@ class BuilderOptions:
     sequence_start: where bigram sequences start ('^'): once at the corpus start (the
         contract's definition) or at every unit.
     default_*: retraction thresholds used when the corpus lacks the poses (§5.2.4 gives none).
+    face: the face style (paper §6) written into the profile; None: none (the planner then
+        uses its neutral style).
     """
 
     speaker: str | None = None
@@ -108,6 +111,7 @@ class BuilderOptions:
     sequence_start: Literal["corpus", "unit"] = "corpus"
     default_clasped_below_s: float = DEFAULT_CLASPED_BELOW_S
     default_in_pockets_above_s: float = DEFAULT_IN_POCKETS_ABOVE_S
+    face: FaceStyle | None = None
 
 
 def canonical_corpus_bytes(corpus: AnnotatedCorpus) -> bytes:
@@ -202,6 +206,7 @@ def build_profile(
             ),
             theta_unit=options.theta_unit_s,
             rotation_rules=options.rotation_rules,
+            face=options.face,
             gesture_db=samples,
         )
     except ValidationError as error:

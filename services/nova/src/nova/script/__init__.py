@@ -1,6 +1,6 @@
 """Writing the generation graph out as a GestureScript v1 (§5.3): units, rotations, provenance.
 
-assemble_script(trace, speech, speaker=...) -> GestureScript     (assemble)
+assemble_script(trace, speaker=...) -> GestureScript     (assemble)
 gesture_provenance(gesture, graph) -> Provenance                 (provenance)
 request_seed(speaker, speech, options) -> int                    (seed)
 """

@@ -6,7 +6,6 @@ from importlib.metadata import PackageNotFoundError, version
 from typing import TYPE_CHECKING, Final
 
 from gesture_schemas.script import Generator, Gesture, GestureScript, GestureUnit, Retraction
-from gesture_schemas.speech import TaggedSpeech
 from nova.planner.graph import GenerationGraph
 from nova.planner.unit_planning import PlannedGesture, PlannedUnit
 from nova.script.provenance import gesture_provenance
@@ -48,9 +47,11 @@ def contract_unit(unit: PlannedUnit, graph: GenerationGraph) -> GestureUnit:
     )
 
 
-def assemble_script(trace: GenerationTrace, speech: TaggedSpeech, *, speaker: str) -> GestureScript:
-    """The script of `trace` for `speech`, produced by NOVA with `trace.seed`."""
+def assemble_script(trace: GenerationTrace, *, speaker: str) -> GestureScript:
+    """The script of `trace` (its speech, with the phonemes the face was planned on), produced
+    by NOVA with `trace.seed`."""
     graph = trace.graph
+    speech = trace.speech
     return GestureScript(
         speaker=speaker,
         generator=Generator(name=GENERATOR_NAME, version=generator_version(), seed=trace.seed),
@@ -61,4 +62,5 @@ def assemble_script(trace: GenerationTrace, speech: TaggedSpeech, *, speaker: st
         body_rotations=trace.body_rotations,
         head_rotations=trace.head_rotations,
         units=tuple(contract_unit(unit, graph) for unit in trace.units),
+        face=trace.face,
     )

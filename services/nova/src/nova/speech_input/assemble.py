@@ -80,7 +80,21 @@ def _contract_word(word: SourceWord, previous_end_s: float) -> Word:
     # Within the tolerance check_times allows, start at the previous end so that the contract's
     # own (equally tolerant) check can never see an overlap.
     start_s = max(word.start_s, previous_end_s)
-    return Word(text=word.text, start=start_s, end=max(word.end_s, start_s))
+    end_s = max(word.end_s, start_s)
+    if not word.phonemes:
+        return Word(text=word.text, start=start_s, end=end_s)
+    # The same shift for the phonemes, which must stay inside the word.
+    phonemes = tuple(
+        p.model_copy(update={"start": max(p.start, start_s), "end": max(p.end, start_s)})
+        for p in word.phonemes
+    )
+    return Word(
+        text=word.text,
+        start=start_s,
+        end=end_s,
+        phonemes=phonemes,
+        phoneme_source=word.phoneme_source,
+    )
 
 
 def assemble(

@@ -14,6 +14,8 @@ is a `TimeSpan` and Python's a `timedelta`, read from their string forms by
   or ``!`` end an utterance and ``,`` adds a pause mark; a Sentence event starts a new
   utterance.
 * Offsets must not go backwards (events in the order they fired).
+* `visemes` (VisemeReceived events, optional) give the words their phonemes
+  (`nova.speech_input.visemes`); their offsets must not go backwards either.
 """
 
 from __future__ import annotations
@@ -21,11 +23,13 @@ from __future__ import annotations
 from dataclasses import replace
 from typing import Literal
 
+from nova.phonetics.data_files import viseme_data
 from nova.speech_input.duration_model import word_duration_s
 from nova.speech_input.errors import MalformedDocumentError, TimeOrderError
 from nova.speech_input.punctuation import split_token
 from nova.speech_input.request import AzureBoundary, AzureInput
 from nova.speech_input.source_words import AdaptedDocument, SourceWord
+from nova.speech_input.visemes import VisemeMark, attach_visemes
 
 TICKS_PER_S = 10_000_000
 """Azure's audio offsets and durations count 100-nanosecond ticks."""
@@ -122,4 +126,29 @@ def azure_words(request: AzureInput) -> AdaptedDocument:
         estimated = round(word.start_s + word_duration_s(word.text, request.language), 3)
         words[open_end] = replace(word, end_s=estimated, interpolated=True)
         notes.append(f"{word.label}: no duration; its end is estimated")
+    if request.visemes:
+        marks = _viseme_marks(request)
+        return AdaptedDocument(
+            words=attach_visemes(words, marks, request.language), notes=tuple(notes)
+        )
     return AdaptedDocument(words=tuple(words), notes=tuple(notes))
+
+
+def _viseme_marks(request: AzureInput) -> list[VisemeMark]:
+    table = viseme_data().azure
+    marks: list[VisemeMark] = []
+    events = request.visemes or []
+    for index, event in enumerate(events):
+        pointer = f"/visemes/{index}"
+        if index and event.audio_offset < events[index - 1].audio_offset:
+            raise TimeOrderError(
+                f"viseme event {index} (id {event.viseme_id}) at audioOffset "
+                f"{event.audio_offset} ticks comes after viseme event {index - 1} at "
+                f"{events[index - 1].audio_offset} ticks: times go backwards",
+                pointer=f"{pointer}/audioOffset",
+            )
+        symbol = None if event.viseme_id == table.silence else table.symbols[str(event.viseme_id)]
+        marks.append(
+            VisemeMark(event.audio_offset / TICKS_PER_S, symbol, f"viseme event {index}", pointer)
+        )
+    return marks

@@ -11,9 +11,11 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from gesture_schemas.speech import TaggedSpeech
+from nova.phonetics.espeak_engine import EspeakSynthesis
 from nova.speech_input.assemble import assemble
 from nova.speech_input.azure import azure_words
 from nova.speech_input.elevenlabs import elevenlabs_words
+from nova.speech_input.espeak import espeak_document, espeak_words
 from nova.speech_input.markup import markup_words
 from nova.speech_input.mfa_json import mfa_json_words
 from nova.speech_input.openai_transcript import openai_words
@@ -24,6 +26,7 @@ from nova.speech_input.report import AdapterReport
 from nova.speech_input.request import (
     AzureInput,
     ElevenLabsInput,
+    EspeakInput,
     MarkupInput,
     MfaJsonInput,
     OpenAIInput,
@@ -51,6 +54,7 @@ _ADAPTERS: dict[type, Callable[..., AdaptedDocument]] = {
     MfaJsonInput: mfa_json_words,
     MarkupInput: markup_words,
     TextInput: text_words,
+    EspeakInput: espeak_words,
 }
 
 
@@ -112,3 +116,22 @@ def convert(request: SpeechInputRequest | TaggedSpeech) -> tuple[TaggedSpeech, A
         language=request.language,
         options=request.options,
     )
+
+
+def synthesize_speech(
+    request: EspeakInput,
+) -> tuple[TaggedSpeech, AdapterReport, EspeakSynthesis]:
+    """`convert` for the espeak format, keeping the synthesized audio (for `POST /v1/speech`).
+
+    Raises:
+        SpeechInputError: see `nova.speech_input.espeak.espeak_document`.
+        EspeakUnavailableError: libespeak-ng is missing (a server fault).
+    """
+    read = espeak_document(request)
+    speech, report = assemble(
+        read.document,
+        format_name=request.format,
+        language=request.language,
+        options=request.options,
+    )
+    return speech, report, read.synthesis

@@ -13,6 +13,8 @@
     ├── TextMismatchError               a mark's text differs from the input text at its offsets
     ├── TimeOrderError                  a time goes backwards, or an end precedes its start
     ├── OverlapError                    two words overlap in time
+    ├── VisemeMismatchError             a vendor viseme stream does not fit the words: a mark
+    │                                   outside every word, a word without a mark (names both)
     ├── UnknownTierError                no words tier of that name; lists the tiers present
     ├── UnsupportedLanguageError        no speaking rate / word lists; lists the languages known
     └── SpeechInputDataError            a packaged data file is invalid (a server fault, not the
@@ -58,6 +60,10 @@ class TimeOrderError(SpeechInputError):
 
 class OverlapError(SpeechInputError):
     """Two consecutive words overlap in time."""
+
+
+class VisemeMismatchError(SpeechInputError):
+    """Vendor viseme marks that do not fit the words (a mark in no word, a word with none)."""
 
 
 class UnknownTierError(SpeechInputError):

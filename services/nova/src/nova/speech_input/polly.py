@@ -11,6 +11,10 @@ absent for visemes) and ``value``. Rules:
   viseme; the document's last word ends at its last viseme (a ``sil`` viseme's time, else that
   time plus `polly_last_viseme_s`). Without visemes, the last word's end comes from the duration
   model and the report lists it as filled in.
+* Viseme marks give the words their phonemes (`nova.speech_input.visemes`: each mark inside
+  a word, each word with a mark, else 422 naming them); a viseme value Polly does not document
+  counts as the inventory's IPA symbol of that name, else it is a `MalformedDocumentError`
+  listing the known ones.
 * Word marks whose value is an SSML tag (``<break time="300ms"/>``) are pauses, not words.
 * A sentence mark between two words is an utterance boundary; the text between a word and the
   next supplies its trailing punctuation; SSML ``<emphasis>`` around a word marks it emphasized.
@@ -29,6 +33,8 @@ from itertools import accumulate, pairwise
 
 from pydantic import ValidationError
 
+from gesture_schemas.phonemes import canonical_symbol
+from nova.phonetics.data_files import viseme_data
 from nova.speech_input.data_files import timing_data
 from nova.speech_input.duration_model import TIME_DECIMALS, word_duration_s
 from nova.speech_input.errors import (
@@ -41,6 +47,7 @@ from nova.speech_input.punctuation import split_token
 from nova.speech_input.request import PollyInput, PollyMark
 from nova.speech_input.source_words import AdaptedDocument, SourceWord
 from nova.speech_input.ssml import check_well_formed, element_ranges
+from nova.speech_input.visemes import VisemeMark, attach_visemes
 
 MS_PER_S = 1000.0
 SILENCE_VISEME = "sil"
@@ -257,4 +264,36 @@ def polly_words(request: PollyInput) -> AdaptedDocument:
                 interpolated=estimated[position],
             )
         )
+    viseme_marks = _viseme_marks(marks)
+    if viseme_marks:
+        return AdaptedDocument(
+            words=attach_visemes(words, viseme_marks, request.language), notes=tuple(notes)
+        )
     return AdaptedDocument(words=tuple(words), notes=tuple(notes))
+
+
+def _viseme_marks(marks: Sequence[_Mark]) -> list[VisemeMark]:
+    table = viseme_data().polly
+    found: list[VisemeMark] = []
+    for item in marks:
+        mark = item.mark
+        if mark.type != "viseme":
+            continue
+        if mark.value == table.silence:
+            symbol = None
+        elif mark.value in table.symbols:
+            symbol = table.symbols[mark.value]
+        else:
+            # Some voices report visemes beyond the documented English set ('n'); one that is
+            # an inventory symbol is taken as that symbol.
+            try:
+                symbol = canonical_symbol(mark.value)
+            except ValueError:
+                known = ", ".join([table.silence, *table.symbols])
+                raise MalformedDocumentError(
+                    f"{item.label}: viseme {mark.value!r} is neither one of Polly's visemes "
+                    f"({known}) nor an IPA symbol of the inventory",
+                    pointer=item.pointer,
+                ) from None
+        found.append(VisemeMark(mark.time / MS_PER_S, symbol, item.label, item.pointer))
+    return found

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from gesture_schemas.problem import FieldError
 from gesture_schemas.speech import TaggedSpeech
+from nova.phonetics.errors import EspeakUnavailableError
 from nova.speech_input.convert import convert
 from nova.speech_input.errors import SpeechInputDataError, SpeechInputError, UnknownTierError
 from nova.speech_input.report import AdapterReport
@@ -25,6 +26,20 @@ class SpeechInputDataFaultError(ServiceError):
 
     status = 500
     title = "Speech input data invalid"
+
+
+class SpeechSynthesizerMissingError(ServiceError):
+    """libespeak-ng cannot be loaded: the server's fault (install the Debian package)."""
+
+    status = 500
+    title = "Speech synthesizer unavailable"
+
+
+def synthesizer_problem(error: EspeakUnavailableError) -> ServiceError:
+    """The problem for a missing espeak-ng: a 500 saying what to install."""
+    return SpeechSynthesizerMissingError(
+        f"The espeak speech format needs espeak-ng on the server: {error.detail}"
+    )
 
 
 def speech_problem(error: SpeechInputError, prefix: str = SPEECH_POINTER) -> ServiceError:
@@ -52,3 +67,5 @@ def tagged_speech_for(
         return convert(speech)
     except SpeechInputError as error:
         raise speech_problem(error, prefix) from error
+    except EspeakUnavailableError as error:
+        raise synthesizer_problem(error) from error

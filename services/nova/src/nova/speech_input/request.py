@@ -192,11 +192,30 @@ class AzureBoundary(_Vendor):
     )
 
 
+class AzureViseme(_Vendor):
+    """One `VisemeReceived` event: `audioOffset` in ticks and `visemeId` 0–21 (0: silence)."""
+
+    audio_offset: Ticks = Field(
+        validation_alias=AliasChoices("audioOffset", "audio_offset", "AudioOffset")
+    )
+    viseme_id: int = Field(
+        ge=0,
+        le=21,
+        validation_alias=AliasChoices("visemeId", "viseme_id", "VisemeId"),
+        description="Azure's viseme id, 0 (silence) to 21.",
+    )
+
+
 class AzureInput(_Input):
-    """Azure Speech SDK `WordBoundary` events in the order they fired."""
+    """Azure Speech SDK `WordBoundary` events in the order they fired, and optionally the
+    `VisemeReceived` events of the same synthesis (phonemes, `phoneme_source` 'vendor')."""
 
     format: Literal["azure"]
     document: list[AzureBoundary]
+    visemes: list[AzureViseme] | None = Field(
+        default=None,
+        description="VisemeReceived events in the order they fired; absent: no phonemes.",
+    )
 
 
 # --- ElevenLabs -----------------------------------------------------------------------------
@@ -332,6 +351,21 @@ class TextInput(_Input):
     document: str = Field(min_length=1, max_length=100_000)
 
 
+class EspeakInput(_Input):
+    """Plain text NOVA speaks with espeak-ng: the synthesizer's own word and phoneme events
+    become the timings (measured, not a duration model) and every word's phonemes
+    (`phoneme_source` 'espeak'). `POST /v1/speech` returns the matching WAV as well."""
+
+    format: Literal["espeak"]
+    document: str = Field(min_length=1, max_length=20_000, description="The text to speak.")
+    rate_wpm: int = Field(
+        default=175,
+        ge=80,
+        le=450,
+        description="Speaking rate in words per minute (espeak-ng's default 175).",
+    )
+
+
 class TaggedInput(_Ours):
     """A TaggedSpeech wrapped like the other formats; `options.structure='auto'` fills in
     utterances and information structure when it has neither."""
@@ -353,6 +387,7 @@ SpeechInputRequest: TypeAlias = Annotated[
     | MfaJsonInput
     | MarkupInput
     | TextInput
+    | EspeakInput
     | TaggedInput,
     Field(discriminator="format"),
 ]
@@ -368,6 +403,7 @@ FORMATS: tuple[str, ...] = (
     "mfa-json",
     "markup",
     "text",
+    "espeak",
     "tagged",
 )
 """Every `format` value, in the order of the union."""
@@ -383,6 +419,7 @@ _MEMBERS = (
     MfaJsonInput,
     MarkupInput,
     TextInput,
+    EspeakInput,
     TaggedInput,
 )
 

@@ -9,6 +9,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Literal
 
+from gesture_schemas.phonemes import Phoneme, PhonemeSource
+
 
 @dataclass(frozen=True)
 class SourceWord:
@@ -27,6 +29,9 @@ class SourceWord:
         rheme: inside ``[ … ]`` (True) or outside (False) when the document marks rhemes;
             None when it does not.
         interpolated: its times were not in the document and were filled in.
+        phonemes: its phonemes with absolute times (contract 1.1), when the document has them
+            (espeak-ng events, vendor visemes); empty otherwise.
+        phoneme_source: where `phonemes` came from; None without phonemes.
     """
 
     text: str
@@ -39,6 +44,8 @@ class SourceWord:
     emphasized: bool = False
     rheme: bool | None = None
     interpolated: bool = False
+    phonemes: tuple[Phoneme, ...] = ()
+    phoneme_source: PhonemeSource | None = None
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,109 @@
+"""Blinks at the speaker's rate, drawn to phrase boundaries and large head turns.
+
+A renewal process proposes blink times: the first uniformly in one mean interval, then
+intervals drawn from a gamma distribution with mean `60 / blink_rate_per_min` s and shape
+`interval_shape` (more regular than a Poisson process, as blinking is). A proposal within
+`snap_window_s` of an anchor moves onto the nearest one, a large head turn before a phrase
+boundary: a head turn of at least `large_head_turn_steps` gaze steps (of left, left-front,
+front, right-front, right) blinks at its start; a phrase boundary (a word followed by a pause
+of at least `phrase_boundary_min_pause_s`, or the last word) blinks at the word's end. Each
+anchor takes one blink; a blink starting less than `min_interval_s` after the previous one is
+dropped. Draws: one uniform, then one gamma per proposal, from the request's generator.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from gesture_schemas.enums import RotationDirection
+from gesture_schemas.face import Blink, BlinkReason, FaceStyle
+from gesture_schemas.script import RotationEvent
+from gesture_schemas.speech import Word
+from nova.face.rules import BlinkRules
+
+GAZE_ORDER = (
+    RotationDirection.LEFT,
+    RotationDirection.LEFT_FRONT,
+    RotationDirection.FRONT,
+    RotationDirection.RIGHT_FRONT,
+    RotationDirection.RIGHT,
+)
+"""Gaze directions left to right: a turn's size is the difference of their positions."""
+TIME_DECIMALS = 6
+
+
+def phrase_boundaries_s(words: Sequence[Word], min_pause_s: float) -> tuple[float, ...]:
+    """End times (s) of words followed by a pause of at least `min_pause_s`, and the last."""
+    ends = [
+        words[i].end
+        for i in range(len(words) - 1)
+        if words[i + 1].start - words[i].end >= min_pause_s
+    ]
+    return (*ends, words[-1].end) if words else ()
+
+
+def large_head_turns_s(
+    head_rotations: Sequence[RotationEvent], min_steps: int
+) -> tuple[float, ...]:
+    """Start times (s) of head turns of at least `min_steps` gaze steps (from front at 0)."""
+    position = GAZE_ORDER.index(RotationDirection.FRONT)
+    found = []
+    for event in head_rotations:
+        target = GAZE_ORDER.index(event.direction)
+        if abs(target - position) >= min_steps:
+            found.append(event.start)
+        position = target
+    return tuple(found)
+
+
+def _nearest(anchors: list[float], time_s: float, window_s: float) -> int | None:
+    if not anchors:
+        return None
+    distances = np.abs(np.asarray(anchors) - time_s)
+    best = int(np.argmin(distances))
+    return best if distances[best] <= window_s else None
+
+
+def plan_blinks(
+    words: Sequence[Word],
+    head_rotations: Sequence[RotationEvent],
+    style: FaceStyle,
+    rules: BlinkRules,
+    *,
+    duration_s: float,
+    rng: np.random.Generator,
+) -> tuple[Blink, ...]:
+    """The blinks over [0, duration_s] (rules in the module docstring)."""
+    if style.blink_rate_per_min <= 0.0 or duration_s <= 0.0:
+        return ()
+    mean_s = 60.0 / style.blink_rate_per_min
+    scale_s = mean_s / rules.interval_shape
+    turns = list(large_head_turns_s(head_rotations, rules.large_head_turn_steps))
+    boundaries = list(phrase_boundaries_s(words, rules.phrase_boundary_min_pause_s))
+    blinks: list[Blink] = []
+    previous_start_s = -np.inf
+    proposal_s = float(rng.uniform(0.0, mean_s))
+    while proposal_s < duration_s:
+        start_s, reason, taken = proposal_s, BlinkReason.SPONTANEOUS, None
+        for anchors, anchor_reason in (
+            (turns, BlinkReason.HEAD_TURN),
+            (boundaries, BlinkReason.PHRASE_BOUNDARY),
+        ):
+            index = _nearest(anchors, proposal_s, rules.snap_window_s)
+            if index is not None:
+                start_s, reason, taken = anchors[index], anchor_reason, (anchors, index)
+                break
+        if start_s >= previous_start_s + rules.min_interval_s:
+            blinks.append(
+                Blink(
+                    start=round(start_s, TIME_DECIMALS), duration_s=rules.duration_s, reason=reason
+                )
+            )
+            previous_start_s = start_s
+            if taken is not None:
+                del taken[0][taken[1]]
+        proposal_s += float(rng.gamma(rules.interval_shape, scale_s))
+    blinks.sort(key=lambda b: b.start)
+    return tuple(blinks)
