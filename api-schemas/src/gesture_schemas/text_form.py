@@ -49,7 +49,8 @@ position; header comments before the first block carry the script fields (`# spe
 `# generator = {...}`, `# language`, `# duration`, `# timing_source`, `# schema_version`, one
 `# word = {...}` per word (with its phonemes, contract 1.1), `# face = {...}` (the 1.1 face
 plan, which the paper's text form has no place for), all JSON); and `# provenance.FIELD =
-JSON` carries provenance that the paper's comments cannot (source, scores, note, or a field whose companions are absent).
+JSON` carries provenance that the paper's comments cannot (source, scores, note, or a field
+whose companions are absent).
 
 Reading is strict about structure and keys (unknown keys, duplicates, missing required data and
 invalid values are errors naming the line) and lenient about what the paper's own snippet
