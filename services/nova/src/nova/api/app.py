@@ -17,6 +17,7 @@ from nova.animator_client import open_animator_client
 from nova.api import (
     routes_animate,
     routes_lexicon,
+    routes_phonemes,
     routes_recreations,
     routes_scripts,
     routes_speakers,
@@ -30,6 +31,7 @@ ROUTERS: tuple[APIRouter, ...] = (
     routes_lexicon.router,
     routes_scripts.router,
     routes_speech.router,
+    routes_phonemes.router,
     routes_recreations.router,
     routes_animate.router,
 )
