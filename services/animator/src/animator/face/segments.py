@@ -10,9 +10,15 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from service_common.errors import UnprocessableError
 
-class FaceInputError(ValueError):
-    """Phonemes, raises or blinks that cannot be animated (unordered, non-finite, unknown)."""
+
+class FaceInputError(UnprocessableError):
+    """Phonemes, raises or blinks that cannot be animated (unordered, non-finite, unknown): a
+    422 problem when it reaches the HTTP layer. The contract already refuses most of these; this
+    guards the core for callers that build the value objects themselves."""
+
+    title = "Face Cannot Be Animated"
 
 
 @dataclass(frozen=True)
