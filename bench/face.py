@@ -1,7 +1,8 @@
 """The face's share of the kinematic 58 s realize + encode (issue: at most 10 % more).
 
 The same script is realized and encoded as .glb with and without the face, alternating in one
-run (so both see the same machine state); the figure is the ratio of the medians. The face needs
+run (so both see the same machine state); the figure is the ratio of the medians, and also of
+the best times (less sensitive to other load on a shared machine). The face needs
 phonemes: the benchmark script's own when NOVA planned them, else (a script of contract 1.0)
 a stand-in filled in here: every word's span split evenly among a fixed cycle of English
 phonemes, about 12 per second, with an eyebrow raise every 4 s and a blink every 3.5 s. The
@@ -71,6 +72,7 @@ def face_figures(script: Any, character: Any, fps: int, repeats: int) -> list[Ro
             encode_glb(realize_kinematic(script, character, fps=fps, seed=seed, face=face))
             samples[face].append((time.perf_counter() - start) * 1000.0)
     with_face, without = statistics.median(samples[True]), statistics.median(samples[False])
+    best_ratio = min(samples[True]) / min(samples[False])
     label = f"  kinematic {script.duration:.0f} s → .glb"
     return [
         Figure("kinematic_glb_face_median_ms",
@@ -78,6 +80,8 @@ def face_figures(script: Any, character: Any, fps: int, repeats: int) -> list[Ro
                pinned=True),
         Figure("kinematic_glb_no_face_median_ms", f"{label} without the face, median", without,
                "ms", pinned=True),
-        Figure("face_overhead_pct", "  the face's share: with / without − 1",
+        Figure("face_overhead_pct", "  the face's share: with / without − 1 (medians)",
                100.0 * (with_face / without - 1.0), "%", FACE_OVERHEAD_TARGET_PCT, pinned=True),
+        Figure("face_overhead_best_pct", "  the same from the best of each (robust to load)",
+               100.0 * (best_ratio - 1.0), "%", pinned=True),
     ]  # fmt: skip
