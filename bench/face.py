@@ -59,7 +59,7 @@ def face_figures(script: Any, character: Any, fps: int, repeats: int) -> list[Ro
     from animator.planning.realize import realize_kinematic
 
     has_phonemes = any(w.phonemes for w in script.words)
-    source = "the script's phonemes" if has_phonemes else "stand-in phonemes"
+    source = "phonemes from the script" if has_phonemes else "stand-in phonemes"
     if not has_phonemes:
         script = _with_stand_in_face(script)
     phoneme_count = sum(len(w.phonemes or ()) for w in script.words)
