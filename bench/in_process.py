@@ -20,6 +20,7 @@ import numpy as np
 from bench.figures import Figure, Row
 
 PLANNING_TARGET_MS = 20.0
+FACE_OVERHEAD_TARGET_PERCENT = 10.0
 KINEMATIC_TARGET_MS = 50.0
 DYNAMIC_TARGET_S = 1.0
 DYNAMIC_RATIO_TARGET = 1.3
@@ -39,6 +40,30 @@ def planning_figures(repeats: int) -> list[Row]:
         Figure("planning_p95_ms", f"{label}, p95", result["p95_ms"], "ms", pinned=True),
         Figure("analysis_median_ms", "  speech analysis of it (not in the budget), median",
                result["analysis_median_ms"], "ms", pinned=True),
+        *_face_figures(result),
+    ]  # fmt: skip
+
+
+def _face_figures(result: dict[str, float]) -> list[Row]:
+    """The face's share of planning (issue 12), from the same run as the planning figures."""
+    none_ms = result["no_face_median_ms"]
+    given_ms = result["face_given_phonemes_median_ms"]
+    default_ms = result["median_ms"]
+    return [
+        Figure("planning_no_face_median_ms", "  planning without the face (face='none'), median",
+               none_ms, "ms", pinned=True),
+        Figure("planning_face_given_phonemes_median_ms",
+               "  planning with eyebrows+blinks, phonemes given, median", given_ms, "ms",
+               pinned=True),
+        Figure("face_overhead_percent", "  eyebrows+blinks over planning without the face",
+               100.0 * (given_ms - none_ms) / none_ms, "%", FACE_OVERHEAD_TARGET_PERCENT,
+               pinned=True),
+        Figure("face_g2p_overhead_percent",
+               "  G2P phonemes (warm cache)+eyebrows+blinks over planning without",
+               100.0 * (default_ms - none_ms) / none_ms, "%", FACE_OVERHEAD_TARGET_PERCENT,
+               pinned=True),
+        Figure("g2p_cold_median_ms", "  G2P phonemes of the speech alone, cold cache, median",
+               result["g2p_cold_median_ms"], "ms", pinned=True),
     ]  # fmt: skip
 
 

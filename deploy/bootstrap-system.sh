@@ -15,6 +15,7 @@ set -euo pipefail
 COMMON_PACKAGES=(
 )
 NOVA_PACKAGES=(
+  espeak-ng  # the 'espeak' speech format, POST /v1/speech and G2P phonemes for the face (libespeak-ng via ctypes)
 )
 ANIMATOR_PACKAGES=(
   libosmesa6  # offscreen OpenGL on the CPU for the png/mp4 previews (pyrender, PYOPENGL_PLATFORM=osmesa)

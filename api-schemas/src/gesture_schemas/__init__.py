@@ -57,6 +57,7 @@ from gesture_schemas.phonemes import (
     PhonemeInventory,
     PhonemeSource,
     canonical_symbol,
+    phoneme_entry,
     phoneme_inventory,
 )
 from gesture_schemas.position import Position
@@ -156,5 +157,6 @@ __all__ = [
     "check_schema_version",
     "lexeme_names",
     "lexeme_registry",
+    "phoneme_entry",
     "phoneme_inventory",
 ]

@@ -119,6 +119,23 @@ def phoneme_inventory() -> PhonemeInventory:
 
 
 @cache
+def _entry_table() -> dict[str, PhonemeEntry]:
+    inventory = phoneme_inventory()
+    table = {p.symbol: p for p in inventory.phonemes}
+    table.update({alias: table[target] for alias, target in inventory.aliases.items()})
+    return table
+
+
+def phoneme_entry(symbol: str) -> PhonemeEntry:
+    """The inventory entry of a symbol or alias, by table lookup (planners ask for the entry
+    of every phoneme of a speech). KeyError names the valid symbols."""
+    try:
+        return _entry_table()[symbol]
+    except KeyError:
+        raise KeyError(unknown_symbol_message(symbol)) from None
+
+
+@cache
 def _symbol_table() -> dict[str, str]:
     inventory = phoneme_inventory()
     table = {s: s for s in inventory.symbols()}
@@ -171,7 +188,7 @@ class Phoneme(ContractModel):
 
     @property
     def entry(self) -> PhonemeEntry:
-        return phoneme_inventory().get(self.symbol)
+        return phoneme_entry(self.symbol)
 
 
 def check_phonemes_in_word(

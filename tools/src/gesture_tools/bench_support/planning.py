@@ -6,6 +6,11 @@ The speech is `gesture_tools.synthetic.speech.bench_speech` (58 s, ~150 words), 
 with the real `SpeechAnalyzer`; the timed part is everything after analysis (graph, creation,
 selection, handedness, handshape, units, unit planning, rotations and the contract
 GestureScript), which is what the ≤ 20 ms budget is about. Analysis is timed separately.
+
+The face (issue 12), in the same run, interleaved per seed: planning with `face="none"`, with
+the default face (G2P phonemes from espeak-ng's phonemizer, warm cache, then eyebrows and
+blinks), with the face on a speech whose words already carry their phonemes (the face planning
+alone), and the G2P step by itself with a cold cache (a speech of words never seen before).
 """
 
 from __future__ import annotations
@@ -17,8 +22,10 @@ from collections.abc import Sequence
 
 from gesture_schemas.profile import GestureProfile
 from gesture_tools.synthetic.speech import bench_speech
+from nova.phonetics import g2p, with_phonemes
 from nova.planner.analysis import AnalysisLike, Analyzer
 from nova.planner.generate import generate_script
+from nova.planner.options import GenerationOptions
 from nova.profile.shipped import shipped_profiles
 from nova.speech import SpeechAnalyzer
 
@@ -49,8 +56,9 @@ class _Precomputed:
 def bench_generation(repeats: int = 50) -> dict[str, float]:
     """Median and 95th percentile in ms of planning the benchmark speech, over `repeats`.
 
-    Keys: median_ms, p95_ms (planning after analysis), analysis_median_ms, words,
-    duration_s, gestures (of the last run).
+    Keys: median_ms, p95_ms (planning after analysis, default options: with the face),
+    analysis_median_ms, words, duration_s, gestures (of the last run); no_face_median_ms,
+    face_given_phonemes_median_ms, g2p_cold_median_ms (see the module docstring).
     """
     speech = bench_speech()
     profile, _ = bench_profile()
@@ -62,13 +70,30 @@ def bench_generation(repeats: int = 50) -> dict[str, float]:
         analysis = analyzer.analyze(texts, speech.language)
         analysis_ms.append((time.perf_counter() - t0) * 1e3)
     fixed = _Precomputed(analysis)
-    generate_script(speech, profile, fixed, seed=0)  # warm caches (data files, imports)
+    no_face = GenerationOptions(face="none")
+    phonemized = with_phonemes(speech)
+    for options in (no_face, GenerationOptions()):  # warm caches (data files, imports)
+        generate_script(speech, profile, fixed, seed=0, options=options)
     planning_ms: list[float] = []
+    no_face_ms: list[float] = []
+    given_ms: list[float] = []
+    g2p_cold_ms: list[float] = []
     gestures = 0
     for seed in range(repeats):
         t0 = time.perf_counter()
+        generate_script(speech, profile, fixed, seed=seed, options=no_face)
+        t1 = time.perf_counter()
         script = generate_script(speech, profile, fixed, seed=seed)
-        planning_ms.append((time.perf_counter() - t0) * 1e3)
+        t2 = time.perf_counter()
+        generate_script(phonemized, profile, fixed, seed=seed)
+        t3 = time.perf_counter()
+        g2p.clear_cache()
+        with_phonemes(speech)
+        t4 = time.perf_counter()
+        no_face_ms.append((t1 - t0) * 1e3)
+        planning_ms.append((t2 - t1) * 1e3)
+        given_ms.append((t3 - t2) * 1e3)
+        g2p_cold_ms.append((t4 - t3) * 1e3)
         gestures = len(script.gestures())
     ordered = sorted(planning_ms)
     p95 = ordered[min(len(ordered) - 1, round(0.95 * (len(ordered) - 1)))]
@@ -79,6 +104,9 @@ def bench_generation(repeats: int = 50) -> dict[str, float]:
         "words": float(len(speech.words)),
         "duration_s": speech.duration,
         "gestures": float(gestures),
+        "no_face_median_ms": statistics.median(no_face_ms),
+        "face_given_phonemes_median_ms": statistics.median(given_ms),
+        "g2p_cold_median_ms": statistics.median(g2p_cold_ms),
     }
 
 

@@ -13,6 +13,7 @@ dropped. Draws: one uniform, then one gamma per proposal, from the request's gen
 
 from __future__ import annotations
 
+from bisect import bisect_left
 from collections.abc import Sequence
 
 import numpy as np
@@ -59,11 +60,14 @@ def large_head_turns_s(
 
 
 def _nearest(anchors: list[float], time_s: float, window_s: float) -> int | None:
-    if not anchors:
-        return None
-    distances = np.abs(np.asarray(anchors) - time_s)
-    best = int(np.argmin(distances))
-    return best if distances[best] <= window_s else None
+    """Index of the anchor (sorted) nearest to `time_s` within `window_s`, else None."""
+    right = bisect_left(anchors, time_s)
+    near = [
+        (abs(anchors[i] - time_s), i)
+        for i in (right - 1, right)
+        if 0 <= i < len(anchors) and abs(anchors[i] - time_s) <= window_s
+    ]
+    return min(near)[1] if near else None
 
 
 def plan_blinks(
@@ -80,8 +84,8 @@ def plan_blinks(
         return ()
     mean_s = 60.0 / style.blink_rate_per_min
     scale_s = mean_s / rules.interval_shape
-    turns = list(large_head_turns_s(head_rotations, rules.large_head_turn_steps))
-    boundaries = list(phrase_boundaries_s(words, rules.phrase_boundary_min_pause_s))
+    turns = sorted(large_head_turns_s(head_rotations, rules.large_head_turn_steps))
+    boundaries = sorted(phrase_boundaries_s(words, rules.phrase_boundary_min_pause_s))
     blinks: list[Blink] = []
     previous_start_s = -np.inf
     proposal_s = float(rng.uniform(0.0, mean_s))

@@ -14,7 +14,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from gesture_schemas.phonemes import phoneme_inventory
+from gesture_schemas.phonemes import phoneme_entry
 from gesture_schemas.speech import Word
 from nova.face.rules import EyebrowRules
 
@@ -39,8 +39,7 @@ def _syllable(word: Word, rules: EyebrowRules) -> tuple[int | None, float, float
     phonemes = word.phonemes
     if not phonemes:
         return None, word.start, word.end
-    inventory = phoneme_inventory()
-    vowels = [i for i, p in enumerate(phonemes) if inventory.get(p.symbol).kind == "vowel"]
+    vowels = [i for i, p in enumerate(phonemes) if phoneme_entry(p.symbol).kind == "vowel"]
     if not vowels:
         return None, word.start, word.end
     stressed = [i for i in vowels if phonemes[i].stress in rules.qualifying_stress]

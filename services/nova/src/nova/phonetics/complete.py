@@ -41,7 +41,14 @@ def with_phonemes(speech: TaggedSpeech) -> TaggedSpeech:
             phones = ()
         phonemes = spread(phones, word.start, word.end)
         if phonemes:
-            word = word.model_copy(update={"phonemes": phonemes, "phoneme_source": "g2p"})
+            # The phonemes lie inside the word by construction: no re-validation per word.
+            word = Word.model_construct(
+                text=word.text,
+                start=word.start,
+                end=word.end,
+                phonemes=phonemes,
+                phoneme_source="g2p",
+            )
         words.append(word)
     return speech.model_copy(update={"words": tuple(words), "schema_version": "1.1"})
 

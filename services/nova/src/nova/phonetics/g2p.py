@@ -33,3 +33,8 @@ def word_phones(word: str, language: str) -> tuple[Phone, ...]:
         IpaError: espeak-ng printed a symbol outside the inventory.
     """
     return _phones(word, voice_for(language, needed_for="G2P"))
+
+
+def clear_cache() -> None:
+    """Forget every cached transcription (for benchmarks of a speech never seen before)."""
+    _phones.cache_clear()

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 from functools import cache
 from typing import Final
 
-from gesture_schemas.phonemes import Stress, canonical_symbol, phoneme_inventory
+from gesture_schemas.phonemes import Stress, canonical_symbol, phoneme_entry, phoneme_inventory
 from nova.phonetics.data_files import espeak_data
 from nova.phonetics.errors import IpaError
 
@@ -86,7 +86,7 @@ def phone_symbols(name: str) -> tuple[str, ...]:
 
 
 def is_vowel(symbol: str) -> bool:
-    return phoneme_inventory().get(symbol).kind == "vowel"
+    return phoneme_entry(symbol).kind == "vowel"
 
 
 def voice_symbols(name: str, voice: str) -> tuple[str, ...]:

@@ -12,10 +12,11 @@ of vowels, else primary stress on the longest vowel when the word has a stress a
 from __future__ import annotations
 
 from collections.abc import Sequence
+from functools import lru_cache
 
 import numpy as np
 
-from gesture_schemas.phonemes import Phoneme, Stress, phoneme_inventory
+from gesture_schemas.phonemes import Phoneme, Stress, phoneme_entry
 from nova.phonetics.data_files import duration_data
 from nova.phonetics.ipa import Phone, is_vowel
 
@@ -23,20 +24,27 @@ TIME_DECIMALS = 6
 """Phoneme times are rounded to the microsecond, so their JSON is short and exact."""
 
 
-def _weights(phones: Sequence[Phone]) -> np.ndarray:
+def _weights(phones: Sequence[Phone]) -> list[float]:
     data = duration_data()
-    inventory = phoneme_inventory()
-    weights = np.empty(len(phones), dtype=np.float64)
-    for i, phone in enumerate(phones):
-        entry = inventory.get(phone.symbol)
+    weights = []
+    for phone in phones:
+        entry = phoneme_entry(phone.symbol)
         weight = data.inherent_ms[entry.phoneme_class]
         if entry.kind == "vowel":
             if phone.symbol.endswith("ː"):
                 weight *= data.long_vowel_factor
             if phone.stress:
                 weight *= data.stressed_vowel_factor
-        weights[i] = weight
+        weights.append(weight)
     return weights
+
+
+@lru_cache(maxsize=65_536)
+def _fractions(phones: tuple[Phone, ...]) -> tuple[float, ...]:
+    """Cumulative duration fractions of the phones, shape (P + 1,), from 0 to 1."""
+    weights = _weights(phones)
+    total = sum(weights)
+    return (0.0, *(float(x) for x in np.cumsum(weights) / total))
 
 
 def spread(phones: Sequence[Phone], start_s: float, end_s: float) -> tuple[Phoneme, ...]:
@@ -48,17 +56,16 @@ def spread(phones: Sequence[Phone], start_s: float, end_s: float) -> tuple[Phone
     """
     if not phones:
         return ()
-    weights = _weights(phones)
-    edges = start_s + (end_s - start_s) * np.concatenate(([0.0], np.cumsum(weights))) / np.sum(
-        weights
-    )
-    edges = np.round(edges, TIME_DECIMALS)
+    span_s = end_s - start_s
+    edges = [round(start_s + span_s * f, TIME_DECIMALS) for f in _fractions(tuple(phones))]
     edges[0], edges[-1] = start_s, end_s
+    # Built without re-validation: symbols come from the inventory, the edges increase and
+    # lie in the span by construction (this runs for every word of every request).
     return tuple(
-        Phoneme(
+        Phoneme.model_construct(
             symbol=phone.symbol,
-            start=float(edges[i]),
-            end=float(max(edges[i + 1], edges[i])),
+            start=edges[i],
+            end=max(edges[i + 1], edges[i]),
             stress=phone.stress,
         )
         for i, phone in enumerate(phones)
