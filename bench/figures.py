@@ -31,7 +31,8 @@ class Figure:
 
 @dataclass(frozen=True)
 class Missing:
-    """A figure that could not be measured, and why (a component not in this build)."""
+    """A figure that could not be measured, and why (its measurement failed, or the services of
+    the HTTP figures did not start)."""
 
     label: str
     reason: str

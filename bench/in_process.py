@@ -49,11 +49,9 @@ def _bench_script() -> tuple[Any, str]:
     """A 58 s script to realize, and where it came from.
 
     NOVA's benchmark speech (shipped jl profile) planned with `selection="sample"` and the
-    first seed whose script uses only animated lexemes (`gesture_tools.evaluation.animatable`;
-    with the paper's `map` selection the seed does not change the lexemes, and jl's always
-    include one the animator does not model). If no seed of `SEED_SEARCH` gives one, the busy
-    58 s script of the dynamic benchmark (`gesture_tools.bench_support.dynamic.busy_script`,
-    the appendix unit tiled).
+    first seed of `SEED_SEARCH` whose script the animator can realize
+    (`gesture_tools.evaluation.animatable`; with NOVA's default `lexemes: "animated"` that is
+    the first seed).
     """
     from gesture_tools.bench_support.planning import bench_analyzer, bench_profile
     from gesture_tools.evaluation.animatable import first_animatable_seeds
@@ -69,11 +67,9 @@ def _bench_script() -> tuple[Any, str]:
         return generate_script(speech, profile, analyzer, seed=seed, options=options)
 
     seeds = first_animatable_seeds(generate, 1, SEED_SEARCH)
-    if seeds:
-        return generate(seeds[0]), f"NOVA script, {profile_name}, seed {seeds[0]}"
-    from gesture_tools.bench_support.dynamic import busy_script
-
-    return busy_script(), "the appendix unit tiled"
+    if not seeds:
+        raise RuntimeError(f"no seed of {SEED_SEARCH} gives a script the animator can realize")
+    return generate(seeds[0]), f"NOVA script, {profile_name}, seed {seeds[0]}"
 
 
 def kinematic_figures(repeats: int) -> list[Row]:

@@ -1,7 +1,7 @@
 """`python -m bench --smoke`: the benchmark table prints and every figure is a finite number.
 
-One iteration of each figure (the numbers mean nothing; no time is asserted). A figure whose
-component is missing from the build is a `not measured` row, which must name its reason.
+One iteration of each figure (the numbers mean nothing; no time is asserted). A figure that
+could not be measured is a `not measured` row, which must name its reason.
 """
 
 from __future__ import annotations
@@ -29,7 +29,7 @@ def test_the_smoke_run_prints_a_table_of_finite_figures(repo_root: Path, tmp_pat
     assert "SMOKE RUN" in stdout and "pinned to CPU" in stdout
     document = json.loads(out.read_text("utf-8"))
     figures: dict[str, float] = document["figures"]
-    assert "planning_median_ms" in figures  # NOVA's planner is always in the build
+    assert "planning_median_ms" in figures
     for key, value in figures.items():
         assert isinstance(value, int | float) and math.isfinite(value), (key, value)
     table = stdout.splitlines()

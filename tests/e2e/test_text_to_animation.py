@@ -4,10 +4,9 @@ Each test starts from plain text (`speech: {"format": "text", ...}`, NOVA's plai
 input) and checks the result with its real consumer: the Khronos validator reads the .glb,
 the `bvh` package the .bvh, the contract's parser the text form.
 
-Seeds: NOVA's shipped profiles give some probability to lexemes the animation lexicon does not
-model, and the animator refuses scripts that use one (see `gesture_tools.evaluation.animatable`), so
-`animatable_seed` asks `/v1/scripts` for scripts (`selection: sample`) until one uses animated
-lexemes only, and the tests use that seed.
+Seeds: `animatable_seed` asks `/v1/scripts` for scripts (`selection: sample`) until one has
+gestures and uses only lexemes the animator models (`gesture_tools.evaluation.animatable`; with
+NOVA's default `lexemes: "animated"` every script does), and the tests use that seed.
 """
 
 from __future__ import annotations

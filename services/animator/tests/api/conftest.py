@@ -1,5 +1,6 @@
-"""Fixtures of the animator's HTTP tests: an app whose realizers are a stand-in until the
-planner lands (a deterministic demo motion with a marker per stroke end), and a client."""
+"""Fixtures of the animator's HTTP tests: an app whose kinematic realizer records its calls and
+returns a synthetic motion with a marker per stroke end, so that these tests see the HTTP layer
+alone (`test_clips_with_the_planner.py` runs the real realizers), and a client."""
 
 from __future__ import annotations
 

@@ -43,6 +43,12 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("--timing-seeds", type=int, default=1)
     parser.add_argument("--timing-fps", type=int, default=60)
     parser.add_argument("--modes", default=",".join(MODES))
+    parser.add_argument(
+        "--dynamic-timing",
+        choices=("lag", "paper"),
+        default="lag",
+        help="timing compensation of the dynamic clips (paper: §6.6's 0.12 s and shortening)",
+    )
     parser.add_argument("--animator-url", default=None)
     parser.add_argument("--no-timing", action="store_true")
     parser.add_argument("--json", type=Path, default=None, help="write the figures here too")
@@ -72,6 +78,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             timing_seeds=args.timing_seeds,
             timing_fps=args.timing_fps,
             modes=modes,
+            dynamic_timing=args.dynamic_timing,
             animator_url=args.animator_url,
         )
         from nova.speech import SpeechAnalyzer

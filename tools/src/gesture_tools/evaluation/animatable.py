@@ -2,10 +2,10 @@
 
 The shared lexeme registry has 39 lexemes of which the animation lexicon models 28 (the paper's
 footnote 7: the engine modelled 28; the rest were rare or needed semantic knowledge). NOVA's
-profiles still give the other 11 some probability (the shipped `jl` about 8 % of its gestures),
-and the animator refuses a script that uses one (422). Until generation leaves them out, the
-timing evaluation, the benchmarks and the end-to-end tests pick seeds whose scripts use
-animated lexemes only, and the evaluation reports how many scripts were not animatable.
+profiles still give the other 11 some probability, and the animator refuses a script that uses
+one (422). NOVA's default `lexemes: "animated"` creates frames of the 28 only; the paper's
+`lexemes: "all"` does not. The timing evaluation, the benchmarks and the end-to-end tests take
+only scripts that pass this check, and the evaluation reports how many did not.
 """
 
 from __future__ import annotations

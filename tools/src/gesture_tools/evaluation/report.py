@@ -76,7 +76,8 @@ def render(result: EvaluationResult) -> str:
     lines += [
         "",
         f"Timing: stroke-end error, measured in the wrist motion − scripted (ms), "
-        f"{config.timing_fps} fps, {config.timing_seeds} animatable seed(s) per text and speaker",
+        f"{config.timing_fps} fps, {config.timing_seeds} animatable seed(s) per text and speaker, "
+        f"dynamic timing '{config.dynamic_timing}'",
         "  mode        clips  stroke ends matched  median |e|  p90 |e|  median e  "
         "markers median |e|",
     ]

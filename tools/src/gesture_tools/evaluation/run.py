@@ -62,6 +62,8 @@ class EvaluationConfig:
     timing_seeds: int = 1
     timing_fps: int = 60
     modes: tuple[str, ...] = MODES
+    dynamic_timing: Literal["lag", "paper"] = "lag"
+    """The dynamic clips' timing compensation (ClipRequest.dynamic_timing; "paper" is §6.6's)."""
     animator_url: str | None = None
     """A running animator; None starts both services with the launcher for the run."""
 
@@ -137,7 +139,11 @@ class ClipUnavailableError(EvaluationError):
 
 
 def fetch_clip(
-    client: httpx.Client, script: GestureScript, mode: str, fps: int
+    client: httpx.Client,
+    script: GestureScript,
+    mode: str,
+    fps: int,
+    dynamic_timing: Literal["lag", "paper"] = "lag",
 ) -> dict[str, object]:
     """The animator's JSON clip document of `script` (`POST /v1/clips`, format json)."""
     request = {
@@ -147,6 +153,7 @@ def fetch_clip(
         "fps": fps,
         "character": TIMING_CHARACTER,
         "seed": 0,
+        "dynamic_timing": dynamic_timing,
     }
     response = client.post("/v1/clips", json=request)
     if response.status_code != 200:
@@ -187,9 +194,10 @@ def timing_figures(
             clips, markers = [], []
             try:
                 for g in chosen:
-                    errors, marker_errs = clip_timing(
-                        g.script, fetch_clip(client, g.script, mode, config.timing_fps)
+                    document = fetch_clip(
+                        client, g.script, mode, config.timing_fps, config.dynamic_timing
                     )
+                    errors, marker_errs = clip_timing(g.script, document)
                     clips.append(errors)
                     markers += marker_errs
             except ClipUnavailableError as error:
