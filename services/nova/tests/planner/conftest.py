@@ -9,7 +9,7 @@ import pytest
 
 from gesture_schemas.profile import GestureProfile
 from gesture_schemas.speech import InformationSpan, MonologueSegment, TaggedSpeech, Utterance, Word
-from nova.planner.lookup_analyzer import LookupAnalyzer
+from gesture_tools.synthetic.lookup_analyzer import LookupAnalyzer
 
 PROFILE_FILE = Path(__file__).parent / "data" / "profile_small.json"
 

@@ -11,11 +11,11 @@ import pytest
 
 from gesture_schemas.enums import PhaseStructure
 from gesture_schemas.script import GestureScript
+from gesture_tools.synthetic.lookup_analyzer import LookupAnalyzer
 from gesture_tools.synthetic.profile import synthetic_profile
 from gesture_tools.synthetic.speech import BENCH_PHRASES, bench_speech
 from nova.planner.generate import generate_script, plan
 from nova.planner.lexicon import gesture_lexicon
-from nova.planner.lookup_analyzer import LookupAnalyzer
 from nova.planner.options import GenerationOptions
 from nova.planner.positions import distances_to
 from nova.planner.selection import desired_count, max_non_overlapping
@@ -197,7 +197,7 @@ import sys
 from gesture_tools.synthetic.profile import synthetic_profile
 from gesture_tools.synthetic.speech import BENCH_PHRASES, bench_speech
 from nova.planner.generate import generate_script
-from nova.planner.lookup_analyzer import LookupAnalyzer
+from gesture_tools.synthetic.lookup_analyzer import LookupAnalyzer
 script = generate_script(bench_speech(), synthetic_profile(), LookupAnalyzer(BENCH_PHRASES), seed=7)
 sys.stdout.write(script.model_dump_json())
 """

@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from gesture_tools.synthetic.lookup_analyzer import LookupAnalysis, LookupAnalyzer, LookupTagSpan
 from nova.planner.content_words import is_content_word, last_content_word
 from nova.planner.errors import AnalysisMismatchError
 from nova.planner.graph import Arc, ArcKind, build_graph
-from nova.planner.lookup_analyzer import LookupAnalysis, LookupAnalyzer, LookupTagSpan
 
 
 def test_nodes_are_word_starts_then_the_last_end(speech_maker, analyzer) -> None:

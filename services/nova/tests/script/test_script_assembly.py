@@ -11,10 +11,10 @@ import pytest
 
 from gesture_schemas.script import GestureScript
 from gesture_schemas.text_form import parse_text_script, render_text_script
+from gesture_tools.synthetic.lookup_analyzer import LookupAnalyzer
 from gesture_tools.synthetic.profile import synthetic_profile
 from gesture_tools.synthetic.speech import BENCH_PHRASES, bench_speech
 from nova.planner.generate import generate_script, plan
-from nova.planner.lookup_analyzer import LookupAnalyzer
 from nova.planner.options import GenerationOptions
 from nova.script.assemble import assemble_script
 from nova.script.seed import MAX_SEED, canonical_request_json, request_seed

@@ -2,9 +2,10 @@
 
 Modules, one idea each: `mjcf` (the character as MJCF), `model` (compiled model and index
 maps), `control` (eq. 10, C and Table IX), `gravity` (holding torques), `gains` (gain tables and
-inertia weighting), `tuning` (the overshoot sampling procedure, a command), `targets` and
-`schedule` (what the actuators track), `simulate` (stepping and guards), `dynamic` (the
-realizer), `bench` and `report` (speed and motion quality), `errors`.
+inertia weighting), `targets` and `schedule` (what the actuators track), `simulate` (stepping
+and guards), `dynamic` (the realizer), `errors`. The overshoot sampling procedure that computes
+the gain tables, the benchmark and the motion-quality report are tooling, in `gesture_tools`
+(`sim.tuning`, `bench_support.dynamic`, `sim.report`).
 """
 
 from animator.sim.dynamic import realize_dynamic
