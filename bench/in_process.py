@@ -4,7 +4,8 @@
   shipped `jl` profile; the time after speech analysis), median and p95;
 * kinematic: `realize_kinematic` + `encode_glb` of a 58 s script at 30 fps (that speech
   planned by NOVA, see `_bench_script`), timed together as one measurement (what
-  `POST /v1/clips` computes for a kinematic .glb);
+  `POST /v1/clips` computes for a kinematic .glb); and the same with and without the face
+  (`bench.face`);
 * dynamic: `gesture_tools.bench_support.dynamic.bench_dynamic` (58 s simulated in MuJoCo: wall
   time, bare `mj_step` time for the same steps, and their ratio).
 """
@@ -17,9 +18,11 @@ from typing import Any
 
 import numpy as np
 
+from bench.face import face_figures
 from bench.figures import Figure, Row
 
 PLANNING_TARGET_MS = 20.0
+FACE_OVERHEAD_TARGET_PERCENT = 10.0
 KINEMATIC_TARGET_MS = 50.0
 DYNAMIC_TARGET_S = 1.0
 DYNAMIC_RATIO_TARGET = 1.3
@@ -39,6 +42,30 @@ def planning_figures(repeats: int) -> list[Row]:
         Figure("planning_p95_ms", f"{label}, p95", result["p95_ms"], "ms", pinned=True),
         Figure("analysis_median_ms", "  speech analysis of it (not in the budget), median",
                result["analysis_median_ms"], "ms", pinned=True),
+        *_face_figures(result),
+    ]  # fmt: skip
+
+
+def _face_figures(result: dict[str, float]) -> list[Row]:
+    """The face's share of planning (issue 12), from the same run as the planning figures."""
+    none_ms = result["no_face_median_ms"]
+    given_ms = result["face_given_phonemes_median_ms"]
+    default_ms = result["median_ms"]
+    return [
+        Figure("planning_no_face_median_ms", "  planning without the face (face='none'), median",
+               none_ms, "ms", pinned=True),
+        Figure("planning_face_given_phonemes_median_ms",
+               "  planning with eyebrows+blinks, phonemes given, median", given_ms, "ms",
+               pinned=True),
+        Figure("face_overhead_percent", "  eyebrows+blinks over planning without the face",
+               100.0 * (given_ms - none_ms) / none_ms, "%", FACE_OVERHEAD_TARGET_PERCENT,
+               pinned=True),
+        Figure("face_g2p_overhead_percent",
+               "  G2P phonemes (warm cache)+eyebrows+blinks over planning without",
+               100.0 * (default_ms - none_ms) / none_ms, "%", FACE_OVERHEAD_TARGET_PERCENT,
+               pinned=True),
+        Figure("g2p_cold_median_ms", "  G2P phonemes of the speech alone, cold cache, median",
+               result["g2p_cold_median_ms"], "ms", pinned=True),
     ]  # fmt: skip
 
 
@@ -94,6 +121,7 @@ def kinematic_figures(repeats: int) -> list[Row]:
         Figure("kinematic_glb_p95_ms", f"{label}, p95",
                float(np.percentile(samples_ms, 95)), "ms", pinned=True),
         Figure("kinematic_glb_mb", f"  size of that .glb ({source})", size / 1e6, "MB"),
+        *face_figures(script, character, KINEMATIC_FPS, repeats),
         *_kinematic_parts(repeats),
     ]  # fmt: skip
 

@@ -15,6 +15,7 @@ set -euo pipefail
 COMMON_PACKAGES=(
 )
 NOVA_PACKAGES=(
+  espeak-ng  # the 'espeak' speech format, POST /v1/speech and G2P phonemes for the face (libespeak-ng via ctypes)
 )
 ANIMATOR_PACKAGES=(
   libosmesa6  # offscreen OpenGL on the CPU for the png/mp4 previews (pyrender, PYOPENGL_PLATFORM=osmesa)
@@ -24,6 +25,7 @@ TEST_PACKAGES=(
   docker.io       # tests/docker: the Docker engine that builds the images and runs the stack
   docker-compose  # tests/docker: Compose v1, used where the `docker compose` plugin is missing
   debootstrap     # tests/docker: the local base image (deploy/docker-base-image.sh)
+  chromium        # headless browser: three.js reads the face's morph targets (playwright-core drives it)
 )
 
 target="${1:-all}"

@@ -17,9 +17,11 @@ from nova.animator_client import open_animator_client
 from nova.api import (
     routes_animate,
     routes_lexicon,
+    routes_phonemes,
     routes_recreations,
     routes_scripts,
     routes_speakers,
+    routes_speech,
 )
 from nova.settings import NovaSettings
 from service_common.app_factory import build_app
@@ -28,6 +30,8 @@ ROUTERS: tuple[APIRouter, ...] = (
     routes_speakers.router,
     routes_lexicon.router,
     routes_scripts.router,
+    routes_speech.router,
+    routes_phonemes.router,
     routes_recreations.router,
     routes_animate.router,
 )
