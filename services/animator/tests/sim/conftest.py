@@ -12,7 +12,8 @@ import pytest
 
 from animator.quaternion import FloatArray
 from animator.sim.characters import CharacterSim, character_sim
-from animator.sim.gains import load_spec, reference_pose_rad
+from animator.sim.gain_spec import load_spec
+from animator.sim.inertia_weighting import reference_pose_rad
 from gesture_schemas import GestureScript
 
 APPENDIX = Path(__file__).parents[4] / "api-schemas" / "examples" / "gesture-script.appendix.json"

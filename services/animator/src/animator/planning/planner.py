@@ -201,14 +201,6 @@ class _Planner:
         self.skeleton = character.skeleton
         self.lengths = ArmLengths.of(self.skeleton)
         self.arm_hand_dofs = {s: character.arm_dof_indices(s) + hands.dof_indices(s) for s in SIDES}
-        self.hand_dofs = {
-            s: (
-                character.dof_index(f"{s}Hand.flexion"),
-                character.dof_index(f"{s}Hand.radial_deviation"),
-                *hands.dof_indices(s),
-            )
-            for s in SIDES
-        }
         left_upper = self.skeleton.joint_index("leftUpperArm")
         right_upper = self.skeleton.joint_index("rightUpperArm")
         self.shoulder_width_m = float(
@@ -356,7 +348,12 @@ class _Planner:
         self.plan.posture_keys.append((gt.prep_start_s, None))
         self.plan.posture_keys.append((finger_time, posture))
         dofs = [i for s in sides for i in self._arm_and_hand_dofs(s)]
-        self.plan.tension.append(TensionSpan(gt.prep_start_s, gt.end_s, tuple(dofs), entry.tension))
+        # §6.6 / Table VI: preparation and holds at the working tension, strokes at the lexicon's
+        self.plan.tension.append(TensionSpan(gt.prep_start_s, gt.end_s, tuple(dofs), Tension.MEDIUM))
+        if gt.stroke_start_s is not None and gt.stroke_ends_s:
+            self.plan.tension.append(
+                TensionSpan(gt.stroke_start_s, gt.stroke_ends_s[-1], tuple(dofs), entry.tension)
+            )
         for i, t in enumerate(gt.stroke_ends_s):
             kind = "stroke-end" if i == 0 else "after-stroke-end"
             self.plan.markers.append(Marker(time_s=t, label=g.lexeme, kind=kind))
@@ -464,12 +461,7 @@ class _Planner:
             self._fingers(s, end_s, self.hands.relaxed_rad)
         self.plan.posture_keys.append((start_s, None))
         self.plan.posture_keys.append((end_s, self.c.default_posture))
-        hand_dofs = tuple(i for s in SIDES for i in self._hand_dofs(s))
-        self.plan.tension.append(TensionSpan(start_s, end_s, hand_dofs, Tension.LOW))
         self.plan.retractions.append(RetractionSpan(start_s, end_s, pose))
-
-    def _hand_dofs(self, side: Side) -> tuple[int, ...]:
-        return self.hand_dofs[side]
 
     def _arm_and_hand_dofs(self, side: Side) -> tuple[int, ...]:
         return self.arm_hand_dofs[side]
@@ -909,6 +901,7 @@ def plan_tracks(
             for k in range(len(any_track.times_s)):
                 any_track.times_s[k] -= timing.pose_lead_s
 
+    lead_s = timing.pose_lead_s  # tension and relaxation move with the poses
     skeleton = character.skeleton
     offset_keys = list(tracks.offsets)
     main = PackedScalarTracks.pack([*tracks.main.values(), *tracks.vectors.values()])
@@ -927,8 +920,10 @@ def plan_tracks(
         ),
         root=PackedScalarTracks.pack([tracks.pelvis, tracks.balance]),
         gaze=PackedScalarTracks.pack([tracks.gaze]),
-        tension_spans=tuple(plan.tension),
-        retractions=tuple(plan.retractions),
+        tension_spans=tuple(replace(t, start_s=t.start_s - lead_s, end_s=t.end_s - lead_s)
+                            for t in plan.tension),
+        retractions=tuple(replace(r, start_s=r.start_s - lead_s, end_s=r.end_s - lead_s)
+                          for r in plan.retractions),
         markers=tuple(sorted(plan.markers, key=lambda m: m.time_s)),
         diagnostics=_diagnostics(planner, poses),
         key_poses=_key_poses(planner, poses, timing.pose_lead_s),

@@ -7,7 +7,7 @@ from functools import cache
 
 from animator.character.character import load_character
 from animator.character.skeleton import Skeleton
-from animator.sim.gains import GainTable, load_gain_table
+from animator.sim.gain_table import GainTable, load_gain_table
 from animator.sim.mjcf import build_mjcf
 from animator.sim.model import SimModel, compile_model
 

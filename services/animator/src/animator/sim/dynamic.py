@@ -37,10 +37,13 @@ from animator.quaternion import FloatArray
 from animator.settings import AnimatorSettings
 from animator.sim.characters import CharacterSim, character_sim
 from animator.sim.errors import ClipTooLongError, SimulationError, TrackShapeError
-from animator.sim.gains import GainTable
+from animator.sim.gain_table import GainTable
+from animator.sim.inertia_weighting import closed_chain_dofs
 from animator.sim.model import SimModel
 from animator.sim.simulate import STEPS_PER_CONTROL, Trajectory, simulate_targets
+from animator.sim.relaxation import blend_times_s, relaxed_gains, rest_relaxation
 from animator.sim.targets import ControlTargets
+from animator.sim.working_tension import TensionOption, default_tension, tension_factor
 from gesture_schemas import GestureScript
 
 TRACK_SAMPLE_HZ: Final = 50
@@ -52,17 +55,27 @@ Compensation = Literal["lag", "paper"]
 """How the planner compensates the PD lag: "lag" leads poses by the gain table's tracking lag
 (beyond the paper, the default); "paper" is §6.6's rule as printed."""
 COMPENSATIONS: Final = ("lag", "paper")
+DEFAULT_COMPENSATION: Final[Compensation] = "lag"
 
 
-def dynamic_timing(gains: GainTable, compensation: Compensation = "lag") -> TimingAdjust:
-    """The planner's timing compensation for a character's gains (see the module doc)."""
+def dynamic_timing(
+    gains: GainTable, compensation: Compensation = "lag", tension_factor: float = 1.0
+) -> TimingAdjust:
+    """The planner's timing compensation for a character's gains at a working-tension factor
+    (see the module doc)."""
     if compensation == "paper":
         return DYNAMIC_TIMING
     if compensation == "lag":
-        return lag_matched_timing(gains.tracking_lag_s())
+        return lag_matched_timing(gains.tracking_lag_s(tension_scale=tension_factor))
     raise SimulationError(
         f"unknown timing compensation {compensation!r}; valid values: {', '.join(COMPENSATIONS)}"
     )
+
+
+def resolve_tension_factor(sim: CharacterSim, tension: TensionOption | None) -> float:
+    """The factor on the gain table's tension: the request's, else the character's default."""
+    option = default_tension(sim.character_id) if tension is None else tension
+    return tension_factor(option, sim.gains.spec)
 
 
 TENSION_NAMES: Final = {Tension.LOW: "low", Tension.MEDIUM: "medium", Tension.HIGH: "high"}
@@ -77,24 +90,16 @@ def control_rate_hz(model: SimModel, steps_per_control: int = STEPS_PER_CONTROL)
     return round(rate)
 
 
-def relaxation_weights(
-    times_s: FloatArray, spans_s: list[tuple[float, float]], blend_s: float
-) -> FloatArray:
-    """(N,) 0..1: ramps up over `blend_s` after each span starts, down before it ends."""
-    out = np.zeros(times_s.shape[0])
-    for start, end in spans_s:
-        rise = np.clip((times_s - start) / blend_s, 0.0, 1.0)
-        fall = np.clip((end - times_s) / blend_s, 0.0, 1.0)
-        out = np.maximum(out, np.minimum(rise, fall))
-    return out
-
-
-def targets_from_tracks(tracks: MotionTracks, gains: GainTable, rate_hz: int) -> ControlTargets:
+def targets_from_tracks(
+    tracks: MotionTracks, gains: GainTable, rate_hz: int, tension_factor: float = 1.0
+) -> ControlTargets:
     """The planner's tracks at the midpoints of the control intervals covering the clip.
 
     The tracks are evaluated at `TRACK_SAMPLE_HZ` (the planner's frame times k / rate) and
     interpolated linearly to the control midpoints; tension levels are taken at the nearest
-    earlier sample.
+    earlier sample and multiplied by `tension_factor` (the working tension, all DOFs but the
+    legs). Arms and hands relax wherever no gesture of their side is under way
+    (`animator.sim.relaxation`).
     """
     sample_hz = TRACK_SAMPLE_HZ
     desired = tracks.desired_angles(sample_hz)
@@ -117,13 +122,18 @@ def targets_from_tracks(tracks: MotionTracks, gains: GainTable, rate_hz: int) ->
     scale_of = np.zeros(max(int(t) for t in Tension) + 1)
     for level, name in TENSION_NAMES.items():
         scale_of[int(level)] = gains.spec.tension_scale[name]
-    spans = [(r.start_s, r.end_s) for r in tracks.retractions]
+    skeleton = tracks.character.skeleton
+    factor = np.where(closed_chain_dofs(skeleton), 1.0, tension_factor)
+    active = [(t.start_s, t.end_s, t.dof_indices) for t in tracks.tension_spans]
+    relaxed = rest_relaxation(
+        times, active, len(skeleton.dofs), blend_times_s(skeleton, gains.spec)
+    ) * relaxed_gains(skeleton, gains.spec).relaxable
     return ControlTargets(
         times_s=times,
         main_rad=at_midpoints(desired.main_rad),
         offset_rad=at_midpoints(desired.offset_rad),
-        tension_scale=scale_of[levels],
-        hands_relaxed=relaxation_weights(times, spans, gains.spec.relaxed_hand.blend_s),
+        tension_scale=scale_of[levels] * factor,
+        relaxed=relaxed,
         root_position_w=at_midpoints(desired.root_position_w),
         root_quat=quat.normalize((1.0 - w) * root_a + w * root_b),
         markers=tracks.markers,
@@ -161,10 +171,14 @@ class DynamicResult:
     trajectory: Trajectory
 
 
-def simulate_tracks(tracks: MotionTracks, sim: CharacterSim, fps: int) -> DynamicResult:
-    """Simulate planned tracks and sample the result at `fps` (see the module doc)."""
+def simulate_tracks(
+    tracks: MotionTracks, sim: CharacterSim, fps: int, tension: TensionOption | None = None
+) -> DynamicResult:
+    """Simulate planned tracks at a working tension (default: the character's) and sample the
+    result at `fps` (see the module doc)."""
     rate = control_rate_hz(sim.model)
-    targets = targets_from_tracks(tracks, sim.gains, rate)
+    factor = resolve_tension_factor(sim, tension)
+    targets = targets_from_tracks(tracks, sim.gains, rate, factor)
     trajectory = simulate_targets(sim.model, sim.gains, targets)
     frame_times = tracks.frame_times(fps)
     angles, root_pos, root_quat = resample(sim.model, trajectory, frame_times)
@@ -187,13 +201,16 @@ def plan_dynamic(
     *,
     seed: int,
     max_duration_s: float | None = None,
-    compensation: Compensation = "lag",
+    compensation: Compensation = DEFAULT_COMPENSATION,
+    tension: TensionOption | None = None,
 ) -> MotionTracks:
-    """The script planned with the dynamic timing compensation, after the length check."""
+    """The script planned with the dynamic timing compensation for the working tension
+    (default: the character's), after the length check."""
     limit = AnimatorSettings().max_dynamic_clip_s if max_duration_s is None else max_duration_s
     if script.duration > limit:
         raise ClipTooLongError(script.duration, limit)
-    timing = dynamic_timing(character_sim(character.id).gains, compensation)
+    sim = character_sim(character.id)
+    timing = dynamic_timing(sim.gains, compensation, resolve_tension_factor(sim, tension))
     tracks = plan_tracks(script, character, seed=seed, timing=timing)
     if tracks.duration_s > limit:
         raise ClipTooLongError(tracks.duration_s, limit)
@@ -207,7 +224,8 @@ def realize_dynamic(
     fps: int,
     seed: int,
     max_duration_s: float | None = None,
-    compensation: Compensation = "lag",
+    compensation: Compensation = DEFAULT_COMPENSATION,
+    tension: TensionOption | None = None,
 ) -> SampledMotion:
     """The physically simulated realization of a script (paper §6.6).
 
@@ -215,7 +233,6 @@ def realize_dynamic(
     raises `ClipTooLongError` (413). A diverging simulation raises `DynamicSimulationError`
     (422) with the time and joint where it diverged.
     """
-    tracks = plan_dynamic(
-        script, character, seed=seed, max_duration_s=max_duration_s, compensation=compensation
-    )
-    return simulate_tracks(tracks, character_sim(character.id), fps).motion
+    tracks = plan_dynamic(script, character, seed=seed, max_duration_s=max_duration_s,
+                          compensation=compensation, tension=tension)  # fmt: skip
+    return simulate_tracks(tracks, character_sim(character.id), fps, tension).motion

@@ -4,9 +4,10 @@ For every control instant and DOF:
 
 1. tension T = kp_table · tension_scale, and k_d = kd_table · √tension_scale (the damping
    ratio stays the tuned one when the lexicon's tension changes the stiffness);
-2. during retractions the fingers relax: their tension is multiplied by the relaxed-hand
-   factor and, by default, their gravity is left uncompensated so that it shapes the hand
-   (Table X: "Gravity will vary the relaxed hand-shape based on the orientation of the palm");
+2. where the targets relax a DOF (hands in retractions, arms in retractions and rests), its
+   tension, damping ratio and gravity compensation blend toward the spec's relaxed values
+   (`animator.sim.relaxation`): gravity shapes the relaxed hand (Table X: "Gravity will vary the
+   relaxed hand-shape based on the orientation of the palm") and swings the relaxed arm;
 3. the holding torques of the main-track pose and of the summed pose (`animator.sim.gravity`);
 4. Table IX gains per track, summed, then rewritten as the position actuator's kp = T and
    set point θ_eq (`animator.sim.control`). The sum of Table IX's main and offset gains is
@@ -26,9 +27,10 @@ import numpy as np
 from animator.quaternion import FloatArray
 from animator.sim.control import TrackGains, compensating_gains, equilibrium_rad, table_ix_gains
 from animator.sim.errors import TrackShapeError
-from animator.sim.gains import GainTable
+from animator.sim.gain_table import GainTable
 from animator.sim.gravity import holding_torques
 from animator.sim.model import SimModel
+from animator.sim.relaxation import relaxed_gains
 from animator.sim.targets import ControlTargets
 
 GRAVITY_SAMPLE_PERIOD_S: Final = 0.05
@@ -70,16 +72,14 @@ def build_schedule(
     """The actuator commands that track `targets` (one row per control interval)."""
     limits = model.skeleton.dof_limits_rad
     set_low, set_high = limits[:, 0], limits[:, 1]
-    relax = table.spec.relaxed_hand
-    relaxed = targets.hands_relaxed[:, None] * model.finger_dof_mask[None, :]  # (N, D)
-    scale = targets.tension_scale * (1.0 + (relax.tension_scale - 1.0) * relaxed)
-    tension = table.stiffness_nm * scale
-    damping = table.damping_nms * np.sqrt(scale)
-
     desired = targets.desired_rad
-    hold = _sampled_holding_torques(model, targets, desired)
-    if not relax.gravity_compensation:
-        hold = hold * (1.0 - relaxed)
+    scale, damping, hold = relaxed_gains(model.skeleton, table.spec).apply(
+        targets.relaxed,
+        targets.tension_scale,
+        np.broadcast_to(table.damping_nms, desired.shape),
+        _sampled_holding_torques(model, targets, desired),
+    )
+    tension = table.stiffness_nm * scale
     # Table IX's main and offset gains sum to C(θ_main + θ_offset) exactly (the main track's
     # gravity cancels in the sum; `track_gains` gives the split), and the sum is what drives
     # the DOF, so the simulator evaluates C once, on the summed angle.

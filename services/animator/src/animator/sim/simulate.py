@@ -33,7 +33,7 @@ import numpy as np
 
 from animator.quaternion import FloatArray
 from animator.sim.errors import DynamicSimulationError, TrackShapeError
-from animator.sim.gains import GainTable
+from animator.sim.gain_table import GainTable
 from animator.sim.model import SimModel
 from animator.sim.schedule import ControlSchedule, build_schedule
 from animator.sim.targets import ControlTargets

@@ -15,6 +15,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import NDArray
 
 from animator import quaternion as quat
 from animator.character.skeleton import load_skeleton
@@ -35,8 +36,9 @@ class ControlTargets:
     """(N, D) summed offset layers; the desired angle is main + offset (§6.1)."""
     tension_scale: FloatArray = field(repr=False)
     """(N, D) factor on the gain table's medium-tension kp (1 = medium)."""
-    hands_relaxed: FloatArray = field(repr=False)
-    """(N,) 0 = hands under normal control, 1 = fully relaxed (retractions, §6.6)."""
+    relaxed: FloatArray = field(repr=False)
+    """(N, D) 0 = under normal control, 1 = fully relaxed (§6.6: hands in retractions; arms
+    in retractions and rests). Only the DOFs of the spec's relaxed groups relax."""
     root_position_w: FloatArray = field(repr=False)
     """(N, 3) the kinematic root position (the simulated root is free; used for gravity and
     the initial state)."""
@@ -52,7 +54,7 @@ class ControlTargets:
             "main_rad": (self.main_rad.shape, (n, d)),
             "offset_rad": (self.offset_rad.shape, (n, d)),
             "tension_scale": (self.tension_scale.shape, (n, d)),
-            "hands_relaxed": (self.hands_relaxed.shape, (n,)),
+            "relaxed": (self.relaxed.shape, (n, d)),
             "root_position_w": (self.root_position_w.shape, (n, 3)),
             "root_quat": (self.root_quat.shape, (n, 4)),
         }
@@ -66,8 +68,8 @@ class ControlTargets:
             raise TrackShapeError("control targets: times_s must be non-empty and increasing")
         if np.any(self.tension_scale <= 0):
             raise TrackShapeError("control targets: tension_scale must be > 0")
-        if np.any((self.hands_relaxed < 0) | (self.hands_relaxed > 1)):
-            raise TrackShapeError("control targets: hands_relaxed must lie in [0, 1]")
+        if np.any((self.relaxed < 0) | (self.relaxed > 1)):
+            raise TrackShapeError("control targets: relaxed must lie in [0, 1]")
 
     @property
     def desired_rad(self) -> FloatArray:
@@ -99,13 +101,14 @@ def minimum_jerk_targets(
     tension_scale: float | FloatArray = 1.0,
     relaxed_spans_s: Sequence[tuple[float, float]] = (),
     relax_blend_s: float = 0.25,
+    relaxed_dofs: NDArray[np.bool_] | None = None,
     root_position_w: FloatArray | None = None,
     offset_rad: FloatArray | None = None,
 ) -> ControlTargets:
     """Targets that start at `initial_rad` (D,) and move by minimum-jerk transitions.
 
     Moves of one DOF must not overlap in time. `offset_rad` (N, D) optionally adds an offset
-    layer. The root stays upright at `root_position_w` (default: the skeleton's rest position).
+    layer. During `relaxed_spans_s` the DOFs of `relaxed_dofs` (D,) relax (default: none). The root stays upright at `root_position_w` (default: the skeleton's rest position).
     """
     times = np.asarray(times_s, dtype=np.float64)
     n = times.shape[0]
@@ -124,6 +127,7 @@ def minimum_jerk_targets(
         rise = np.clip((times - start) / relax_blend_s, 0.0, 1.0)
         fall = np.clip((end - times) / relax_blend_s, 0.0, 1.0)
         relaxed = np.maximum(relaxed, np.minimum(rise, fall))
+    mask = np.zeros(main.shape[1], dtype=bool) if relaxed_dofs is None else relaxed_dofs
     root = load_skeleton().rest_positions_w[0] if root_position_w is None else root_position_w
     return ControlTargets(
         times_s=times,
@@ -132,7 +136,7 @@ def minimum_jerk_targets(
         tension_scale=np.broadcast_to(
             np.asarray(tension_scale, dtype=np.float64), main.shape
         ).copy(),
-        hands_relaxed=relaxed,
+        relaxed=relaxed[:, None] * mask[None, :],
         root_position_w=np.broadcast_to(root, (n, 3)).copy(),
         root_quat=np.broadcast_to(quat.IDENTITY, (n, 4)).copy(),
     )

@@ -44,13 +44,11 @@ import numpy as np
 from animator.character.character import load_character
 from animator.character.skeleton import Skeleton
 from animator.quaternion import FloatArray
-from animator.sim.gains import (
-    GainSpec,
-    GainTable,
-    PartSpec,
+from animator.sim.gain_spec import GainSpec, PartSpec, load_spec
+from animator.sim.gain_table import GainTable
+from animator.sim.inertia_weighting import (
     damping_for_ratio,
     inertia_weighted_table,
-    load_spec,
     reference_pose_rad,
 )
 from animator.sim.mjcf import build_mjcf
