@@ -3,13 +3,15 @@
 from __future__ import annotations
 
 from enum import StrEnum
-from typing import Literal
+from typing import Annotated, Literal
 
 from pydantic import Field
 
 from gesture_schemas.base import ContractModel
 from gesture_schemas.script import GestureScript
 
+MIN_TENSION_FACTOR = 0.25
+MAX_TENSION_FACTOR = 4.0
 MIN_FPS = 1
 MAX_FPS = 120
 DEFAULT_FPS = 30
@@ -65,6 +67,21 @@ class AnimationOptions(ContractModel):
             "strokes and preparations shortened with pauses inserted, progressives widened "
             "x1.6. 'lag' (beyond the paper, default): poses earlier by the character's measured "
             "tracking lag, no shortening. Ignored in mode 'kinematic'."
+        ),
+    )
+    tension: (
+        Literal["low", "medium", "high"]
+        | Annotated[float, Field(ge=MIN_TENSION_FACTOR, le=MAX_TENSION_FACTOR)]
+        | None
+    ) = Field(
+        default=None,
+        description=(
+            "Working tension of mode 'dynamic' (§6.6): 'low', 'medium' or 'high', or a factor "
+            f"in [{MIN_TENSION_FACTOR:g}, {MAX_TENSION_FACTOR:g}] on the character's tuned "
+            "tension. Preparations and holds run at it, strokes at the animation lexicon's "
+            "level of it (Table VI 'tension changes'), retractions and rests relaxed. Absent: "
+            "the character's default (the animator's data/gains/working_tension.json: 'medium' "
+            "for the shipped characters). Ignored in mode 'kinematic'."
         ),
     )
 

@@ -99,7 +99,7 @@ def test_table_ix_tracks_sum_to_the_desired_angle_under_gravity(
         main_rad=main,
         offset_rad=offset,
         tension_scale=generator.uniform(0.5, 1.8, main.shape),
-        hands_relaxed=np.zeros(n_frames),
+        relaxed=np.zeros(main.shape),
         root_position_w=np.tile(model.skeleton.rest_positions_w[0], (n_frames, 1)),
         root_quat=np.tile([1.0, 0.0, 0.0, 0.0], (n_frames, 1)),
     )

@@ -12,14 +12,9 @@ from animator.character.character import character_ids
 from animator.character.skeleton import load_skeleton
 from animator.sim.characters import CharacterSim
 from animator.sim.errors import GainTableError
-from animator.sim.gains import (
-    inertia_weighted_table,
-    load_gain_table,
-    load_spec,
-    parse_spec,
-    parse_table,
-    reference_pose_rad,
-)
+from animator.sim.gain_spec import load_spec, parse_spec
+from animator.sim.gain_table import load_gain_table, parse_table
+from animator.sim.inertia_weighting import inertia_weighted_table, reference_pose_rad
 from animator.sim.tuning import measure_overshoot_deg, prototype_movement, tune_dof
 
 
@@ -83,15 +78,40 @@ def test_the_elbow_overshoots_two_degrees_with_the_shipped_gains(sim: CharacterS
     assert _prototype_overshoot(sim, "rightLowerArm.flexion") == pytest.approx(2.0, abs=1.0)
 
 
-def test_a_malformed_spec_is_rejected_naming_the_file_and_entry() -> None:
-    raw = json.loads(resources.files("animator").joinpath("data/gains/spec.json").read_text())
-    raw["parts"][4]["natural_frequency_rad_s"] = -3.0
-    with pytest.raises(GainTableError, match=r"spec\.json: parts\[4\] \(elbow\).*natural_freq"):
-        parse_spec(raw)
-    raw["parts"][4]["natural_frequency_rad_s"] = 12.0
+def _spec_document() -> dict[str, object]:
+    text = resources.files("animator").joinpath("data/gains/spec.json").read_text("utf-8")
+    document: dict[str, object] = json.loads(text)
+    return document
+
+
+def test_a_malformed_spec_is_rejected_naming_the_file_and_field() -> None:
+    raw = _spec_document()
+    raw["parts"][4]["natural_frequency_rad_s"] = -3.0  # type: ignore[index]
+    with pytest.raises(GainTableError, match=r"spec\.json: parts\.4\.natural_frequency_rad_s"):
+        parse_spec(json.dumps(raw))
+    raw = _spec_document()
     del raw["seed"]
-    with pytest.raises(GainTableError, match="missing field 'seed'"):
-        parse_spec(raw)
+    with pytest.raises(GainTableError, match=r"spec\.json: seed: Field required"):
+        parse_spec(json.dumps(raw))
+    raw = _spec_document()
+    raw["relaxed_arm"]["blend_seconds"] = 0.2  # type: ignore[index]
+    with pytest.raises(GainTableError, match=r"relaxed_arm\.blend_seconds: Extra inputs"):
+        parse_spec(json.dumps(raw))
+
+
+def test_a_string_for_a_boolean_is_an_error_not_true() -> None:
+    """Issue 11: '"tune": "false"' used to count as true; it names the file and the field."""
+    raw = _spec_document()
+    raw["parts"][0]["tune"] = "false"  # type: ignore[index]
+    with pytest.raises(GainTableError, match=r"spec\.json: parts\.0\.tune: Input should be a "
+                       r"valid boolean \(got 'false'\)"):  # fmt: skip
+        parse_spec(json.dumps(raw))
+    table = json.loads(
+        resources.files("animator").joinpath("data/gains/jl.json").read_text("utf-8")
+    )
+    table["dofs"][3]["tuned"] = "false"
+    with pytest.raises(GainTableError, match=r"data/gains/jl\.json: dofs\.3\.tuned"):
+        parse_table(json.dumps(table), load_skeleton(), "data/gains/jl.json")
 
 
 def test_a_table_for_another_skeleton_is_rejected() -> None:
@@ -101,6 +121,6 @@ def test_a_table_for_another_skeleton_is_rejected() -> None:
     )
     doc["dofs"] = doc["dofs"][:-1]
     with pytest.raises(GainTableError, match=r"missing: \['rightFoot.inversion'\]"):
-        parse_table(doc, skeleton, "data/gains/default.json")
+        parse_table(json.dumps(doc), skeleton, "data/gains/default.json")
     with pytest.raises(GainTableError, match="no gain table for character 'zz'"):
         load_gain_table("zz", skeleton)

@@ -273,6 +273,17 @@ def _seed(parsed: _ParsedRequest) -> int:
     return int.from_bytes(hashlib.sha256(parsed.identity).digest()[:8], "big") >> 1
 
 
+def _tension_query(value: str | None) -> str | float | None:
+    """A `tension` query value: a level as given, anything that reads as a number as a float
+    (ClipRequest validates both and names what is allowed)."""
+    if value is None:
+        return None
+    try:
+        return float(value)
+    except ValueError:
+        return value
+
+
 def _safe_filename_part(text: str) -> str:
     return re.sub(r"[^A-Za-z0-9_.-]+", "_", text).strip("._") or "clip"
 
@@ -284,8 +295,10 @@ def _realize_and_encode(
     options: AnimationOptions,
     seed: int,
 ) -> bytes:
-    extra = (
-        {"compensation": options.dynamic_timing} if options.mode is RealizationMode.DYNAMIC else {}
+    extra: dict[str, Any] = (
+        {"compensation": options.dynamic_timing, "tension": options.tension}
+        if options.mode is RealizationMode.DYNAMIC
+        else {}
     )
     motion = realize(script, character, fps=options.fps, seed=seed, **extra)
     return encode_clip(motion, options.format)
@@ -346,6 +359,10 @@ async def create_clip(
     dynamic_timing: Annotated[
         Literal["lag", "paper"] | None, Query(description="Text form only; lag.")
     ] = None,
+    tension: Annotated[
+        str | None,
+        Query(description="Text form only: low, medium, high or a factor; the character's."),
+    ] = None,
 ) -> Response:
     media_type = request.headers.get("content-type", "").split(";", 1)[0].strip().lower()
     query_options = {
@@ -355,6 +372,7 @@ async def create_clip(
         "character": character,
         "seed": seed,
         "dynamic_timing": dynamic_timing,
+        "tension": _tension_query(tension),
     }
     body = await request.body()
     if media_type == JSON_MEDIA_TYPE or (

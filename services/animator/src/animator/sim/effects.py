@@ -44,7 +44,11 @@ MIN_DROP_M: Final = 0.10
 REVERSAL_MIN_M: Final = 0.003
 """A reversal of the swing counts when the wrist travels this far back, metres."""
 SETTLED_M_S: Final = 0.03
-"""The wrist has settled when it is slower than this at the end of the rest."""
+"""The kinematic wrist rests where it is slower than this."""
+SETTLED_WINDOW_S: Final = 0.3
+"""The swing is settling when, over the last `SETTLED_WINDOW_S` of the rest, the wrist moves
+(along its fall) less than half its swing past rest, or less than `SETTLED_SPAN_M`."""
+SETTLED_SPAN_M: Final = 0.003
 STROKE_WINDOW_S: Final = 0.3
 """Overshoot is looked for this long after a stroke end..."""
 STILL_DEG: Final = 0.5
@@ -77,7 +81,7 @@ class ArmDrop:
     reversals: int
     """How often it turned back by at least `REVERSAL_MIN_M`."""
     settled: bool
-    """Slower than `SETTLED_M_S` at the end of the rest."""
+    """The swing has decayed by the end of the rest (see `SETTLED_WINDOW_S`)."""
 
 
 def arm_drops(
@@ -86,7 +90,8 @@ def arm_drops(
     """Every at-side retraction followed by at least `MIN_REST_S` of rest, per falling wrist.
 
     The rest is where the kinematic wrist stands still (slower than `SETTLED_M_S`): it ends
-    when the kinematic wrist moves again (the next gesture) or with the clip. The resting
+    when the kinematic wrist moves again, when the next gesture of either hand starts, or with
+    the clip. The resting
     position of `motion` is where its wrist is at the end of the rest (mean of the last 0.1 s).
     """
     wrists, kin_wrists = _wrists(motion), _wrists(kinematic)
@@ -96,6 +101,8 @@ def arm_drops(
         if r.pose is not RestPose.AT_SIDE:
             continue
         a = _frame(motion, r.start)
+        later = [g.start for g in script.gestures() if g.start > r.start + 1e-6]
+        next_gesture = _frame(motion, min(later)) if later else motion.frame_count - 1
         for side in SIDES:
             kin_speed = np.linalg.norm(np.diff(kin_wrists[side][a:], axis=0), axis=-1) * motion.fps
             still = np.flatnonzero(kin_speed < SETTLED_M_S)
@@ -103,6 +110,8 @@ def arm_drops(
                 continue
             moving = np.flatnonzero(kin_speed[still[0] :] >= SETTLED_M_S)
             b = a + (still[0] + moving[0] if moving.size else kin_speed.shape[0])
+            # a gesture of the other hand ends the rest too: its force reaches this arm
+            b = min(b, next_gesture)
             if (b - a) / motion.fps < MIN_REST_S:
                 continue
             path = wrists[side][a : b + 1]
@@ -113,10 +122,12 @@ def arm_drops(
             if drop < MIN_DROP_M:
                 continue
             along = (path - rest) @ (fall / drop)  # < 0 before rest, > 0 past it
-            speed = np.linalg.norm(path[-1] - path[-2]) * motion.fps
+            overshoot = float(max(0.0, along.max()))
+            residual = float(np.ptp(along[-max(2, round(SETTLED_WINDOW_S * motion.fps)) :]))
+            settled = residual < max(SETTLED_SPAN_M, 0.5 * overshoot)
             out.append(
-                ArmDrop(side, float(r.start), b / motion.fps, drop, float(max(0.0, along.max())),
-                        _reversals(along), bool(speed < SETTLED_M_S))
+                ArmDrop(side, float(r.start), b / motion.fps, drop, overshoot,
+                        _reversals(along), settled)
             )  # fmt: skip
     return out
 

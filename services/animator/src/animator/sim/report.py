@@ -12,7 +12,9 @@ Measures, all on `SampledMotion`s so that kinematic and dynamic clips are measur
 * pendular overshoot of a wrist that comes to rest (how far it passes its final position).
 
 `python -m animator.sim.report [--character jl] [--script FILE]`, run from the repository root,
-prints the table for the contract's appendix script (or FILE).
+prints the table for the contract's appendix script (or FILE). `python -m animator.sim.report
+--novel-text [--tension T]` prints the effects and the stroke timing on NOVA's scripts for the
+evaluation texts, both speakers (`animator.sim.effects_report`).
 """
 
 from __future__ import annotations
@@ -294,13 +296,32 @@ DEFAULT_SCRIPT: Final = Path("api-schemas/examples/gesture-script.appendix.json"
 
 def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m animator.sim.report")
-    parser.add_argument("--character", default="jl")
+    parser.add_argument("--character", default=None, help="jl for --script, default otherwise")
     parser.add_argument("--script", type=Path, default=DEFAULT_SCRIPT,
                         help=f"GestureScript JSON (default: {DEFAULT_SCRIPT})")  # fmt: skip
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--novel-text", action="store_true",
+                        help="effects and timing on NOVA's scripts for the evaluation texts")
+    parser.add_argument("--scripts", type=Path, default=None,
+                        help="directory of GestureScript JSON files for --novel-text")
+    parser.add_argument("--tension", default=None, help="low, medium, high or a factor")
     args = parser.parse_args(argv)
+    if args.novel_text:
+        from animator.sim.effects_report import NOVA_SCRIPTS, render, speaker_of, tally
+
+        paths = sorted((args.scripts or NOVA_SCRIPTS).glob("*.json"))
+        tension = args.tension
+        if tension is not None and tension not in ("low", "medium", "high"):
+            tension = float(tension)
+        result = tally(paths, character_id=args.character or "default", tension=tension,
+                       seed=args.seed)  # fmt: skip
+        speakers = sorted({speaker_of(p) for p in paths})
+        print(f"{len(paths)} scripts, character {args.character or 'default'}, "
+              f"tension {tension or 'the character default'}")  # fmt: skip
+        print(render(result, ("lag", "paper"), speakers))
+        return 0
     script = GestureScript.model_validate_json(args.script.read_text("utf-8"))
-    print(quality_report(script, args.character, seed=args.seed).table())
+    print(quality_report(script, args.character or "jl", seed=args.seed).table())
     return 0
 
 

@@ -1,0 +1,178 @@
+"""The dynamic mode's effects and timing on NOVA scripts for novel text, as one table.
+
+For each script (GestureScript JSON files, by default the NOVA-planned scripts of the evaluation
+texts committed with the animator's tests, `tests/tools/nova_scripts_for_animator.py`), the
+script is realized kinematically and dynamically on one character (the evaluation's timing
+character, `default`) at the working tension asked for, and every measure of
+`animator.sim.effects` is pooled over the scripts; the stroke timing is the wrist-speed
+detector's (`report.movement_end_errors_s`, the measure of NOVA's evaluation), per speaker and
+overall, for each timing compensation asked for.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Final
+
+import numpy as np
+
+from animator.character.character import load_character
+from animator.motion.sampled import SampledMotion
+from animator.planning.planner import plan_tracks
+from animator.quaternion import FloatArray
+from animator.sim import effects
+from animator.sim.characters import character_sim
+from animator.sim.dynamic import COMPENSATIONS, Compensation, plan_dynamic, simulate_tracks
+from animator.sim.report import foot_drift_m, movement_end_errors_s
+from animator.sim.working_tension import TensionOption
+from gesture_schemas import GestureScript
+
+NOVA_SCRIPTS: Final = Path("services/animator/tests/data/nova_scripts")
+"""NOVA's scripts for the evaluation texts, relative to the repository root."""
+FPS: Final = 60
+"""The evaluation's timing frame rate."""
+
+
+@dataclass
+class EffectsTally:
+    """The pooled measures of one set of scripts."""
+
+    drops: list[effects.ArmDrop] = field(default_factory=list)
+    kinematic_drops: list[effects.ArmDrop] = field(default_factory=list)
+    elbow_dynamic_deg: list[float] = field(default_factory=list)
+    elbow_kinematic_deg: list[float] = field(default_factory=list)
+    torso_dynamic_deg: list[float] = field(default_factory=list)
+    torso_kinematic_deg: list[float] = field(default_factory=list)
+    fingers_dynamic_deg: list[float] = field(default_factory=list)
+    fingers_kinematic_deg: list[float] = field(default_factory=list)
+    peak_dynamic_m_s: list[float] = field(default_factory=list)
+    peak_kinematic_m_s: list[float] = field(default_factory=list)
+    wrist_distance_m: list[float] = field(default_factory=list)
+    foot_drift_m: list[float] = field(default_factory=list)
+    hips_range_m: list[float] = field(default_factory=list)
+    timing_s: dict[tuple[str, str], list[float]] = field(default_factory=dict)
+    """(compensation or 'kinematic', speaker) -> signed stroke-end errors."""
+
+    def fast_peak_ratio(self) -> float:
+        """Median dynamic/kinematic peak wrist speed over the strokes whose kinematic peak is
+        in the fastest quarter."""
+        dyn, kin = np.array(self.peak_dynamic_m_s), np.array(self.peak_kinematic_m_s)
+        fast = kin >= np.percentile(kin, 75)
+        return float(np.median(dyn[fast] / kin[fast]))
+
+    def timing(self, mode: str, speaker: str | None = None) -> FloatArray:
+        values = [v for (m, s), errs in self.timing_s.items() if m == mode
+                  and (speaker is None or s == speaker) for v in errs]  # fmt: skip
+        return np.abs(np.array(values))
+
+
+def speaker_of(path: Path) -> str:
+    """`weather-report.en.jl.json` -> `jl`."""
+    return path.name.removesuffix(".json").rsplit(".", 1)[-1]
+
+
+def tally(
+    paths: Sequence[Path],
+    *,
+    character_id: str = "default",
+    tension: TensionOption | None = None,
+    compensations: Sequence[Compensation] = COMPENSATIONS,
+    seed: int = 0,
+) -> EffectsTally:
+    """Realize every script both ways and pool the measures (see the module doc). The effects
+    are measured with the first compensation; timing with each."""
+    character = load_character(character_id)
+    sim = character_sim(character_id)
+    out = EffectsTally()
+    for path in paths:
+        script = GestureScript.model_validate_json(path.read_text("utf-8"))
+        speaker = speaker_of(path)
+        kinematic = plan_tracks(script, character, seed=seed).sample(FPS)
+        out.timing_s.setdefault(("kinematic", speaker), []).extend(
+            movement_end_errors_s(kinematic, script).tolist()
+        )
+        for k, compensation in enumerate(compensations):
+            tracks = plan_dynamic(script, character, seed=seed, max_duration_s=120.0,
+                                  compensation=compensation, tension=tension)  # fmt: skip
+            dynamic = simulate_tracks(tracks, sim, FPS, tension).motion
+            out.timing_s.setdefault((compensation, speaker), []).extend(
+                movement_end_errors_s(dynamic, script).tolist()
+            )
+            if k == 0:
+                _measure(out, dynamic, kinematic, script)
+    return out
+
+
+def _measure(
+    out: EffectsTally, dynamic: SampledMotion, kinematic: SampledMotion, script: GestureScript
+) -> None:
+    drops = effects.arm_drops(dynamic, kinematic, script)
+    out.drops += drops
+    out.kinematic_drops += effects.arm_drops(kinematic, kinematic, script)
+    dyn, kin = effects.stroke_end_overshoot_deg(dynamic, kinematic, script)
+    out.elbow_dynamic_deg += dyn.tolist()
+    out.elbow_kinematic_deg += kin.tolist()
+    torso_dyn, torso_kin, frames = effects.torso_response_deg(dynamic, kinematic)
+    if frames:
+        out.torso_dynamic_deg.append(torso_dyn)
+        out.torso_kinematic_deg.append(torso_kin)
+    fingers_dyn, fingers_kin = effects.passive_finger_motion_deg(dynamic, kinematic, drops)
+    out.fingers_dynamic_deg += fingers_dyn.tolist()
+    out.fingers_kinematic_deg += fingers_kin.tolist()
+    peak_dyn, peak_kin = effects.peak_wrist_speeds_m_s(dynamic, kinematic, script)
+    out.peak_dynamic_m_s += peak_dyn.tolist()
+    out.peak_kinematic_m_s += peak_kin.tolist()
+    out.wrist_distance_m.append(effects.gesture_wrist_distance_m(dynamic, kinematic, script))
+    out.foot_drift_m.append(foot_drift_m(dynamic))
+    hips = dynamic.root_position_w[:, 2]
+    out.hips_range_m.append(float(hips.max() - hips.min()))
+
+
+def _median(values: Sequence[float]) -> float:
+    return float(np.median(values)) if len(values) else float("nan")
+
+
+def render(t: EffectsTally, compensations: Sequence[str], speakers: Sequence[str]) -> str:
+    """The table: each effect in both clips with the issue's limit, then the timing."""
+    drops, kin_drops = t.drops, t.kinematic_drops
+    rows = [
+        ("arm drops measured (at-side, rest >= 1.2 s)", f"{len(drops)}", f"{len(kin_drops)}", ""),
+        ("  wrist swing past rest, median cm",
+         f"{_median([d.overshoot_m * 100 for d in drops]):.2f}",
+         f"{_median([d.overshoot_m * 100 for d in kin_drops]):.2f}", ">= 1.5"),
+        ("  drops with >= 1 reversal", f"{sum(d.reversals >= 1 for d in drops)}",
+         f"{sum(d.reversals >= 1 for d in kin_drops)}", "all"),
+        ("  drops settled by the next gesture", f"{sum(d.settled for d in drops)}",
+         f"{sum(d.settled for d in kin_drops)}", ""),
+        ("stroke-end elbow overshoot, median deg", f"{_median(t.elbow_dynamic_deg):.2f}",
+         f"{_median(t.elbow_kinematic_deg):.2f}", "1-3"),
+        (f"  over {len(t.elbow_dynamic_deg)} stroke ends that come to rest", "", "", ""),
+        ("chest/neck motion under fast arms, deg", f"{_median(t.torso_dynamic_deg):.2f}",
+         f"{_median(t.torso_kinematic_deg):.2f}", ">= 0.5"),
+        ("relaxed finger motion at rest, deg", f"{_median(t.fingers_dynamic_deg):.2f}",
+         f"{_median(t.fingers_kinematic_deg):.2f}", "> kinematic"),
+        ("peak wrist speed, max m/s", f"{max(t.peak_dynamic_m_s):.2f}",
+         f"{max(t.peak_kinematic_m_s):.2f}", ""),
+        ("  fastest quarter of strokes, dyn/kin", f"{t.fast_peak_ratio():.2f}", "1.00", "< 1"),
+        ("wrists from kinematic over gestures, cm", f"{np.mean(t.wrist_distance_m) * 100:.2f}",
+         "0", ">= 1.5"),
+        ("foot drift, max cm", f"{max(t.foot_drift_m) * 100:.2f}", "0", "<= 1"),
+        ("hips height range, max cm", f"{max(t.hips_range_m) * 100:.2f}", "", "< 2"),
+    ]  # fmt: skip
+    lines = [f"{'effect':<46}{'dynamic':>9}{'kinematic':>11}  limit"]
+    lines += [f"{name:<46}{dyn:>9}{kin:>11}  {limit}" for name, dyn, kin, limit in rows]
+    lines.append("")
+    lines.append(f"{'stroke-end timing |error|, ms':<46}{'median':>9}{'p90':>11}  n  (limit 60/120)")
+    for mode in ("kinematic", *compensations):
+        for speaker in (*speakers, None):
+            errors = t.timing(mode, speaker)
+            if not errors.size:
+                continue
+            who = speaker or "both"
+            lines.append(
+                f"{'  ' + mode + ', ' + who:<46}{np.median(errors) * 1000:>9.0f}"
+                f"{np.percentile(errors, 90) * 1000:>11.0f}  {errors.size}"
+            )
+    return "\n".join(lines)
