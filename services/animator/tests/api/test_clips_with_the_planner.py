@@ -83,3 +83,26 @@ async def test_the_papers_dynamic_timing_is_selectable(
     bad = await planner_client.post("/v1/clips", json={**base, "dynamic_timing": "soon"})
     assert bad.status_code == 422
     assert bad.json()["errors"][0]["pointer"] == "/dynamic_timing"
+
+
+async def test_the_working_tension_is_selectable(
+    planner_client: httpx.AsyncClient, clip_request: dict[str, Any]
+) -> None:
+    """`tension`: absent means the character's default ('medium' for the shipped ones); a
+    softer tension moves the arms differently; a bad value is named with what would do."""
+    base = {**clip_request, "mode": "dynamic", "format": "json", "fps": 20}
+    default = await planner_client.post("/v1/clips", json=base)
+    medium = await planner_client.post("/v1/clips", json={**base, "tension": "medium"})
+    low = await planner_client.post("/v1/clips", json={**base, "tension": "low"})
+    factor = await planner_client.post("/v1/clips", json={**base, "tension": 0.5})
+    assert default.status_code == medium.status_code == low.status_code == 200, low.text
+    assert default.content == medium.content
+    assert low.content != medium.content
+    assert factor.content == low.content  # 'low' is the spec's factor 0.5
+    kinematic = {**base, "mode": "kinematic"}
+    assert (await planner_client.post("/v1/clips", json={**kinematic, "tension": "low"})).content \
+        == (await planner_client.post("/v1/clips", json=kinematic)).content  # fmt: skip
+    for bad_value in ("soft", 10.0):
+        bad = await planner_client.post("/v1/clips", json={**base, "tension": bad_value})
+        assert bad.status_code == 422, bad.text
+        assert any(e["pointer"].startswith("/tension") for e in bad.json()["errors"])

@@ -53,6 +53,26 @@ async def test_the_clip_comes_back_as_the_animator_sent_it(
     assert clip.script.gestures(), "the benchmark speech should produce gestures"
 
 
+@pytest.mark.parametrize("tension", ["low", 0.7])
+async def test_the_working_tension_is_passed_to_the_animator(
+    nova: httpx.AsyncClient,
+    fake_animator: FakeAnimator,
+    animate_body: dict[str, Any],
+    tension: str | float,
+) -> None:
+    """`animation.tension` reaches the animator as given; absent, it is not sent (the
+    animator's character default applies)."""
+    body = {**animate_body, "animation": {"mode": "dynamic", "tension": tension}}
+    assert (await nova.post("/v1/animate", json=body)).status_code == 200
+    assert (await nova.post("/v1/animate", json=animate_body)).status_code == 200
+    with_tension, without = fake_animator.requests
+    assert with_tension["tension"] == tension
+    assert "tension" not in without
+    bad = {**animate_body, "animation": {"tension": "taut"}}
+    problem = problem_of(await nova.post("/v1/animate", json=bad), 422)
+    assert any(e["pointer"].startswith("/animation/tension") for e in problem["errors"])
+
+
 async def test_the_request_id_reaches_the_animator(
     nova: httpx.AsyncClient, fake_animator: FakeAnimator, animate_body: dict[str, Any]
 ) -> None:
