@@ -92,14 +92,21 @@ def rest_relaxation(
     last phase. Tension is back up when the span starts (the ramp ends there) and begins to fall
     when it ends (the retraction).
     """
-    activity = np.zeros((times_s.shape[0], dof_count))
-    t = times_s[:, None]
+    # Spans share few DOF sets (a side's arm and hand, or both): ramps are taken per set and
+    # blend time as (N,) vectors and written to their columns once (column fancy-indexing of
+    # an (N, D) array per span costs ~100× more).
+    ramps: dict[tuple[tuple[int, ...], float], FloatArray] = {}
     for start, end, dofs in active_spans_s:
-        cols = np.array(dofs, dtype=np.int64)
-        blend = blend_s[cols][None, :]
-        rise = np.clip((t - (start - blend)) / blend, 0.0, 1.0)
-        fall = np.clip(((end + blend) - t) / blend, 0.0, 1.0)
-        activity[:, cols] = np.maximum(activity[:, cols], np.minimum(rise, fall))
+        for blend in np.unique(blend_s[list(dofs)]).tolist():
+            rise = np.clip((times_s - (start - blend)) / blend, 0.0, 1.0)
+            fall = np.clip(((end + blend) - times_s) / blend, 0.0, 1.0)
+            key = (tuple(dofs), blend)
+            ramp = np.minimum(rise, fall)
+            ramps[key] = np.maximum(ramps[key], ramp) if key in ramps else ramp
+    activity = np.zeros((times_s.shape[0], dof_count))
+    for (dofs, blend), ramp in ramps.items():
+        cols = np.array([d for d in dofs if blend_s[d] == blend], dtype=np.int64)
+        activity[:, cols] = np.maximum(activity[:, cols], ramp[:, None])
     return np.asarray(1.0 - activity, dtype=np.float64)
 
 
