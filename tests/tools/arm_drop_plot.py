@@ -55,9 +55,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     }
     times = kinematic.times_s[frames]
     draw_plot(args.output, times, heights, f"{args.script.name}: {drop.side} wrist")
-    print(f"wrote {args.output}: {drop.side} wrist, retraction at {drop.retraction_s:.2f} s, "
-          f"drop {drop.drop_m * 100:.1f} cm, swing past rest {drop.overshoot_m * 100:.1f} cm, "
-          f"{drop.reversals} reversals, settled {drop.settled}")  # fmt: skip
+    print(
+        f"wrote {args.output}: {drop.side} wrist, retraction at {drop.retraction_s:.2f} s, "
+        f"drop {drop.drop_m * 100:.1f} cm, swing past rest {drop.overshoot_m * 100:.1f} cm, "
+        f"{drop.reversals} reversals, settled {drop.settled}"
+    )
     return 0
 
 
@@ -78,11 +80,11 @@ def draw_plot(
 
     draw.rectangle((left, top, left + width, top + height), outline=(0, 0, 0))
     for z in np.arange(np.ceil(low * 10) / 10, high, 0.1):
-        (_, y), = xy(np.array([times_s[0]]), np.array([z]))
+        ((_, y),) = xy(np.array([times_s[0]]), np.array([z]))
         draw.line((left - 5, y, left, y), fill=(0, 0, 0))
         draw.text((8, y - 6), f"{z * 100:.0f} cm", fill=(0, 0, 0))
     for t in np.arange(np.ceil(times_s[0] * 2) / 2, times_s[-1], 0.5):
-        (x, _), = xy(np.array([t]), np.array([low]))
+        ((x, _),) = xy(np.array([t]), np.array([low]))
         draw.line((x, top + height, x, top + height + 5), fill=(0, 0, 0))
         draw.text((x - 12, top + height + 10), f"{t:.1f} s", fill=(0, 0, 0))
     for k, (name, z) in enumerate(heights_m.items()):

@@ -53,8 +53,9 @@ def planned_scripts(names: Sequence[str] | None = None) -> Iterator[tuple[str, G
             if names is not None and name not in names:
                 continue
             for seed in range(MAX_SEED):
-                script = generate_script(speech, profiles[speaker], analyzer, seed=seed,
-                                         options=options)  # fmt: skip
+                script = generate_script(
+                    speech, profiles[speaker], analyzer, seed=seed, options=options
+                )
                 if _animatable(script):
                     yield name, script
                     break

@@ -96,8 +96,14 @@ def _finger_sag_deg(sim: CharacterSim, pose: FloatArray, relaxed: bool) -> float
     """Mean flexion of the left fingers below their target at the end of a 1.2 s hold, degrees."""
     times = control_times_s(1.2, sim.model.timestep_s)
     spans = [(0.0, 10.0)] if relaxed else []
-    targets = minimum_jerk_targets(times, pose, [], relaxed_spans_s=spans, relax_blend_s=0.2,
-                                   relaxed_dofs=sim.model.finger_dof_mask)
+    targets = minimum_jerk_targets(
+        times,
+        pose,
+        [],
+        relaxed_spans_s=spans,
+        relax_blend_s=0.2,
+        relaxed_dofs=sim.model.finger_dof_mask,
+    )
     trajectory = simulate_targets(sim.model, sim.gains, targets)
     skeleton = sim.model.skeleton
     flex = [i for i, d in enumerate(skeleton.dofs)

@@ -349,7 +349,9 @@ class _Planner:
         self.plan.posture_keys.append((finger_time, posture))
         dofs = [i for s in sides for i in self._arm_and_hand_dofs(s)]
         # §6.6 / Table VI: preparation and holds at the working tension, strokes at the lexicon's
-        self.plan.tension.append(TensionSpan(gt.prep_start_s, gt.end_s, tuple(dofs), Tension.MEDIUM))
+        self.plan.tension.append(
+            TensionSpan(gt.prep_start_s, gt.end_s, tuple(dofs), Tension.MEDIUM)
+        )
         if gt.stroke_start_s is not None and gt.stroke_ends_s:
             self.plan.tension.append(
                 TensionSpan(gt.stroke_start_s, gt.stroke_ends_s[-1], tuple(dofs), entry.tension)
@@ -920,10 +922,12 @@ def plan_tracks(
         ),
         root=PackedScalarTracks.pack([tracks.pelvis, tracks.balance]),
         gaze=PackedScalarTracks.pack([tracks.gaze]),
-        tension_spans=tuple(replace(t, start_s=t.start_s - lead_s, end_s=t.end_s - lead_s)
-                            for t in plan.tension),
-        retractions=tuple(replace(r, start_s=r.start_s - lead_s, end_s=r.end_s - lead_s)
-                          for r in plan.retractions),
+        tension_spans=tuple(
+            replace(t, start_s=t.start_s - lead_s, end_s=t.end_s - lead_s) for t in plan.tension
+        ),
+        retractions=tuple(
+            replace(r, start_s=r.start_s - lead_s, end_s=r.end_s - lead_s) for r in plan.retractions
+        ),
         markers=tuple(sorted(plan.markers, key=lambda m: m.time_s)),
         diagnostics=_diagnostics(planner, poses),
         key_poses=_key_poses(planner, poses, timing.pose_lead_s),

@@ -1,17 +1,20 @@
 """`mode: "dynamic"`: plan the script with §6.6's timing compensation, simulate it in MuJoCo.
 
-1. `plan_tracks(..., timing=dynamic_timing(gains, compensation))`: by default ("lag") every
-   pose starts earlier by the arms' PD lag k_d / k_p read from the gain table (~0.05 s with the
-   shipped gains) and phases keep their durations (`lag_matched_timing`); "paper" is §6.6 as
-   printed: poses 0.12 s earlier, strokes and preps shortened with pauses after them,
-   progressives widened by 1.6 (`DYNAMIC_TIMING`). Measured on 24 NOVA scripts for the 12
-   evaluation texts (wrist-speed movement ends, `report.movement_end_errors_s`), the paper's
-   rule lands stroke ends at 70 ms median |error| with the stiff arms, 93 ms with the first
-   soft ones; the lag lead at ~40 ms: shortening a stroke by 0.3 s makes it end early once
-   the joints no longer lag by that much;
+1. `plan_tracks(..., timing=dynamic_timing(gains, compensation, factor))`: by default ("lag")
+   every pose starts earlier by the arms' PD lag k_d / k_p at the working tension, read from
+   the gain table (~0.05 s with the shipped gains at "medium"), and phases keep their
+   durations (`lag_matched_timing`); "paper" is §6.6 as printed: poses 0.12 s earlier,
+   strokes and preps shortened with pauses after them, progressives widened by 1.6
+   (`DYNAMIC_TIMING`). Measured on NOVA's scripts for the 12 evaluation texts, both speakers
+   (`python -m animator.sim.report --novel-text`, wrist-speed movement ends), the lag lead
+   lands stroke ends at about 54 ms median |error|, the paper's rule at about 77 ms: shortening
+   a stroke by 0.3 s makes it end early once the joints no longer lag by that much;
 2. the tracks are sampled (50 Hz, interpolated to the 100 Hz control instants): main and offset
-   parts of every DOF
-   (Table IX), the lexicon's tension per DOF, the retraction spans (relaxed hands);
+   parts of every DOF (Table IX); the tension per DOF and phase (preparations and holds at
+   the working tension, strokes at the lexicon's level of it, Table VI "tension changes"),
+   times the request's working-tension factor (`animator.sim.working_tension`); and where the
+   arms and hands relax (wherever no gesture of their side is under way: retractions and
+   rests, `animator.sim.relaxation`);
 3. `animator.sim.schedule` turns them into set points, kp and kv; `animator.sim.simulate`
    steps MuJoCo and guards it;
 4. the simulated hinge angles and root pose are resampled to the requested fps (the same frame
@@ -40,8 +43,8 @@ from animator.sim.errors import ClipTooLongError, SimulationError, TrackShapeErr
 from animator.sim.gain_table import GainTable
 from animator.sim.inertia_weighting import closed_chain_dofs
 from animator.sim.model import SimModel
-from animator.sim.simulate import STEPS_PER_CONTROL, Trajectory, simulate_targets
 from animator.sim.relaxation import blend_times_s, relaxed_gains, rest_relaxation
+from animator.sim.simulate import STEPS_PER_CONTROL, Trajectory, simulate_targets
 from animator.sim.targets import ControlTargets
 from animator.sim.working_tension import TensionOption, default_tension, tension_factor
 from gesture_schemas import GestureScript
@@ -125,9 +128,10 @@ def targets_from_tracks(
     skeleton = tracks.character.skeleton
     factor = np.where(closed_chain_dofs(skeleton), 1.0, tension_factor)
     active = [(t.start_s, t.end_s, t.dof_indices) for t in tracks.tension_spans]
-    relaxed = rest_relaxation(
-        times, active, len(skeleton.dofs), blend_times_s(skeleton, gains.spec)
-    ) * relaxed_gains(skeleton, gains.spec).relaxable
+    relaxed = (
+        rest_relaxation(times, active, len(skeleton.dofs), blend_times_s(skeleton, gains.spec))
+        * relaxed_gains(skeleton, gains.spec).relaxable
+    )
     return ControlTargets(
         times_s=times,
         main_rad=at_midpoints(desired.main_rad),
@@ -233,6 +237,12 @@ def realize_dynamic(
     raises `ClipTooLongError` (413). A diverging simulation raises `DynamicSimulationError`
     (422) with the time and joint where it diverged.
     """
-    tracks = plan_dynamic(script, character, seed=seed, max_duration_s=max_duration_s,
-                          compensation=compensation, tension=tension)  # fmt: skip
+    tracks = plan_dynamic(
+        script,
+        character,
+        seed=seed,
+        max_duration_s=max_duration_s,
+        compensation=compensation,
+        tension=tension,
+    )
     return simulate_tracks(tracks, character_sim(character.id), fps, tension).motion

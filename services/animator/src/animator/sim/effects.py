@@ -35,8 +35,11 @@ from gesture_schemas import GestureScript, Handedness
 from gesture_schemas.enums import RestPose
 
 SIDES: Final = ("left", "right")
-HAND_SIDES: Final = {Handedness.LH: ("left",), Handedness.RH: ("right",),
-                     Handedness.BOTH: ("left", "right")}  # fmt: skip
+HAND_SIDES: Final = {
+    Handedness.LH: ("left",),
+    Handedness.RH: ("right",),
+    Handedness.BOTH: ("left", "right"),
+}
 MIN_REST_S: Final = 1.2
 """An arm drop is measured where the rest after the retraction starts lasts this long."""
 MIN_DROP_M: Final = 0.10
@@ -126,9 +129,16 @@ def arm_drops(
             residual = float(np.ptp(along[-max(2, round(SETTLED_WINDOW_S * motion.fps)) :]))
             settled = residual < max(SETTLED_SPAN_M, 0.5 * overshoot)
             out.append(
-                ArmDrop(side, float(r.start), b / motion.fps, drop, overshoot,
-                        _reversals(along), settled)
-            )  # fmt: skip
+                ArmDrop(
+                    side,
+                    float(r.start),
+                    b / motion.fps,
+                    drop,
+                    overshoot,
+                    _reversals(along),
+                    settled,
+                )
+            )
     return out
 
 
@@ -137,9 +147,7 @@ def _reversals(x: FloatArray) -> int:
     count, direction = 0, 1  # the wrist starts out falling toward its rest
     extreme = float(x[0])
     for value in x[1:].tolist():
-        if direction >= 0 and value > extreme:
-            extreme = value
-        elif direction <= 0 and value < extreme:
+        if (direction >= 0 and value > extreme) or (direction <= 0 and value < extreme):
             extreme = value
         if direction >= 0 and value < extreme - REVERSAL_MIN_M:
             count += direction > 0
@@ -182,14 +190,24 @@ def stroke_end_overshoot_deg(
                 continue
             sign = np.sign(travel)
             target = kin[side][end]
-            found_dyn.append(max(0.0, float(np.degrees(sign * (dyn[side][end : end + window + 1]
-                                                               - target)).max())))
-            found_kin.append(max(0.0, float(np.degrees(sign * (after - target)).max())))  # fmt: skip
+            found_dyn.append(
+                max(
+                    0.0,
+                    float(np.degrees(sign * (dyn[side][end : end + window + 1] - target)).max()),
+                )
+            )
+            found_kin.append(max(0.0, float(np.degrees(sign * (after - target)).max())))
     return np.array(found_dyn), np.array(found_kin)
 
 
-TORSO_DOFS: Final = ("chest.flexion", "chest.lateral", "chest.axial", "neck.flexion",
-                     "neck.lateral", "neck.axial")  # fmt: skip
+TORSO_DOFS: Final = (
+    "chest.flexion",
+    "chest.lateral",
+    "chest.axial",
+    "neck.flexion",
+    "neck.lateral",
+    "neck.axial",
+)
 
 
 def torso_response_deg(
@@ -209,15 +227,20 @@ def torso_response_deg(
     kin = skeleton.hinge_angles(kinematic.local_rotations)[:, cols]
     dyn = skeleton.hinge_angles(dynamic.local_rotations)[:, cols]
     wrists = _wrists(kinematic)
-    speed = np.max([np.linalg.norm(np.gradient(w, axis=0), axis=-1) * kinematic.fps
-                    for w in wrists.values()], axis=0)  # fmt: skip
+    speed = np.max(
+        [np.linalg.norm(np.gradient(w, axis=0), axis=-1) * kinematic.fps for w in wrists.values()],
+        axis=0,
+    )
     kin_move = np.degrees(np.abs(kin[lag:] - kin[:-lag]).max(axis=1))
     dyn_move = np.degrees(np.abs(dyn[lag:] - dyn[:-lag]).max(axis=1))
     mask = (speed[lag:] > FAST_WRIST_M_S) & (kin_move < 0.05)
     if not mask.any():
         return 0.0, 0.0, 0
-    return (float(np.percentile(dyn_move[mask], 95)), float(np.percentile(kin_move[mask], 95)),
-            int(mask.sum()))  # fmt: skip
+    return (
+        float(np.percentile(dyn_move[mask], 95)),
+        float(np.percentile(kin_move[mask], 95)),
+        int(mask.sum()),
+    )
 
 
 def passive_finger_motion_deg(
@@ -234,8 +257,11 @@ def passive_finger_motion_deg(
     fingers = ("Thumb", "Index", "Middle", "Ring", "Little")
     out_dyn, out_kin = [], []
     for drop in drops:
-        cols = [i for i, d in enumerate(skeleton.dofs)
-                if d.joint.startswith(drop.side) and any(f in d.joint for f in fingers)]  # fmt: skip
+        cols = [
+            i
+            for i, d in enumerate(skeleton.dofs)
+            if d.joint.startswith(drop.side) and any(f in d.joint for f in fingers)
+        ]
         a, b = _frame(kinematic, drop.retraction_s + 0.4), _frame(kinematic, drop.rest_end_s)
         out_dyn.append(float(np.degrees(np.ptp(dyn[a:b, cols], axis=0).mean())))
         out_kin.append(float(np.degrees(np.ptp(kin[a:b, cols], axis=0).mean())))
@@ -249,8 +275,12 @@ def peak_wrist_speeds_m_s(
     (from its start to 0.1 s after its scripted end), m/s."""
     speeds = []
     for motion in (dynamic, kinematic):
-        speeds.append({s: np.linalg.norm(np.gradient(w, axis=0), axis=-1) * motion.fps
-                       for s, w in _wrists(motion).items()})  # fmt: skip
+        speeds.append(
+            {
+                s: np.linalg.norm(np.gradient(w, axis=0), axis=-1) * motion.fps
+                for s, w in _wrists(motion).items()
+            }
+        )
     peaks: tuple[list[float], list[float]] = ([], [])
     for g in script.gestures():
         if g.stroke is None:

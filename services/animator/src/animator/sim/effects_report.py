@@ -63,9 +63,14 @@ class EffectsTally:
         return float(np.median(dyn[fast] / kin[fast]))
 
     def timing(self, mode: str, speaker: str | None = None) -> FloatArray:
-        values = [v for (m, s), errs in self.timing_s.items() if m == mode
-                  and (speaker is None or s == speaker) for v in errs]  # fmt: skip
-        return np.abs(np.array(values))
+        """(M,) |signed error| of the stroke ends of one mode (and speaker), seconds."""
+        values = [
+            v
+            for (m, s), errs in self.timing_s.items()
+            if m == mode and (speaker is None or s == speaker)
+            for v in errs
+        ]
+        return np.abs(np.array(values, dtype=np.float64))
 
 
 def speaker_of(path: Path) -> str:
@@ -94,8 +99,14 @@ def tally(
             movement_end_errors_s(kinematic, script).tolist()
         )
         for k, compensation in enumerate(compensations):
-            tracks = plan_dynamic(script, character, seed=seed, max_duration_s=120.0,
-                                  compensation=compensation, tension=tension)  # fmt: skip
+            tracks = plan_dynamic(
+                script,
+                character,
+                seed=seed,
+                max_duration_s=120.0,
+                compensation=compensation,
+                tension=tension,
+            )
             dynamic = simulate_tracks(tracks, sim, FPS, tension).motion
             out.timing_s.setdefault((compensation, speaker), []).extend(
                 movement_end_errors_s(dynamic, script).tolist()
@@ -139,32 +150,65 @@ def render(t: EffectsTally, compensations: Sequence[str], speakers: Sequence[str
     drops, kin_drops = t.drops, t.kinematic_drops
     rows = [
         ("arm drops measured (at-side, rest >= 1.2 s)", f"{len(drops)}", f"{len(kin_drops)}", ""),
-        ("  wrist swing past rest, median cm",
-         f"{_median([d.overshoot_m * 100 for d in drops]):.2f}",
-         f"{_median([d.overshoot_m * 100 for d in kin_drops]):.2f}", ">= 1.5"),
-        ("  drops with >= 1 reversal", f"{sum(d.reversals >= 1 for d in drops)}",
-         f"{sum(d.reversals >= 1 for d in kin_drops)}", "all"),
-        ("  drops settled by the next gesture", f"{sum(d.settled for d in drops)}",
-         f"{sum(d.settled for d in kin_drops)}", ""),
-        ("stroke-end elbow overshoot, median deg", f"{_median(t.elbow_dynamic_deg):.2f}",
-         f"{_median(t.elbow_kinematic_deg):.2f}", "1-3"),
+        (
+            "  wrist swing past rest, median cm",
+            f"{_median([d.overshoot_m * 100 for d in drops]):.2f}",
+            f"{_median([d.overshoot_m * 100 for d in kin_drops]):.2f}",
+            ">= 1.5",
+        ),
+        (
+            "  drops with >= 1 reversal",
+            f"{sum(d.reversals >= 1 for d in drops)}",
+            f"{sum(d.reversals >= 1 for d in kin_drops)}",
+            "all",
+        ),
+        (
+            "  drops settled by the next gesture",
+            f"{sum(d.settled for d in drops)}",
+            f"{sum(d.settled for d in kin_drops)}",
+            "",
+        ),
+        (
+            "stroke-end elbow overshoot, median deg",
+            f"{_median(t.elbow_dynamic_deg):.2f}",
+            f"{_median(t.elbow_kinematic_deg):.2f}",
+            "1-3",
+        ),
         (f"  over {len(t.elbow_dynamic_deg)} stroke ends that come to rest", "", "", ""),
-        ("chest/neck motion under fast arms, deg", f"{_median(t.torso_dynamic_deg):.2f}",
-         f"{_median(t.torso_kinematic_deg):.2f}", ">= 0.5"),
-        ("relaxed finger motion at rest, deg", f"{_median(t.fingers_dynamic_deg):.2f}",
-         f"{_median(t.fingers_kinematic_deg):.2f}", "> kinematic"),
-        ("peak wrist speed, max m/s", f"{max(t.peak_dynamic_m_s):.2f}",
-         f"{max(t.peak_kinematic_m_s):.2f}", ""),
+        (
+            "chest/neck motion under fast arms, deg",
+            f"{_median(t.torso_dynamic_deg):.2f}",
+            f"{_median(t.torso_kinematic_deg):.2f}",
+            ">= 0.5",
+        ),
+        (
+            "relaxed finger motion at rest, deg",
+            f"{_median(t.fingers_dynamic_deg):.2f}",
+            f"{_median(t.fingers_kinematic_deg):.2f}",
+            "> kinematic",
+        ),
+        (
+            "peak wrist speed, max m/s",
+            f"{max(t.peak_dynamic_m_s):.2f}",
+            f"{max(t.peak_kinematic_m_s):.2f}",
+            "",
+        ),
         ("  fastest quarter of strokes, dyn/kin", f"{t.fast_peak_ratio():.2f}", "1.00", "< 1"),
-        ("wrists from kinematic over gestures, cm", f"{np.mean(t.wrist_distance_m) * 100:.2f}",
-         "0", ">= 1.5"),
+        (
+            "wrists from kinematic over gestures, cm",
+            f"{np.mean(t.wrist_distance_m) * 100:.2f}",
+            "0",
+            ">= 1.5",
+        ),
         ("foot drift, max cm", f"{max(t.foot_drift_m) * 100:.2f}", "0", "<= 1"),
         ("hips height range, max cm", f"{max(t.hips_range_m) * 100:.2f}", "", "< 2"),
-    ]  # fmt: skip
+    ]
     lines = [f"{'effect':<46}{'dynamic':>9}{'kinematic':>11}  limit"]
     lines += [f"{name:<46}{dyn:>9}{kin:>11}  {limit}" for name, dyn, kin, limit in rows]
     lines.append("")
-    lines.append(f"{'stroke-end timing |error|, ms':<46}{'median':>9}{'p90':>11}  n  (limit 60/120)")
+    lines.append(
+        f"{'stroke-end timing |error|, ms':<46}{'median':>9}{'p90':>11}  n  (limit 60/120)"
+    )
     for mode in ("kinematic", *compensations):
         for speaker in (*speakers, None):
             errors = t.timing(mode, speaker)

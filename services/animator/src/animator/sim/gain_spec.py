@@ -128,8 +128,10 @@ class GainSpec(FileModel):
             )
         low, high = self.damping_ratio_bracket
         if not low < high:
-            raise ValueError(f"damping_ratio_bracket must be [low, high] with low < high, got "
-                             f"{list(self.damping_ratio_bracket)}")  # fmt: skip
+            raise ValueError(
+                f"damping_ratio_bracket must be [low, high] with low < high, got "
+                f"{list(self.damping_ratio_bracket)}"
+            )
         return self
 
     def part_of(self, joint_name: str) -> PartSpec:

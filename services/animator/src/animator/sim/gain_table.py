@@ -181,8 +181,9 @@ def parse_table(text: str, skeleton: Skeleton, where: str) -> GainTable:
         passive_damping_nms=column("passive_damping_nms"),
         effective_inertia_kg_m2=column("effective_inertia_kg_m2"),
         damping_ratio=column("damping_ratio"),
-        overshoot_deg=np.array([np.nan if e.overshoot_deg is None else e.overshoot_deg
-                                for e in rows]),  # fmt: skip
+        overshoot_deg=np.array(
+            [np.nan if e.overshoot_deg is None else e.overshoot_deg for e in rows]
+        ),
         tuned=tuple(e.tuned for e in rows),
         spec=document.spec,
         provenance=dict(document.provenance),

@@ -114,8 +114,9 @@ def blend_times_s(skeleton: Skeleton, spec: GainSpec) -> FloatArray:
     """(D,) the relax/tense ramp of each DOF's group (the arm's for DOFs in no group)."""
     return np.array(
         [
-            spec.relaxed_hand.blend_s if spec.relaxed_hand.matches(d.joint)
+            spec.relaxed_hand.blend_s
+            if spec.relaxed_hand.matches(d.joint)
             else spec.relaxed_arm.blend_s
             for d in skeleton.dofs
         ]
-    )  # fmt: skip
+    )

@@ -171,9 +171,10 @@ def movement_end_errors_s(motion: SampledMotion, script: GestureScript) -> Float
     speed = {
         side: np.linalg.norm(
             np.diff(positions[:, motion.skeleton.joint_index(f"{side}Hand")], axis=0), axis=-1
-        ) * motion.fps
+        )
+        * motion.fps
         for side in ("left", "right")
-    }  # fmt: skip
+    }
     by_hand = {
         Handedness.LH: speed["left"],
         Handedness.RH: speed["right"],
@@ -266,8 +267,9 @@ class QualityReport:
 
 
 def _errors(ends: Sequence[tuple[float, float | None]]) -> tuple[float, ...]:
-    return tuple((measured - scripted) if measured is not None else np.inf
-                 for scripted, measured in ends)  # fmt: skip
+    return tuple(
+        (measured - scripted) if measured is not None else np.inf for scripted, measured in ends
+    )
 
 
 def quality_report(
@@ -297,13 +299,24 @@ DEFAULT_SCRIPT: Final = Path("api-schemas/examples/gesture-script.appendix.json"
 def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m animator.sim.report")
     parser.add_argument("--character", default=None, help="jl for --script, default otherwise")
-    parser.add_argument("--script", type=Path, default=DEFAULT_SCRIPT,
-                        help=f"GestureScript JSON (default: {DEFAULT_SCRIPT})")  # fmt: skip
+    parser.add_argument(
+        "--script",
+        type=Path,
+        default=DEFAULT_SCRIPT,
+        help=f"GestureScript JSON (default: {DEFAULT_SCRIPT})",
+    )
     parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--novel-text", action="store_true",
-                        help="effects and timing on NOVA's scripts for the evaluation texts")
-    parser.add_argument("--scripts", type=Path, default=None,
-                        help="directory of GestureScript JSON files for --novel-text")
+    parser.add_argument(
+        "--novel-text",
+        action="store_true",
+        help="effects and timing on NOVA's scripts for the evaluation texts",
+    )
+    parser.add_argument(
+        "--scripts",
+        type=Path,
+        default=None,
+        help="directory of GestureScript JSON files for --novel-text",
+    )
     parser.add_argument("--tension", default=None, help="low, medium, high or a factor")
     args = parser.parse_args(argv)
     if args.novel_text:
@@ -313,11 +326,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         tension = args.tension
         if tension is not None and tension not in ("low", "medium", "high"):
             tension = float(tension)
-        result = tally(paths, character_id=args.character or "default", tension=tension,
-                       seed=args.seed)  # fmt: skip
+        result = tally(
+            paths, character_id=args.character or "default", tension=tension, seed=args.seed
+        )
         speakers = sorted({speaker_of(p) for p in paths})
-        print(f"{len(paths)} scripts, character {args.character or 'default'}, "
-              f"tension {tension or 'the character default'}")  # fmt: skip
+        print(
+            f"{len(paths)} scripts, character {args.character or 'default'}, "
+            f"tension {tension or 'the character default'}"
+        )
         print(render(result, ("lag", "paper"), speakers))
         return 0
     script = GestureScript.model_validate_json(args.script.read_text("utf-8"))

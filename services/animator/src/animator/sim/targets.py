@@ -108,7 +108,8 @@ def minimum_jerk_targets(
     """Targets that start at `initial_rad` (D,) and move by minimum-jerk transitions.
 
     Moves of one DOF must not overlap in time. `offset_rad` (N, D) optionally adds an offset
-    layer. During `relaxed_spans_s` the DOFs of `relaxed_dofs` (D,) relax (default: none). The root stays upright at `root_position_w` (default: the skeleton's rest position).
+    layer. During `relaxed_spans_s` the DOFs of `relaxed_dofs` (D,) relax (default: none).
+    The root stays upright at `root_position_w` (default: the skeleton's rest position).
     """
     times = np.asarray(times_s, dtype=np.float64)
     n = times.shape[0]
