@@ -1,7 +1,7 @@
 """Speed of the dynamic mode: a 58 s clip against bare `mj_step` on the same model.
 
 §6.6 reports 14 and 10.5 minutes for 58 s sequences on a 3 GHz Pentium 4; our target is ≤ 1 s
-on one core and ≤ 1.3× the time of bare stepping (same model, timestep and number of steps,
+on one core and ≤ 1.2× the time of bare stepping (same model, timestep and number of steps,
 measured in the same run, so machine load cancels out of the ratio).
 
 The 58 s script tiles the contract's appendix g-unit every `UNIT_PERIOD_S` seconds, so the
