@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from animator.sim.effects_report import EffectsTally, tally
+from gesture_tools.sim.effects_report import EffectsTally, tally
 
 FIXTURES = Path(__file__).parents[1] / "data" / "nova_scripts"
 SCRIPTS = ("cooking-instructions.en.jl.json", "customer-support.en.mr.json")

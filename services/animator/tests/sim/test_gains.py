@@ -15,7 +15,7 @@ from animator.sim.errors import GainTableError
 from animator.sim.gain_spec import load_spec, parse_spec
 from animator.sim.gain_table import load_gain_table, parse_table
 from animator.sim.inertia_weighting import inertia_weighted_table, reference_pose_rad
-from animator.sim.tuning import measure_overshoot_deg, prototype_movement, tune_dof
+from gesture_tools.sim.tuning import measure_overshoot_deg, prototype_movement, tune_dof
 
 
 def _prototype_overshoot(sim: CharacterSim, name: str) -> float:

@@ -6,7 +6,7 @@
    durations (`lag_matched_timing`); "paper" is §6.6 as printed: poses 0.12 s earlier,
    strokes and preps shortened with pauses after them, progressives widened by 1.6
    (`DYNAMIC_TIMING`). Measured on NOVA's scripts for the 12 evaluation texts, both speakers
-   (`python -m animator.sim.report --novel-text`, wrist-speed movement ends), the lag lead
+   (`python -m gesture_tools.sim.report --novel-text`, wrist-speed movement ends), the lag lead
    lands stroke ends at about 54 ms median |error|, the paper's rule at about 77 ms: shortening
    a stroke by 0.3 s makes it end early once the joints no longer lag by that much;
 2. the tracks are sampled (50 Hz, interpolated to the 100 Hz control instants): main and offset

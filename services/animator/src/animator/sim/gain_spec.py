@@ -1,7 +1,7 @@
 """The authored inputs of the gain tables (`data/gains/spec.json`), loaded through pydantic.
 
 §6.6: inertia weighting (Zordan and Hodgins 2002) gives the first guess, the automatic sampling
-procedure (`animator.sim.tuning`) the damping; this file says with which natural frequency,
+procedure (`gesture_tools.sim.tuning`) the damping; this file says with which natural frequency,
 damping ratio and prototypical movement per body part, how the lexicon's tension levels scale
 the working tension, and how the arms and hands relax in retractions and rests (Neff and Seidel
 2006). Body parts name joints by pattern: a name without its side prefix (`LowerArm` for

@@ -1,11 +1,11 @@
 """A character's gain table: tension (kp) and damping (kd) per DOF, and its file.
 
 §6.6: "This yields tables of tension and damping values ... done once per character". The
-tables are computed by `python -m animator.sim.tuning` and ship as `data/gains/<character>.json`;
-they are read through the pydantic model `GainTableFile` (strict, no unknown fields) and checked
-against the skeleton. The stiffness is the character's *working tension*: preparations and holds
-run at it, strokes at the lexicon's level times it, retractions and rests relaxed below it
-(`animator.sim.phase_tension`).
+tables are computed by `python -m gesture_tools.sim.tuning` and ship as
+`data/gains/<character>.json`; they are read through the pydantic model `GainTableFile`
+(strict, no unknown fields) and checked against the skeleton. The stiffness is the character's
+*working tension*: preparations and holds run at it, strokes at the lexicon's level times it,
+retractions and rests relaxed below it (`animator.sim.relaxation`).
 """
 
 from __future__ import annotations
@@ -208,7 +208,7 @@ def _table_text(character: str) -> str:
     if character not in valid:
         raise GainTableError(
             f"no gain table for character {character!r}; tables: {', '.join(valid)} "
-            "(compute one with `python -m animator.sim.tuning --character ID -o FILE`)"
+            "(compute one with `python -m gesture_tools.sim.tuning --character ID -o FILE`)"
         )
     return resources.files("animator").joinpath(f"{TABLE_DIR}/{character}.json").read_text("utf-8")
 
