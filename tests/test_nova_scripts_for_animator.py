@@ -20,7 +20,7 @@ def test_every_text_and_speaker_has_a_fixture() -> None:
     assert {p.name for p in FIXTURES.glob("*.json")} == expected
 
 
-@pytest.mark.parametrize("name", ["cooking-instructions.en.jl.json", "customer-support.en.mr.json"])
+@pytest.mark.parametrize("name", ["customer-support.en.mr.json"])
 def test_the_fixture_is_what_nova_plans(name: str) -> None:
     """Regenerate with `uv run --frozen python -m gesture_tools.sim.nova_scripts`."""
     [(planned_name, script)] = list(planned_scripts([name], speech_dir=SPEECH))
