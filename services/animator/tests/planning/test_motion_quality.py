@@ -454,11 +454,22 @@ def test_tension_and_retraction_spans_for_the_dynamic_path() -> None:
     d = mt.desired_angles(fps)
     assert tension.shape == d.main_rad.shape == d.offset_rad.shape
     finger = c.dof_index("leftIndexProximal.flexion")
-    assert np.all(tension[mask, finger] == 0)  # hands relaxed while retracting
+    # retractions lie outside every gesture's tension span: the simulator relaxes arms and
+    # hands there (animator.sim.relaxation)
+    times = mt.frame_times(fps)
+    covered = np.zeros_like(mask)
+    for span in mt.tension_spans:
+        if finger in span.dof_indices:
+            covered |= (times >= span.start_s) & (times < span.end_s)
+    assert mask.any() and not np.any(covered & mask)
     fist = next(g for g in script.gestures() if g.lexeme == "Fist")
     assert fist.stroke is not None
-    k = round(fist.stroke.end * fps)
-    assert tension[k, c.dof_index("rightLowerArm.flexion")] == 2  # Fist is high tension
+    k = round(fist.stroke.end * fps) - 1
+    elbow = c.dof_index("rightLowerArm.flexion")
+    assert tension[k, elbow] == 2  # Fist's stroke is high tension (lexicon, Table VI)...
+    assert fist.phase_structure.has_preparation
+    prep = round((fist.start + 0.05) * fps)
+    assert tension[prep, elbow] == 1  # ...its preparation at the working tension
     # the desired angles are the motion: main + offset reproduces the sampled joints
     motion = mt.sample(fps)
     angles = c.skeleton.hinge_angles(motion.local_rotations)
