@@ -1,7 +1,7 @@
 """Speed of the dynamic mode: a 58 s clip against bare `mj_step` on the same model.
 
 §6.6 reports 14 and 10.5 minutes for 58 s sequences on a 3 GHz Pentium 4; our target is ≤ 1 s
-on one core and ≤ 1.3× the time of bare stepping (same model, timestep and number of steps,
+on one core and ≤ 1.2× the time of bare stepping (same model, timestep and number of steps,
 measured in the same run, so machine load cancels out of the ratio).
 
 The 58 s script tiles the contract's appendix g-unit every `UNIT_PERIOD_S` seconds, so the
@@ -25,7 +25,13 @@ import numpy as np
 
 from animator.character.character import load_character
 from animator.sim.characters import character_sim
-from animator.sim.dynamic import control_rate_hz, plan_dynamic, simulate_tracks, targets_from_tracks
+from animator.sim.dynamic import (
+    control_rate_hz,
+    plan_dynamic,
+    resolve_tension_factor,
+    simulate_tracks,
+    targets_from_tracks,
+)
 from animator.sim.schedule import build_schedule
 from animator.sim.simulate import STEPS_PER_CONTROL, initial_state_at
 from gesture_schemas import GestureScript
@@ -82,7 +88,8 @@ def bench_dynamic(repeats: int = 3, *, character_id: str = "jl") -> dict[str, fl
 
     # bare stepping: the same model and start, the same set points once per control interval,
     # medium-tension gains fixed; no gain updates, guards, recording or pre/post-processing
-    targets = targets_from_tracks(tracks, sim.gains, control_rate_hz(sim.model))
+    factor = resolve_tension_factor(sim, None)  # the character's default working tension
+    targets = targets_from_tracks(tracks, sim.gains, control_rate_hz(sim.model), factor)
     schedule = build_schedule(sim.model, sim.gains, targets, STEPS_PER_CONTROL)
     qpos = sim.model.qpos_from(targets.desired_rad[0], targets.root_position_w[0],
                                targets.root_quat[0])  # fmt: skip
