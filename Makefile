@@ -1,4 +1,5 @@
-# NOVA and the animator: `make run` starts both, `make test` runs every test, `make check` lints.
+# NOVA and the animator: `make run` starts both, `make test` is the whole gate (`make check`, then
+# every test), `make check` lints, format-checks, type-checks and checks the import contracts.
 # Every target bootstraps what it needs first (uv, the locked Python environment, the locked npm
 # tools, Debian packages), so each works from a fresh clone. Needs GNU make, python3 and bash.
 
@@ -11,16 +12,18 @@ MAKEFLAGS += --no-builtin-rules
 # (=) so that it is looked up again after `uv-install` has installed it.
 UV = $(or $(shell command -v uv 2>/dev/null),$(wildcard $(HOME)/.local/bin/uv),python3 -m uv)
 RUN = $(UV) run --frozen
-SRC_DIRS := api-schemas/src services/common/src services/nova/src services/animator/src
+SRC_DIRS := api-schemas/src services/common/src services/nova/src services/animator/src \
+	$(wildcard tools/src)
 NODE_STAMP := node_modules/.package-lock.json
 
-.PHONY: help bootstrap uv-install python-env node-tools system-packages run test check fmt schemas \
-	eval bench
+.PHONY: help bootstrap uv-install python-env node-tools system-packages run test pytest check fmt \
+	schemas eval bench
 
 help:
 	@echo "make run      start NOVA and the animator on 127.0.0.1 (Ctrl-C stops both)"
-	@echo "make test     run every test"
-	@echo "make check    ruff lint, ruff format check, mypy --strict"
+	@echo "make test     the whole gate: make check, then every test (what CI runs)"
+	@echo "make pytest   every test, without make check"
+	@echo "make check    ruff lint, ruff format check, mypy --strict, import contracts (lint-imports)"
 	@echo "make fmt      format and auto-fix"
 	@echo "make schemas  regenerate api-schemas/json from the pydantic models"
 	@echo "make eval     style recognizability, fidelity and stroke timing on novel texts"
@@ -62,13 +65,18 @@ system-packages:
 run: bootstrap
 	$(RUN) python -m service_common.launcher
 
-test: bootstrap
+test: check
 	$(RUN) pytest
 
+pytest: bootstrap
+	$(RUN) pytest
+
+# The import contracts (layers, independence, no cycles) are [tool.importlinter] in pyproject.toml.
 check: bootstrap
 	$(RUN) ruff check .
 	$(RUN) ruff format --check .
 	$(RUN) mypy $(SRC_DIRS)
+	$(RUN) lint-imports
 
 fmt: bootstrap
 	$(RUN) ruff format .
