@@ -52,7 +52,7 @@ def animatable_seeds(count: int) -> list[int]:
     for the same request, so this is decided here with NOVA's planner and shipped profile)."""
     from nova.evaluation.animatable import first_animatable_seeds
     from nova.evaluation.texts import speech_from_text
-    from nova.planner.generate import generate_script
+    from nova.pipeline import generate_script
     from nova.planner.options import GenerationOptions
     from nova.profile.shipped import shipped_profiles
     from nova.speech import SpeechAnalyzer

@@ -69,8 +69,8 @@ def _bench_script() -> tuple[Any, str]:
     busy 58 s script (`animator.sim.bench.busy_script`, the appendix unit tiled).
     """
     from nova.evaluation.animatable import first_animatable_seeds
+    from nova.pipeline import generate_script
     from nova.planner.bench import bench_analyzer, bench_profile, bench_speech
-    from nova.planner.generate import generate_script
     from nova.planner.options import GenerationOptions
 
     profile, profile_name = bench_profile()

@@ -14,8 +14,8 @@ from gesture_schemas.script import GestureScript
 from gesture_schemas.speech import TaggedSpeech
 from nova.animator_client import AnimatorClient, AnimatorClientSettings
 from nova.api.routes_animate import clip_request_json
+from nova.pipeline import generate_script
 from nova.planner.bench import synthetic_profile
-from nova.planner.generate import generate_script
 from nova.speech import SpeechAnalyzer
 
 # The fixtures' types (conftest.py): FakeAnimator as `fake_animator`, FlakyTransport as

@@ -18,8 +18,8 @@ from gesture_schemas.script import GestureScript
 from gesture_schemas.text_form import parse_text_script
 from nova.api.app import create_app
 from nova.api.examples import ANIMATE_EXAMPLES, SCRIPT_EXAMPLES
+from nova.pipeline import generate_script
 from nova.planner.bench import bench_speech
-from nova.planner.generate import generate_script
 from nova.planner.lexicon import gesture_lexicon
 from nova.planner.options import GenerationOptions
 from nova.profile.shipped import shipped_profiles

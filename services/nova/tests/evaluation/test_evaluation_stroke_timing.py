@@ -12,8 +12,8 @@ from nova.evaluation.stroke_timing import (
     scripted_stroke_ends,
     stroke_end_errors,
 )
+from nova.pipeline import generate_script
 from nova.planner.bench import bench_speech, synthetic_profile
-from nova.planner.generate import generate_script
 from nova.speech import SpeechAnalyzer
 
 JOINTS = ("hips", "leftHand", "rightHand")

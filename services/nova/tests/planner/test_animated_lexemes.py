@@ -5,8 +5,8 @@ from __future__ import annotations
 import pytest
 
 from gesture_schemas.lexemes import lexeme_registry
+from nova.pipeline import generate_script
 from nova.planner.bench import bench_speech
-from nova.planner.generate import generate_script
 from nova.planner.options import GenerationOptions
 from nova.profile.shipped import shipped_profiles
 from nova.speech import SpeechAnalyzer

@@ -11,8 +11,9 @@ import pytest
 
 from gesture_schemas.enums import PhaseStructure
 from gesture_schemas.script import GestureScript
+from nova.pipeline import generate_script
 from nova.planner.bench import BENCH_PHRASES, bench_speech, synthetic_profile
-from nova.planner.generate import generate_script, plan
+from nova.planner.generate import plan
 from nova.planner.lexicon import gesture_lexicon
 from nova.planner.lookup_analyzer import LookupAnalyzer
 from nova.planner.options import GenerationOptions
@@ -173,7 +174,7 @@ def test_same_request_and_seed_give_the_same_bytes(profile, speech_maker, analyz
 FRESH_PROCESS = """
 import sys
 from nova.planner.bench import BENCH_PHRASES, bench_speech, synthetic_profile
-from nova.planner.generate import generate_script
+from nova.pipeline import generate_script
 from nova.planner.lookup_analyzer import LookupAnalyzer
 script = generate_script(bench_speech(), synthetic_profile(), LookupAnalyzer(BENCH_PHRASES), seed=7)
 sys.stdout.write(script.model_dump_json())

@@ -11,8 +11,9 @@ import pytest
 
 from gesture_schemas.script import GestureScript
 from gesture_schemas.text_form import parse_text_script, render_text_script
+from nova.pipeline import generate_script
 from nova.planner.bench import BENCH_PHRASES, bench_speech, synthetic_profile
-from nova.planner.generate import generate_script, plan
+from nova.planner.generate import plan
 from nova.planner.lookup_analyzer import LookupAnalyzer
 from nova.planner.options import GenerationOptions
 from nova.script.assemble import assemble_script

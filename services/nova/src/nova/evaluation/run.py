@@ -33,8 +33,8 @@ from nova.evaluation.stroke_timing import StrokeTimingErrors, marker_errors, str
 from nova.evaluation.style_model import ScriptFeatures, StyleModel
 from nova.evaluation.texts import EvaluationText, load_texts
 from nova.evaluation.timing_summary import TimingSummary, summarize
+from nova.pipeline import generate_script
 from nova.planner.analysis import Analyzer
-from nova.planner.generate import generate_script
 from nova.planner.options import GenerationOptions
 
 MODES = ("kinematic", "dynamic")

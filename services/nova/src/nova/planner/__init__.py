@@ -1,8 +1,9 @@
 """NOVA gesture generation (§5): from tagged speech to a speaker-specific gesture plan.
 
-    generate_script(speech, profile, analyzer, seed=, options=) -> GestureScript   (generate)
-    plan(...) -> GenerationTrace: every stage's output                             (generate)
+    plan(speech, profile, analyzer, seed=, options=) -> GenerationTrace: every stage's output
     GenerationOptions: the paper's constants as per-request defaults              (options)
+
+The script is written from the trace by `nova.script`; `nova.pipeline.generate_script` runs both.
 
 Stages, one module each: graph (§5.1), creation (§5.2.1), selection, handedness, handshape
 (§5.2.2), units (§5.2.3), unit_planning (§5.2.4), rotations (§5.3). Errors are drawn in
@@ -16,7 +17,7 @@ from nova.planner.errors import (
     ProfileMismatchError,
     UnknownRuleSetError,
 )
-from nova.planner.generate import GenerationTrace, generate_script, plan
+from nova.planner.generate import GenerationTrace, plan
 from nova.planner.options import DEFAULT_OPTIONS, GenerationOptions
 
 __all__ = [
@@ -28,6 +29,5 @@ __all__ = [
     "PlanningError",
     "ProfileMismatchError",
     "UnknownRuleSetError",
-    "generate_script",
     "plan",
 ]

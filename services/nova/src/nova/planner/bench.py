@@ -34,8 +34,8 @@ from gesture_schemas.profile import (
     Smoothing,
 )
 from gesture_schemas.speech import InformationSpan, TaggedSpeech, Utterance, Word
+from nova.pipeline import generate_script
 from nova.planner.analysis import AnalysisLike, Analyzer
-from nova.planner.generate import generate_script
 from nova.planner.lookup_analyzer import LookupAnalyzer
 from nova.profile.shipped import shipped_profiles
 

@@ -1,4 +1,4 @@
-"""NOVA generation (§5): TaggedSpeech + GestureProfile -> GestureScript.
+"""NOVA generation (§5): TaggedSpeech + GestureProfile -> a GenerationTrace (the plan).
 
 The four stages of §5 on the generation graph of §5.1, then head and body rotations (§5.3):
 
@@ -11,7 +11,8 @@ The four stages of §5 on the generation graph of §5.1, then head and body rota
     rotations  = plan_rotations(rule set of the profile, graph, rng)            §5.3
 
 Every random choice draws from one `numpy.random.Generator` seeded with `seed`, in this
-order: selection and handedness (only when sampling), unit planning, rotations.
+order: selection and handedness (only when sampling), unit planning, rotations. Writing the
+plan out as a GestureScript is `nova.script`'s; `nova.pipeline.generate_script` does both.
 """
 
 from __future__ import annotations
@@ -22,7 +23,7 @@ import numpy as np
 
 from gesture_schemas.lexemes import lexeme_registry
 from gesture_schemas.profile import GestureProfile
-from gesture_schemas.script import GestureScript, RotationEvent
+from gesture_schemas.script import RotationEvent
 from gesture_schemas.speech import TaggedSpeech
 from nova.planner.analysis import Analyzer
 from nova.planner.creation import create_frames
@@ -143,18 +144,3 @@ def plan(
         body_rotations=body,
         head_rotations=head,
     )
-
-
-def generate_script(
-    speech: TaggedSpeech,
-    profile: GestureProfile,
-    analyzer: Analyzer,
-    *,
-    seed: int,
-    options: GenerationOptions = DEFAULT_OPTIONS,
-) -> GestureScript:
-    """The GestureScript of `speech` in the style of `profile` (see `plan` for errors)."""
-    from nova.script.assemble import assemble_script
-
-    trace = plan(speech, profile, analyzer, seed=seed, options=options)
-    return assemble_script(trace, speech, speaker=profile.speaker)
