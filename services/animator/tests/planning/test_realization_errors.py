@@ -6,6 +6,7 @@ from types import MappingProxyType
 
 import pytest
 
+from animator.api.problem_map import ANIMATOR_PROBLEMS
 from animator.character.character import load_character
 from animator.character.hands import HandTable, load_hand_table
 from animator.lexicon.animation_lexicon import load_animation_lexicon
@@ -18,6 +19,13 @@ from animator.planning.errors import (
 )
 from animator.planning.planner import plan_tracks, validate_for_animation
 from gesture_schemas.enums import Handshape, RestPose
+from service_common.domain_errors import DomainError
+from service_common.problems import problem_kind
+
+
+def http_status(error: DomainError) -> int:
+    """The status the API layer gives `error`."""
+    return problem_kind(error, ANIMATOR_PROBLEMS).status
 
 
 def test_an_unanimated_lexeme_names_the_gesture_and_the_animated_ones() -> None:
@@ -26,7 +34,7 @@ def test_an_unanimated_lexeme_names_the_gesture_and_the_animated_ones() -> None:
         plan_tracks(script, load_character("default"), seed=0)
     message = str(info.value)
     assert "units[0].gestures[1].lexeme" in message and "Grasp" in message and "Cup" in message
-    assert info.value.status == 422
+    assert http_status(info.value) == 422
     assert isinstance(info.value, ScriptRealizationError)
 
 

@@ -8,6 +8,7 @@ from collections.abc import Callable, Sequence
 import numpy as np
 import pytest
 
+from animator.api.problem_map import ANIMATOR_PROBLEMS
 from animator.character.character import load_character
 from animator.planning.demo_scripts import dense_script
 from animator.planning.planner import plan_tracks
@@ -21,6 +22,14 @@ from animator.sim.report import (
     stroke_end_times_s,
 )
 from gesture_schemas import GestureScript
+from service_common.domain_errors import DomainError
+from service_common.problems import problem_kind
+
+
+def http_status(error: DomainError) -> int:
+    """The status the API layer gives `error`."""
+    return problem_kind(error, ANIMATOR_PROBLEMS).status
+
 
 ScriptBuilder = Callable[[Sequence[float]], GestureScript]
 
@@ -119,7 +128,7 @@ def test_a_script_over_the_limit_is_refused_naming_it(
     character = load_character("jl")
     with pytest.raises(ClipTooLongError) as caught:
         realize_dynamic(appendix_script, character, fps=30, seed=0, max_duration_s=10.0)
-    assert caught.value.status == 413
+    assert http_status(caught.value) == 413
     assert caught.value.limit_s == 10.0
     assert "10 s" in caught.value.detail and "max_dynamic_clip_s" in caught.value.detail
     # the default limit is the animator setting

@@ -7,6 +7,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+from animator.api.problem_map import ANIMATOR_PROBLEMS
 from animator.sim.characters import CharacterSim
 from animator.sim.errors import DynamicSimulationError
 from animator.sim.schedule import ControlSchedule, build_schedule
@@ -18,6 +19,14 @@ from animator.sim.simulate import (
     simulate_targets,
 )
 from animator.sim.targets import Move, minimum_jerk_targets
+from service_common.domain_errors import DomainError
+from service_common.problems import problem_kind
+
+
+def http_status(error: DomainError) -> int:
+    """The status the API layer gives `error`."""
+    return problem_kind(error, ANIMATOR_PROBLEMS).status
+
 
 STEADY_ERROR_LIMIT_DEG = 0.5
 
@@ -93,7 +102,7 @@ def test_an_absurd_gain_is_reported_with_time_and_joint(
     period = STEPS_PER_CONTROL * sim.model.timestep_s
     assert 50 * period <= error.time_s <= 1.0
     assert error.joint.startswith("leftIndex")
-    assert error.status == 422
+    assert http_status(error) == 422
     assert error.extensions["joint"] == error.joint
     assert f"{error.time_s:.3f}" in error.detail
 

@@ -21,7 +21,7 @@ from service_common.health import ReadinessCheck, always_ready, health_router
 from service_common.logging import configure_logging
 from service_common.metrics import HttpMetrics, MetricsMiddleware, metrics_router
 from service_common.openapi import document_problems
-from service_common.problems import UnhandledErrorMiddleware, install_problem_handlers
+from service_common.problems import ProblemMap, UnhandledErrorMiddleware, install_problem_handlers
 from service_common.request_id import RequestIdMiddleware
 from service_common.settings import ServiceSettings
 
@@ -50,11 +50,13 @@ def build_app(
     ready: ReadinessCheck = always_ready,
     routers: Sequence[APIRouter] = (),
     lifespan: Lifespan | None = None,
+    problem_map: ProblemMap | None = None,
     configure_logs: bool = True,
 ) -> FastAPI:
     """Build a service app. Settings are stored at `app.state.settings`, metrics at
     `app.state.metrics` (see `metrics_registry`); `ready(app)` backs `/readyz`.
 
+    `problem_map` says which problem each of the core's `DomainError` classes becomes.
     `configure_logs` installs the JSON log handler at `settings.log_level` (the default; an
     embedding program that configures logging itself passes False).
     """
@@ -79,7 +81,7 @@ def build_app(
     )
     app.state.settings = settings
     app.state.metrics = metrics
-    install_problem_handlers(app)
+    install_problem_handlers(app, problem_map)
     app.include_router(health_router(ready))
     app.include_router(metrics_router())
     for router in routers:

@@ -1,4 +1,4 @@
-"""Domain errors that the API layers turn into RFC 9457 problems.
+"""HTTP errors that the API layers raise and `service_common.problems` renders as RFC 9457 problems.
 
 The hierarchy::
 
@@ -12,9 +12,9 @@ The hierarchy::
     │                                 the failing fields
     └── ServiceUnavailableError  503  try again later; `retry_after_s` becomes `Retry-After`
 
-`service_common.problems` renders any of them as `application/problem+json`. This module imports
-nothing from FastAPI, so a service's pure core may raise these (or subclasses) directly, or the API
-layer may map the core's own errors onto them.
+`service_common.problems` renders any of them as `application/problem+json`. They belong to the
+HTTP layers: a pure core raises its own `service_common.domain_errors.DomainError`s, which carry
+no status, and its service's API layer maps them onto problems (a `ProblemMap`).
 """
 
 from __future__ import annotations
@@ -24,13 +24,7 @@ from collections.abc import Iterable, Mapping, Sequence
 from typing import Any, Self
 
 from gesture_schemas.problem import FieldError
-
-RESERVED_MEMBERS = frozenset(
-    {"type", "title", "status", "detail", "instance", "request_id", "errors"}
-)
-"""Problem members that an extension may not overwrite."""
-
-_MAX_LISTED_CHOICES = 20
+from service_common.domain_errors import RESERVED_MEMBERS, unknown_detail
 
 
 class ServiceError(Exception):
@@ -82,14 +76,7 @@ class ServiceError(Exception):
         `kind` is what was looked up ("speaker", "character", "lexeme"). The full list of valid
         names is the extension member `valid`; the detail lists at most twenty of them.
         """
-        choices = sorted(valid)
-        if not choices:
-            listed = f"there are no {kind}s yet"
-        else:
-            shown = ", ".join(repr(choice) for choice in choices[:_MAX_LISTED_CHOICES])
-            more = len(choices) - _MAX_LISTED_CHOICES
-            listed = f"valid values: {shown}" + (f" and {more} more" if more > 0 else "")
-        return cls(f"Unknown {kind} {name!r}; {listed}.", valid=choices, **extensions)
+        return cls(unknown_detail(kind, name, valid), valid=sorted(valid), **extensions)
 
 
 class BadRequestError(ServiceError):

@@ -7,8 +7,11 @@
 * `RequestValidationError`: 400 for malformed JSON (with the line, column and character
   position), 415 when the body was rejected for its Content-Type (the detail names the expected
   one), else 422 whose `errors` list each failing field by JSON pointer;
-* `ServiceError` (`service_common.errors`): its own status, title, detail, headers and
-  extension members.
+* `ServiceError` (`service_common.errors`, raised by the API layers): its own status, title,
+  detail, headers and extension members;
+* `DomainError` (`service_common.domain_errors`, raised by the pure cores): the status, title
+  and type that the service's `ProblemMap` gives its class (the nearest mapped base class wins),
+  with the error's detail, field errors and extension members; an unmapped one is a 500.
 
 `UnhandledErrorMiddleware` turns any other exception into a 500 whose body carries a generic
 detail and the request id, never a traceback; the traceback goes to the server's log.
@@ -23,6 +26,7 @@ from __future__ import annotations
 import json
 import logging
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from http import HTTPStatus
 from typing import Any
 
@@ -35,6 +39,7 @@ from starlette.routing import Match
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from gesture_schemas.problem import PROBLEM_MEDIA_TYPE, FieldError, Problem
+from service_common.domain_errors import DomainError
 from service_common.errors import ServiceError
 from service_common.request_id import current_request_id
 
@@ -107,6 +112,50 @@ def service_error_response(error: ServiceError, *, instance: str | None = None) 
     )
 
 
+@dataclass(frozen=True)
+class ProblemKind:
+    """How the API layer presents one class of core error: HTTP status, title, problem type."""
+
+    status: int
+    title: str
+    type: str = "about:blank"
+
+    def __post_init__(self) -> None:
+        if not 400 <= self.status <= 599:
+            raise ValueError(f"status must be an HTTP error status 400..599, got {self.status}")
+
+
+ProblemMap = Mapping[type[DomainError], ProblemKind]
+"""A service's core error classes and the problems they become (most specific class wins)."""
+
+UNMAPPED_DOMAIN_ERROR = ProblemKind(500, "Internal Server Error")
+
+
+def problem_kind(error: DomainError, problem_map: ProblemMap) -> ProblemKind:
+    """The entry of the nearest class in `type(error)`'s MRO that `problem_map` maps."""
+    for cls in type(error).__mro__:
+        kind = problem_map.get(cls)
+        if kind is not None:
+            return kind
+    return UNMAPPED_DOMAIN_ERROR
+
+
+def domain_error_response(
+    error: DomainError, problem_map: ProblemMap, *, instance: str | None = None
+) -> Response:
+    """The problem response of a core error, as `problem_map` presents its class."""
+    kind = problem_kind(error, problem_map)
+    return problem_response(
+        kind.status,
+        error.detail,
+        title=kind.title,
+        type=kind.type,
+        instance=instance,
+        errors=error.errors,
+        **error.extensions,
+    )
+
+
 def json_pointer(loc: Sequence[str | int]) -> str:
     """RFC 6901 pointer for a pydantic error location, without FastAPI's leading `body`."""
     tokens = list(loc[1:] if loc and loc[0] == "body" else loc)
@@ -121,11 +170,23 @@ def field_errors(errors: Sequence[Mapping[str, Any]]) -> tuple[FieldError, ...]:
     )
 
 
-def install_problem_handlers(app: FastAPI) -> None:
-    """Register the handlers that turn framework and domain errors into problems."""
+def install_problem_handlers(app: FastAPI, problem_map: ProblemMap | None = None) -> None:
+    """Register the handlers that turn framework, HTTP and core errors into problems.
+
+    `problem_map` says which problem each of the service core's error classes becomes.
+    """
+    mapping: ProblemMap = dict(problem_map or {})
+
+    async def domain_error_handler(request: Request, exc: DomainError) -> Response:
+        kind = problem_kind(exc, mapping)
+        if kind.status >= 500:
+            logger.error("Core error %d: %s", kind.status, exc.detail, exc_info=exc)
+        return domain_error_response(exc, mapping, instance=request.url.path)
+
     app.add_exception_handler(HTTPException, _http_exception_handler)  # type: ignore[arg-type]
     app.add_exception_handler(RequestValidationError, _validation_handler)  # type: ignore[arg-type]
     app.add_exception_handler(ServiceError, _service_error_handler)  # type: ignore[arg-type]
+    app.add_exception_handler(DomainError, domain_error_handler)  # type: ignore[arg-type]
     # Last resort for errors raised outside UnhandledErrorMiddleware (in an outer middleware).
     app.add_exception_handler(Exception, _last_resort_handler)
 

@@ -24,7 +24,7 @@ from pydantic import ValidationError
 
 from gesture_schemas.corpus import AnnotatedCorpus
 from gesture_schemas.profile import GestureProfile, Smoothing
-from service_common.errors import ServiceError
+from service_common.domain_errors import DomainError
 
 EXIT_OK = 0
 EXIT_ERROR = 2
@@ -358,10 +358,10 @@ def main(argv: Sequence[str] | None = None, *, stdout: TextIO | None = None) -> 
     try:
         status: int = handler(args)
         return status
-    except (CliError, ServiceError, ValueError) as error:
-        # ServiceError covers corpus, profile and re-creation errors; the speech module's
+    except (CliError, DomainError, ValueError) as error:
+        # DomainError covers corpus, profile and re-creation errors; the speech module's
         # errors are ValueErrors.
-        message = error.detail if isinstance(error, ServiceError) else str(error)
+        message = error.detail if isinstance(error, DomainError) else str(error)
         print(f"nova: error: {' '.join(message.split())}", file=sys.stderr)
         return EXIT_ERROR
 

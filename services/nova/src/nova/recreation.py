@@ -56,7 +56,7 @@ from nova.profile.builder import corpus_sha256
 from nova.profile.errors import ProfileBuildError
 from nova.profile.gesture_db import affiliate_text, normalized_position
 from nova.profile.gestures import TIME_SLACK_S, AnnotatedGesture, annotated_gestures
-from service_common.errors import ServiceError
+from service_common.domain_errors import DomainError
 
 GENERATOR_NAME = "nova-recreation"
 FALLBACK_HANDSHAPE = Handshape.OPEN_RELAXED
@@ -66,12 +66,8 @@ DEFAULT_RETRACTION = RestPose.AT_SIDE
 TimeOrigin = Literal["segment", "corpus"]
 
 
-class RecreationError(ServiceError):
+class RecreationError(DomainError):
     """The segment cannot be re-created (bad range, incomplete annotation)."""
-
-    status = 422
-    title = "Segment cannot be re-created"
-    type = "https://schemas.gesture-nova.dev/problems/recreation"
 
 
 def default_handshape(lexeme: str) -> tuple[Handshape, str | None]:

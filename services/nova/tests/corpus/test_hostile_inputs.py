@@ -6,6 +6,7 @@ from pathlib import Path
 
 import pytest
 
+from nova.api.problem_map import NOVA_PROBLEMS
 from nova.corpus.errors import (
     AnnotationValueError,
     CorpusEncodingError,
@@ -18,6 +19,14 @@ from nova.corpus.errors import (
 )
 from nova.corpus.limits import ImportLimits
 from nova.corpus.load import import_corpus
+from service_common.domain_errors import DomainError
+from service_common.problems import problem_kind
+
+
+def http_status(error: DomainError) -> int:
+    """The status the API layer gives `error`."""
+    return problem_kind(error, NOVA_PROBLEMS).status
+
 
 FIXTURES = Path(__file__).parent / "fixtures"
 
@@ -39,7 +48,7 @@ def test_hostile_xml_is_refused_before_expansion(
 ) -> None:
     with pytest.raises(error) as caught:
         _import(name)
-    assert caught.value.status == status
+    assert http_status(caught.value) == status
     assert caught.value.extensions["construct"] == construct
     assert "DOCTYPE" in caught.value.detail
 
@@ -53,7 +62,7 @@ def test_hostile_elan_is_refused_too() -> None:
 def test_truncated_file_names_line_and_column() -> None:
     with pytest.raises(MalformedXmlError) as caught:
         _import("truncated.anvil")
-    assert caught.value.status == 400
+    assert http_status(caught.value) == 400
     assert "line" in caught.value.detail and caught.value.extensions["line"] > 1
 
 
@@ -73,7 +82,7 @@ def test_missing_track_lists_required_found_and_how_to_map() -> None:
     assert error.required == ("phrases",)
     assert "Gesture.phase" in error.found and "Gesture.phrase" not in error.found
     assert "Gesture.phrase" in error.detail and "--mapping" in error.detail
-    assert error.status == 422
+    assert http_status(error) == 422
 
 
 def test_times_out_of_order_names_track_element_and_time() -> None:
@@ -98,7 +107,7 @@ def test_oversize_file_is_refused_before_parsing() -> None:
     data = (FIXTURES / "tiny.anvil").read_bytes()
     with pytest.raises(CorpusTooLargeError) as caught:
         import_corpus(data, file_name="tiny.anvil", limits=ImportLimits(max_bytes=len(data) - 1))
-    assert caught.value.status == 413
+    assert http_status(caught.value) == 413
     with pytest.raises(CorpusTooLargeError):
         import_corpus(data, file_name="tiny.anvil", limits=ImportLimits(max_elements=10))
 

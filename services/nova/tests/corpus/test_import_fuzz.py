@@ -7,8 +7,17 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from nova.api.problem_map import NOVA_PROBLEMS
 from nova.corpus.errors import CorpusImportError
 from nova.corpus.load import import_corpus
+from service_common.domain_errors import DomainError
+from service_common.problems import problem_kind
+
+
+def http_status(error: DomainError) -> int:
+    """The status the API layer gives `error`."""
+    return problem_kind(error, NOVA_PROBLEMS).status
+
 
 FIXTURES = Path(__file__).parent / "fixtures"
 SNIPPETS = [
@@ -54,7 +63,7 @@ def test_mutated_files_raise_only_import_errors(name: str, seed: int) -> None:
             import_corpus(data, file_name=name)
             outcomes["ok"] += 1
         except CorpusImportError as error:
-            assert error.detail and 400 <= error.status < 500
+            assert error.detail and 400 <= http_status(error) < 500
             outcomes["refused"] += 1
     assert outcomes["refused"] > 0
 

@@ -5,16 +5,24 @@ from __future__ import annotations
 import pytest
 
 from gesture_schemas.corpus import AnnotatedCorpus, PhaseKind, UnitAnnotation
+from nova.api.problem_map import NOVA_PROBLEMS
 from nova.profile.builder import build_profile
 from nova.profile.errors import ProfileBuildError
+from service_common.domain_errors import DomainError
+from service_common.problems import problem_kind
 
 from .fakes import TAGS, FakeAnalyzer, hand_corpus, phase
+
+
+def http_status(error: DomainError) -> int:
+    """The status the API layer gives `error`."""
+    return problem_kind(error, NOVA_PROBLEMS).status
 
 
 def _refused(corpus: AnnotatedCorpus, analyzer: FakeAnalyzer | None = None) -> str:
     with pytest.raises(ProfileBuildError) as caught:
         build_profile(corpus, analyzer=analyzer or FakeAnalyzer(TAGS))
-    assert caught.value.status == 422
+    assert http_status(caught.value) == 422
     return caught.value.detail
 
 

@@ -9,6 +9,7 @@ from pathlib import Path
 import pytest
 
 from gesture_schemas.profile import GestureProfile
+from nova.api.problem_map import NOVA_PROBLEMS
 from nova.profile.builder import build_profile
 from nova.profile.errors import (
     InvalidSpeakerIdError,
@@ -19,8 +20,15 @@ from nova.profile.errors import (
     UnknownSpeakerError,
 )
 from nova.profile.store import ProfileStore, if_match_allows, profile_bytes, strong_etag
+from service_common.domain_errors import DomainError
+from service_common.problems import problem_kind
 
 from .fakes import TAGS, FakeAnalyzer, hand_corpus
+
+
+def http_status(error: DomainError) -> int:
+    """The status the API layer gives `error`."""
+    return problem_kind(error, NOVA_PROBLEMS).status
 
 
 def _profile(speaker: str = "alice", media_duration: float = 10.0) -> GestureProfile:
@@ -51,13 +59,13 @@ def test_existing_id_conflicts_and_if_match_replaces(store: ProfileStore) -> Non
     etag = store.create(_profile())
     with pytest.raises(SpeakerExistsError) as caught:
         store.create(_profile(media_duration=12.0))
-    assert caught.value.status == 409 and etag in caught.value.detail
+    assert http_status(caught.value) == 409 and etag in caught.value.detail
     new = _profile(media_duration=12.0)
     new_etag = store.replace(new, if_match=etag)
     assert new_etag != etag and store.get("alice") == new
     with pytest.raises(PreconditionFailedError) as stale:
         store.replace(_profile(media_duration=13.0), if_match=etag)
-    assert stale.value.status == 412
+    assert http_status(stale.value) == 412
     assert store.get("alice") == new
     with pytest.raises(PreconditionFailedError):
         store.replace(_profile("bob"), if_match=etag)  # If-Match on an id that does not exist
@@ -83,7 +91,7 @@ def test_unknown_speaker_lists_known_ids(store: ProfileStore) -> None:
     store.create(_profile())
     with pytest.raises(UnknownSpeakerError) as caught:
         store.get("carol")
-    assert caught.value.status == 404
+    assert http_status(caught.value) == 404
     assert caught.value.extensions["valid"] == ["alice", "shipped"]
     assert "alice, shipped" in caught.value.detail
 

@@ -14,6 +14,7 @@ from importlib.metadata import version
 from fastapi import APIRouter, FastAPI
 
 from animator.api import routes_characters, routes_clips, routes_lexicon, routes_mjcf
+from animator.api.problem_map import ANIMATOR_PROBLEMS
 from animator.settings import AnimatorSettings
 from service_common.app_factory import build_app
 
@@ -53,4 +54,5 @@ def create_app(settings: AnimatorSettings | None = None) -> FastAPI:
         ready=not_ready,
         routers=ROUTERS,
         lifespan=lifespan,
+        problem_map=ANIMATOR_PROBLEMS,
     )

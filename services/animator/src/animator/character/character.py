@@ -34,7 +34,7 @@ from gesture_schemas.enums import (
     RestPose,
     RotationDirection,
 )
-from service_common.errors import NotFoundError, ServiceError
+from service_common.domain_errors import DomainError
 
 CHARACTER_IDS: tuple[str, ...] = ("default", "jl", "mr")
 """The shipped characters, one file each in data/characters/."""
@@ -53,14 +53,11 @@ ARM_DOFS: tuple[str, ...] = (
 """An arm's nine DOFs, named without the side prefix (`left` + name is the skeleton DOF)."""
 
 
-class CharacterError(ServiceError):
+class CharacterError(DomainError):
     """Root of the character errors."""
 
-    status = 500
-    title = "Character Error"
 
-
-class UnknownCharacterError(NotFoundError, CharacterError):
+class UnknownCharacterError(CharacterError):
     """No character has the requested id; `valid` lists the ids."""
 
     def __init__(self, character_id: str) -> None:

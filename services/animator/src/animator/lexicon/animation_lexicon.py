@@ -27,7 +27,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_valida
 from animator.character.character import PostureFile
 from animator.character.posture import Posture
 from gesture_schemas.lexemes import lexeme_registry
-from service_common.errors import NotFoundError, ServiceError
+from service_common.domain_errors import DomainError
 
 
 class Tension(IntEnum):
@@ -38,14 +38,11 @@ class Tension(IntEnum):
     HIGH = 2
 
 
-class LexiconError(ServiceError):
+class LexiconError(DomainError):
     """Root of the animation lexicon errors."""
 
-    status = 500
-    title = "Animation Lexicon Error"
 
-
-class UnknownLexemeError(NotFoundError, LexiconError):
+class UnknownLexemeError(LexiconError):
     """The lexeme has no animation lexicon entry; `valid` lists the animated lexemes."""
 
     def __init__(self, name: str, valid: tuple[str, ...]) -> None:

@@ -2,7 +2,7 @@
 
 The hierarchy::
 
-    ScriptRealizationError (service_common UnprocessableError, 422)
+    ScriptRealizationError (service_common DomainError; the API presents it as a 422)
     ├── LexemeNotAnimatedError         a gesture's lexeme has no animation lexicon entry
     ├── HandshapeUnavailableError      the hand table lacks a gesture's handshape
     └── ContradictoryTimingError       a gesture's times contradict each other
@@ -15,13 +15,11 @@ from __future__ import annotations
 
 from typing import Any
 
-from service_common.errors import UnprocessableError
+from service_common.domain_errors import DomainError
 
 
-class ScriptRealizationError(UnprocessableError):
+class ScriptRealizationError(DomainError):
     """Root: the script is valid under the contract but cannot be animated as it is."""
-
-    title = "Script Cannot Be Animated"
 
     def __init__(self, where: str, field: str, detail: str, **extensions: Any) -> None:
         super().__init__(f"{where}.{field}: {detail}", pointer=f"{where}.{field}", **extensions)

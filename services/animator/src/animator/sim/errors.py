@@ -2,29 +2,26 @@
 
 The hierarchy::
 
-    SimulationError (service_common.ServiceError)   any failure of the MuJoCo realization
+    SimulationError (service_common.DomainError)    any failure of the MuJoCo realization
     ├── DynamicSimulationError            422  the simulation diverged (NaN, MuJoCo's bad-qacc
     │                                          reset, runaway velocity): `time_s`, `joint`
     ├── ClipTooLongError                  413  the script is longer than the dynamic-clip limit
     ├── GainTableError                    500  a shipped gain table is missing or malformed
     └── TrackShapeError                   500  control targets of the wrong shape or not finite
 
-They subclass `ServiceError`, so the HTTP layer renders them as RFC 9457 problems without a
-mapping of its own; the core stays free of FastAPI.
+They carry no HTTP status: the animator's API layer maps them onto RFC 9457 problems with the
+statuses shown (`animator.api.problem_map`), so the core stays free of HTTP.
 """
 
 from __future__ import annotations
 
 from typing import Any
 
-from service_common.errors import ServiceError
+from service_common.domain_errors import DomainError
 
 
-class SimulationError(ServiceError):
+class SimulationError(DomainError):
     """Root of the simulation errors."""
-
-    status = 500
-    title = "Simulation Error"
 
 
 class DynamicSimulationError(SimulationError):
@@ -33,9 +30,6 @@ class DynamicSimulationError(SimulationError):
     `time_s` is the simulated time at which the divergence was detected (seconds from the start
     of the clip), `joint` the skeleton joint (or DOF, `joint.dof`) where it showed first.
     """
-
-    status = 422
-    title = "Dynamic Simulation Diverged"
 
     def __init__(self, time_s: float, joint: str, detail: str, **extensions: Any) -> None:
         super().__init__(
@@ -54,9 +48,6 @@ class DynamicSimulationError(SimulationError):
 class ClipTooLongError(SimulationError):
     """The script lasts longer than `limit_s`, the longest clip simulated in MuJoCo."""
 
-    status = 413
-    title = "Clip Too Long For Simulation"
-
     def __init__(self, duration_s: float, limit_s: float) -> None:
         super().__init__(
             f"The script lasts {duration_s:.3f} s but dynamic clips are limited to "
@@ -72,10 +63,6 @@ class ClipTooLongError(SimulationError):
 class GainTableError(SimulationError):
     """A gain table (data/gains/*.json) is missing, malformed or does not fit the skeleton."""
 
-    title = "Gain Table Error"
-
 
 class TrackShapeError(SimulationError):
     """Control targets handed to the simulator have the wrong shape or are not finite."""
-
-    title = "Invalid Control Targets"

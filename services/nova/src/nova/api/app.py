@@ -21,6 +21,7 @@ from nova.api import (
     routes_scripts,
     routes_speakers,
 )
+from nova.api.problem_map import NOVA_PROBLEMS
 from nova.settings import NovaSettings
 from service_common.app_factory import build_app
 
@@ -62,4 +63,5 @@ def create_app(settings: NovaSettings | None = None) -> FastAPI:
         ready=not_ready,
         routers=ROUTERS,
         lifespan=lifespan,
+        problem_map=NOVA_PROBLEMS,
     )

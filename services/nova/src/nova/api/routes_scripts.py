@@ -23,6 +23,7 @@ from gesture_schemas.speech import TaggedSpeech
 from gesture_schemas.text_form import TEXT_SCRIPT_MEDIA_TYPE, render_text_script
 from nova.api.examples import SCRIPT_EXAMPLES
 from nova.api.routes_speakers import get_profile_store
+from nova.api.speech_problems import tagged_speech_for
 from nova.pipeline import generate_script
 from nova.planner.analysis import Analyzer
 from nova.planner.content_words import primary_language
@@ -30,7 +31,6 @@ from nova.planner.errors import PlanningError
 from nova.planner.options import GenerationOptions
 from nova.script.seed import MAX_SEED, request_seed
 from nova.settings import NovaSettings
-from nova.speech_input.problems import tagged_speech_for
 from nova.speech_input.request import SpeechBody
 from service_common.errors import (
     ContentTooLargeError,

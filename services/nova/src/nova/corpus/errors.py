@@ -1,7 +1,8 @@
 """Errors of corpus import: every way an uploaded annotation file can be refused.
 
-The hierarchy (all are `service_common.ServiceError`s, so the HTTP layer renders them as
-RFC 9457 problems with the status shown; the CLI prints their one-line `detail`)::
+The hierarchy (all `service_common.DomainError`s, without an HTTP status: NOVA's API layer maps
+them onto RFC 9457 problems with the status shown, in `nova.api.problem_map`; the CLI prints
+their one-line `detail`)::
 
     CorpusImportError                 422  root: the file cannot become an AnnotatedCorpus
     ├── CorpusTooLargeError           413  bytes or element counts over `ImportLimits`
@@ -28,65 +29,43 @@ from collections.abc import Sequence
 from typing import Any
 
 from gesture_schemas.problem import FieldError
-from service_common.errors import ServiceError
-
-PROBLEM_TYPE_BASE = "https://schemas.gesture-nova.dev/problems/"
+from service_common.domain_errors import DomainError
 
 
-class CorpusImportError(ServiceError):
+class CorpusImportError(DomainError):
     """Root of every corpus import failure."""
-
-    status = 422
-    title = "Corpus cannot be imported"
-    type = PROBLEM_TYPE_BASE + "corpus-import"
 
 
 class CorpusTooLargeError(CorpusImportError):
-    status = 413
-    title = "Corpus too large"
-    type = PROBLEM_TYPE_BASE + "corpus-too-large"
+    """Bytes or element counts over `ImportLimits`."""
 
 
 class CorpusFormatError(CorpusImportError):
-    status = 400
-    title = "Unknown corpus format"
-    type = PROBLEM_TYPE_BASE + "corpus-format"
+    """Not a format we read (the extension or sniffing failed)."""
 
 
 class CorpusEncodingError(CorpusImportError):
-    status = 400
-    title = "Corpus has the wrong encoding"
-    type = PROBLEM_TYPE_BASE + "corpus-encoding"
+    """The bytes do not decode in the detected encoding."""
 
 
 class MalformedXmlError(CorpusImportError):
-    status = 400
-    title = "Malformed XML"
-    type = PROBLEM_TYPE_BASE + "malformed-xml"
+    """Not well-formed XML (truncated, mismatched tags)."""
 
 
 class UnsafeXmlError(CorpusImportError):
-    status = 400
-    title = "Unsafe XML refused"
-    type = PROBLEM_TYPE_BASE + "unsafe-xml"
+    """A DTD, an entity declaration or an external reference."""
 
 
 class MalformedJsonError(CorpusImportError):
-    status = 400
-    title = "Malformed JSON"
-    type = PROBLEM_TYPE_BASE + "malformed-json"
+    """Native JSON that does not parse."""
 
 
 class CorpusStructureError(CorpusImportError):
-    title = "Not a readable annotation file"
-    type = PROBLEM_TYPE_BASE + "corpus-structure"
+    """Well-formed, but not ANVIL or ELAN (missing attributes, …)."""
 
 
 class MissingTrackError(CorpusImportError):
     """A required track is absent; names what was required, what was found, how to map."""
-
-    title = "Required track missing"
-    type = PROBLEM_TYPE_BASE + "missing-track"
 
     def __init__(
         self, detail: str, *, required: Sequence[str], found: Sequence[str], **extensions: Any
@@ -97,25 +76,19 @@ class MissingTrackError(CorpusImportError):
 
 
 class AnnotationValueError(CorpusImportError):
-    title = "Invalid annotation value"
-    type = PROBLEM_TYPE_BASE + "annotation-value"
+    """An element's value is invalid (an unknown lexeme, …)."""
 
 
 class TimeOrderError(CorpusImportError):
-    title = "Annotation times out of order"
-    type = PROBLEM_TYPE_BASE + "time-order"
+    """Times negative, not finite, reversed or out of order."""
 
 
 class CorpusValidationError(CorpusImportError):
     """The corpus breaks a rule of the AnnotatedCorpus contract; `errors` point at fields."""
-
-    title = "Corpus fails validation"
-    type = PROBLEM_TYPE_BASE + "corpus-validation"
 
     def __init__(self, detail: str, *, errors: Sequence[FieldError] = ()) -> None:
         super().__init__(detail, errors=errors)
 
 
 class MappingError(CorpusImportError):
-    title = "Invalid track mapping"
-    type = PROBLEM_TYPE_BASE + "mapping"
+    """The track mapping file itself is invalid."""

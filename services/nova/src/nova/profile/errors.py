@@ -1,6 +1,7 @@
 """Errors of profile building and storage.
 
-The hierarchy (all `service_common.ServiceError`s, rendered as problems with the status shown)::
+The hierarchy (all `service_common.DomainError`s, without an HTTP status: NOVA's API layer maps
+them onto problems with the status shown, in `nova.api.problem_map`)::
 
     ProfileError                        root
     ├── ProfileBuildError          422  the corpus cannot become a profile (a phrase without a
@@ -17,29 +18,19 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 
-from service_common.errors import ServiceError
-
-PROBLEM_TYPE_BASE = "https://schemas.gesture-nova.dev/problems/"
+from service_common.domain_errors import DomainError
 
 
-class ProfileError(ServiceError):
+class ProfileError(DomainError):
     """Root of profile errors."""
-
-    status = 500
-    title = "Profile error"
-    type = PROBLEM_TYPE_BASE + "profile"
 
 
 class ProfileBuildError(ProfileError):
-    status = 422
-    title = "Profile cannot be built"
-    type = PROBLEM_TYPE_BASE + "profile-build"
+    """The corpus cannot become a profile (a phrase without a stroke or hold, …)."""
 
 
 class UnknownSpeakerError(ProfileError):
-    status = 404
-    title = "Unknown speaker"
-    type = PROBLEM_TYPE_BASE + "unknown-speaker"
+    """No profile has this id; `valid` lists the known ids."""
 
     @classmethod
     def of(cls, speaker: str, known: Iterable[str]) -> UnknownSpeakerError:
@@ -49,30 +40,20 @@ class UnknownSpeakerError(ProfileError):
 
 
 class InvalidSpeakerIdError(ProfileError):
-    status = 422
-    title = "Invalid speaker id"
-    type = PROBLEM_TYPE_BASE + "invalid-speaker-id"
+    """The id does not match `SPEAKER_ID_PATTERN`."""
 
 
 class SpeakerExistsError(ProfileError):
-    status = 409
-    title = "Speaker exists"
-    type = PROBLEM_TYPE_BASE + "speaker-exists"
+    """create() of an existing id without a matching If-Match."""
 
 
 class ShippedProfileError(ProfileError):
-    status = 409
-    title = "Shipped profile is read-only"
-    type = PROBLEM_TYPE_BASE + "shipped-profile"
+    """A shipped (packaged) profile cannot be overwritten."""
 
 
 class PreconditionFailedError(ProfileError):
-    status = 412
-    title = "Precondition Failed"
-    type = PROBLEM_TYPE_BASE + "precondition-failed"
+    """If-Match does not carry the profile's current ETag."""
 
 
 class ProfileDataError(ProfileError):
-    status = 500
-    title = "Invalid profile data"
-    type = PROBLEM_TYPE_BASE + "profile-data"
+    """A stored or shipped profile file is invalid."""

@@ -1,4 +1,4 @@
-"""Speech-input errors as `service_common` domain errors (no FastAPI here), for the HTTP layer.
+"""Speech-input errors as HTTP problems: the HTTP layer's view of `nova.speech_input`'s errors.
 
 `tagged_speech_for(speech)` is the parse step a route runs before planning: it converts any
 accepted `speech` value and turns a `SpeechInputError` into a 422 `UnprocessableError` whose
