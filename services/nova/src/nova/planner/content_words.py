@@ -9,9 +9,13 @@ from __future__ import annotations
 import functools
 from collections.abc import Mapping, Sequence
 from types import MappingProxyType
+from typing import Annotated
 
-from nova.planner.data_files import read_data_json
+from pydantic import Field
+
+from nova.planner.data_files import read_data_text
 from nova.planner.errors import PlannerDataError
+from service_common.authored_data import AuthoredFile, parse_authored
 
 STOP_WORDS_FILE = "stop_words.json"
 _EDGE_PUNCTUATION = "\"'“”„‚‘’«»()[]{}.,;:!?¿¡-–—…"
@@ -22,27 +26,38 @@ def normalize_token(text: str) -> str:
     return text.strip().strip(_EDGE_PUNCTUATION).lower()
 
 
+class StopWordsFile(AuthoredFile):
+    """`nova/data/stop_words.json`: language (ISO 639-1) -> its function words, lower case."""
+
+    languages: dict[str, tuple[Annotated[str, Field(min_length=1)], ...]]
+
+
+def parse_stop_words(
+    text: str, where: str = f"nova/data/{STOP_WORDS_FILE}"
+) -> Mapping[str, frozenset[str]]:
+    """Language -> stop words from `text`.
+
+    Raises:
+        PlannerDataError: a wrong type, an unknown key or a missing field (named), or a word
+            that is not lower case.
+    """
+    document = parse_authored(StopWordsFile, text, where, PlannerDataError)
+    for language, words in document.languages.items():
+        if any(word != word.lower() for word in words):
+            raise PlannerDataError(where, f"languages.{language}", "words must be lower case")
+    return MappingProxyType(
+        {language: frozenset(words) for language, words in document.languages.items()}
+    )
+
+
 @functools.cache
 def stop_words() -> Mapping[str, frozenset[str]]:
     """Language (ISO 639-1) -> stop words, loaded once.
 
     Raises:
-        PlannerDataError: the file is malformed.
+        PlannerDataError: the file is malformed (see `parse_stop_words`).
     """
-    where = f"nova/data/{STOP_WORDS_FILE}"
-    raw = read_data_json(STOP_WORDS_FILE).get("languages")
-    if not isinstance(raw, dict):
-        raise PlannerDataError(where, "languages", "must be an object language -> [word, ...]")
-    table: dict[str, frozenset[str]] = {}
-    for language, words in raw.items():
-        if not isinstance(words, list) or not all(isinstance(w, str) and w for w in words):
-            raise PlannerDataError(
-                where, f"languages.{language}", "must be a list of non-empty strings"
-            )
-        if any(w != w.lower() for w in words):
-            raise PlannerDataError(where, f"languages.{language}", "words must be lower case")
-        table[language] = frozenset(words)
-    return MappingProxyType(table)
+    return parse_stop_words(read_data_text(STOP_WORDS_FILE))
 
 
 def primary_language(code: str) -> str:

@@ -10,11 +10,15 @@ import functools
 from collections.abc import Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
+from typing import Annotated
+
+from pydantic import Field
 
 from gesture_schemas.enums import Handshape
 from gesture_schemas.lexemes import lexeme_registry
-from nova.planner.data_files import read_data_json
+from nova.planner.data_files import read_data_text
 from nova.planner.errors import PlannerDataError
+from service_common.authored_data import AuthoredFile, parse_authored
 
 LEXICON_FILE = "gesture_lexicon.json"
 
@@ -47,41 +51,42 @@ class GestureLexicon:
         return lexeme in self.handshapes
 
 
-@functools.cache
-def gesture_lexicon() -> GestureLexicon:
-    """Load and validate `nova/data/gesture_lexicon.json` (once per process).
+class GestureLexiconFile(AuthoredFile):
+    """`nova/data/gesture_lexicon.json`: lexeme -> its legal handshapes, the default first."""
+
+    lexemes: dict[str, Annotated[tuple[Handshape, ...], Field(min_length=1)]]
+
+
+def parse_gesture_lexicon(text: str, where: str = f"nova/data/{LEXICON_FILE}") -> GestureLexicon:
+    """The lexicon in `text`, checked against the shared lexeme registry.
 
     Raises:
-        PlannerDataError: an entry is not a registered lexeme, a registered lexeme is missing, a
-            handshape is unknown or a lexeme lists none.
+        PlannerDataError: a wrong type, an unknown key or a missing field (named), an entry that
+            is not a registered lexeme, a registered lexeme missing, a handshape listed twice.
     """
-    where = f"nova/data/{LEXICON_FILE}"
-    raw = read_data_json(LEXICON_FILE).get("lexemes")
-    if not isinstance(raw, dict):
-        raise PlannerDataError(where, "lexemes", "must be an object lexeme -> [handshape, ...]")
+    document = parse_authored(GestureLexiconFile, text, where, PlannerDataError)
     registered = lexeme_registry().names()
-    valid_shapes = [shape.value for shape in Handshape]
-    table: dict[str, tuple[Handshape, ...]] = {}
-    for lexeme, shapes in raw.items():
+    for lexeme, shapes in document.lexemes.items():
         entry = f"lexemes.{lexeme}"
         if lexeme not in registered:
             raise PlannerDataError(
                 where, entry, f"is not a registered lexeme; registered: {', '.join(registered)}"
             )
-        if not isinstance(shapes, list) or not shapes:
-            raise PlannerDataError(where, entry, "must be a non-empty list of handshapes")
-        parsed: list[Handshape] = []
-        for shape in shapes:
-            if shape not in valid_shapes:
-                raise PlannerDataError(
-                    where, entry, f"unknown handshape {shape!r}; valid: {', '.join(valid_shapes)}"
-                )
-            if Handshape(shape) in parsed:
-                raise PlannerDataError(where, entry, f"lists handshape {shape!r} twice")
-            parsed.append(Handshape(shape))
-        table[lexeme] = tuple(parsed)
-    missing = [name for name in registered if name not in table]
+        twice = sorted({shape.value for shape in shapes if shapes.count(shape) > 1})
+        if twice:
+            raise PlannerDataError(where, entry, f"lists handshape {twice[0]!r} twice")
+    missing = [name for name in registered if name not in document.lexemes]
     if missing:
         raise PlannerDataError(where, "lexemes", f"misses registered lexemes {missing}")
-    ordered = {name: table[name] for name in registered}
+    ordered = {name: document.lexemes[name] for name in registered}
     return GestureLexicon(handshapes=MappingProxyType(ordered))
+
+
+@functools.cache
+def gesture_lexicon() -> GestureLexicon:
+    """Load and validate `nova/data/gesture_lexicon.json` (once per process).
+
+    Raises:
+        PlannerDataError: see `parse_gesture_lexicon`.
+    """
+    return parse_gesture_lexicon(read_data_text(LEXICON_FILE))

@@ -25,11 +25,12 @@ import functools
 from collections.abc import Mapping
 from typing import Final, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from gesture_schemas.enums import MonologueLabel, RotationDirection
-from nova.planner.data_files import data_files_in, read_data_json
+from nova.planner.data_files import data_files_in, data_path, read_data_text
 from nova.planner.errors import PlannerDataError, UnknownRuleSetError
+from service_common.authored_data import parse_authored
 
 RULES_DIR = "rotation_rules"
 HEAD_ANTICIPATION_S: Final = 0.4
@@ -38,7 +39,9 @@ precedes ROTATE_BODY right 10.073 s by 0.4 s."""
 
 
 class _RuleModel(BaseModel):
-    model_config = ConfigDict(frozen=True, extra="forbid")
+    """Authored data: strict types (no "false" for a bool), frozen, unknown keys refused."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid", strict=True)
 
 
 class BodyRule(_RuleModel):
@@ -80,13 +83,25 @@ class HeadSettings(_RuleModel):
 
 
 class RuleSet(_RuleModel):
-    """A speaker's rotation rules."""
+    """A speaker's rotation rules (one file of `nova/data/rotation_rules/`)."""
 
+    model_config = ConfigDict(populate_by_name=True)
+
+    comment: str | None = Field(default=None, alias="_comment")
     name: str = Field(pattern=r"^[a-z][a-z0-9-]*$")
     requires_labels: bool = False
     fallback: str | None = None
     body_rules: tuple[BodyRule, ...] = ()
     head: HeadSettings
+
+
+def parse_rule_set(text: str, where: str) -> RuleSet:
+    """One rule-set file.
+
+    Raises:
+        PlannerDataError: a wrong type, an unknown key, a missing field or a failed check, named.
+    """
+    return parse_authored(RuleSet, text, where, PlannerDataError)
 
 
 @functools.cache
@@ -99,15 +114,8 @@ def rule_sets() -> Mapping[str, RuleSet]:
     """
     found: dict[str, RuleSet] = {}
     for file_name in data_files_in(RULES_DIR):
-        where = f"nova/data/{RULES_DIR}/{file_name}"
-        raw = read_data_json(f"{RULES_DIR}/{file_name}")
-        raw.pop("_comment", None)
-        try:
-            rules = RuleSet.model_validate(raw)
-        except ValidationError as error:
-            first = error.errors()[0]
-            entry = ".".join(str(part) for part in first["loc"]) or "(top level)"
-            raise PlannerDataError(where, entry, first["msg"]) from error
+        where = data_path(f"{RULES_DIR}/{file_name}")
+        rules = parse_rule_set(read_data_text(f"{RULES_DIR}/{file_name}"), where)
         if f"{rules.name}.json" != file_name:
             raise PlannerDataError(where, "name", f"{rules.name!r} must match the file name")
         found[rules.name] = rules
