@@ -123,7 +123,7 @@ def test_unsupported_language(lemmatizer: Lemmatizer) -> None:
     ("overrides", "message"),
     [
         ({"won": "win it"}, r"lemma_overrides\.en\.json: overrides\['won'\]: a lemma is one"),
-        ({"won": ""}, r"lemma_overrides\.en\.json: overrides\['won'\]: expected a non-empty"),
+        ({"won": ""}, r"lemma_overrides\.en\.json: overrides\.won: String should have at least"),
         ({"Won": "win", "won": "win"}, r"overrides\['won'\]: duplicates the entry 'won'"),
         ({"...": "x"}, r"overrides\['...'\]: the word is empty"),
     ],

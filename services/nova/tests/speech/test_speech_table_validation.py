@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -127,7 +128,7 @@ def test_registry_tag_without_description(data_copy: Path, edit_json: EditJson) 
 
     edit_json("semantic_tags.json", change)
     with pytest.raises(
-        SpeechDataError, match=r"semantic_tags\.json: tags\[3\] \(AGREEMENT\)\.description"
+        SpeechDataError, match=r"semantic_tags\.json: tags\[3\]\.description: String should"
     ):
         SpeechAnalyzer.load(data_copy)
 
@@ -149,4 +150,50 @@ def test_a_tag_removed_from_the_registry_breaks_the_tables(
 
     edit_json("semantic_tags.json", change)
     with pytest.raises(SpeechDataError, match=r"phrases\.TOTALITY: unknown tag 'TOTALITY'"):
+        SpeechAnalyzer.load(data_copy)
+
+
+@pytest.mark.parametrize(
+    ("file_name", "edit", "field"),
+    [
+        # a string where a bool belongs is refused, not read as true
+        (
+            "semantic_tags.json",
+            lambda d: d["tags"][0].update(table_vii="false"),
+            r"tags\[0\]\.table_vii",
+        ),
+        (
+            "semantic_tags.json",
+            lambda d: d["tags"][0].update(tablevii=True),
+            r"tags\[0\]\.tablevii",
+        ),
+        ("semantic_tags.json", lambda d: d.pop("tags"), r"tags: Field required"),
+        (
+            "semantic_tags.en.json",
+            lambda d: d["phrases"].update(NUMBER=[7]),
+            r"phrases\.NUMBER\[0\]",
+        ),
+        ("semantic_tags.en.json", lambda d: d.update(lang="en"), r"lang: Extra inputs"),
+        ("semantic_tags.de.json", lambda d: d.pop("language"), r"language: Field required"),
+        (
+            "lemma_overrides.en.json",
+            lambda d: d["overrides"].update(won=["win"]),
+            r"overrides\.won",
+        ),
+        ("lemma_overrides.en.json", lambda d: d.update(notes="x"), r"notes: Extra inputs"),
+        ("lemma_overrides.de.json", lambda d: d.pop("overrides"), r"overrides: Field required"),
+    ],
+)
+def test_wrong_type_unknown_key_or_missing_field_names_file_and_field(
+    data_copy: Path,
+    edit_json: EditJson,
+    file_name: str,
+    edit: Callable[[dict[str, Any]], object],
+    field: str,
+) -> None:
+    def change(document: dict[str, Any]) -> None:
+        edit(document)
+
+    edit_json(file_name, change)
+    with pytest.raises(SpeechDataError, match=re.escape(file_name) + ": " + field):
         SpeechAnalyzer.load(data_copy)

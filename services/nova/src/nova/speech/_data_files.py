@@ -1,4 +1,4 @@
-"""Reading the authored JSON files of the speech module, with errors that name the file."""
+"""Reading the authored JSON files of the speech module through models; errors name the file."""
 
 from __future__ import annotations
 
@@ -6,8 +6,14 @@ import json
 from collections.abc import Callable
 from importlib import resources
 from importlib.resources.abc import Traversable
+from typing import TypeVar
+
+from pydantic import BaseModel
 
 from nova.speech.errors import SpeechDataError
+from service_common.authored_data import parse_authored
+
+ModelT = TypeVar("ModelT", bound=BaseModel)
 
 REGISTRY_FILE = "semantic_tags.json"
 
@@ -41,12 +47,13 @@ def _reject_duplicate_keys(
     return hook
 
 
-def read_json_object(directory: Traversable, file_name: str) -> dict[str, object]:
-    """Parse ``directory/file_name`` as a JSON object; duplicate keys are an error.
+def read_json_model(directory: Traversable, file_name: str, model: type[ModelT]) -> ModelT:
+    """``directory/file_name`` validated as ``model``; duplicate keys are an error too.
 
     Raises:
-        SpeechDataError: the file is missing, is not valid JSON, is not an object, or repeats a
-            key within one object. The message names the file.
+        SpeechDataError: the file is missing, is not valid JSON, repeats a key within one object,
+            or does not fit ``model`` (a wrong type, an unknown key, a missing field). The
+            message names the file and the field.
     """
     path = directory.joinpath(file_name)
     try:
@@ -54,40 +61,20 @@ def read_json_object(directory: Traversable, file_name: str) -> dict[str, object
     except (FileNotFoundError, IsADirectoryError, NotADirectoryError) as error:
         raise SpeechDataError(f"{file_name}: file not found in {directory}") from error
     try:
-        value = json.loads(text, object_pairs_hook=_reject_duplicate_keys(file_name))
+        json.loads(text, object_pairs_hook=_reject_duplicate_keys(file_name))
     except json.JSONDecodeError as error:
         raise SpeechDataError(
             f"{file_name}: invalid JSON at line {error.lineno}, column {error.colno}: {error.msg}"
         ) from error
-    if not isinstance(value, dict):
-        raise SpeechDataError(f"{file_name}: the top level must be a JSON object")
-    return value
+    return parse_authored(model, text, file_name, _speech_data_error)
 
 
-def require_string(value: object, where: str) -> str:
-    """Return ``value`` if it is a non-empty string, else raise naming ``where``."""
-    if not isinstance(value, str) or not value.strip():
-        raise SpeechDataError(f"{where}: expected a non-empty string, got {value!r}")
-    return value
+def _speech_data_error(file: str, field: str, problem: str) -> SpeechDataError:
+    return SpeechDataError(f"{file}: {field}: {problem}")
 
 
-def require_object(value: object, where: str) -> dict[str, object]:
-    """Return ``value`` if it is a JSON object, else raise naming ``where``."""
-    if not isinstance(value, dict):
-        raise SpeechDataError(f"{where}: expected a JSON object, got {type(value).__name__}")
-    return value
-
-
-def require_list(value: object, where: str) -> list[object]:
-    """Return ``value`` if it is a JSON array, else raise naming ``where``."""
-    if not isinstance(value, list):
-        raise SpeechDataError(f"{where}: expected a JSON array, got {type(value).__name__}")
-    return value
-
-
-def check_language(document: dict[str, object], file_name: str, language: str) -> None:
+def check_language(declared: str, file_name: str, language: str) -> None:
     """The ``language`` field of a per-language file must name the language of its file name."""
-    declared = require_string(document.get("language"), f"{file_name}: field 'language'")
     if declared != language:
         raise SpeechDataError(
             f"{file_name}: field 'language' is {declared!r} but the file name says {language!r}"

@@ -31,20 +31,30 @@ import functools
 from collections.abc import Mapping, Sequence
 from importlib.resources.abc import Traversable
 from types import MappingProxyType
+from typing import Annotated
+
+from pydantic import Field
 
 from nova.speech._data_files import (
     check_language,
     lemma_override_file,
     packaged_data_directory,
-    read_json_object,
-    require_object,
-    require_string,
+    read_json_model,
 )
 from nova.speech.errors import SpeechDataError
 from nova.speech.languages import SUPPORTED_LANGUAGES, normalize_language
 from nova.speech.tokens import clean_word, is_numeral, normalize_word, split_clitic
+from service_common.authored_data import AuthoredModel
 
 _CACHE_LIMIT = 200_000
+
+
+class LemmaOverridesFile(AuthoredModel):
+    """``lemma_overrides.<language>.json``: word (as normalized) -> its lemma."""
+
+    language: str
+    description: str
+    overrides: dict[str, Annotated[str, Field(min_length=1)]]
 
 
 def load_lemma_overrides(directory: Traversable, language: str) -> Mapping[str, str]:
@@ -58,18 +68,16 @@ def load_lemma_overrides(directory: Traversable, language: str) -> Mapping[str, 
         SpeechDataError: naming the file and the offending entry.
     """
     file_name = lemma_override_file(language)
-    document = read_json_object(directory, file_name)
-    check_language(document, file_name, language)
-    entries = require_object(document.get("overrides"), f"{file_name}: field 'overrides'")
+    document = read_json_model(directory, file_name, LemmaOverridesFile)
+    check_language(document.language, file_name, language)
     overrides: dict[str, str] = {}
-    for key, value in entries.items():
+    for key, lemma in document.overrides.items():
         where = f"{file_name}: overrides[{key!r}]"
         token = normalize_word(key)
         if not token:
             raise SpeechDataError(f"{where}: the word is empty after normalization")
         if token in overrides:
             raise SpeechDataError(f"{where}: duplicates the entry {token!r} after normalization")
-        lemma = require_string(value, where)
         if lemma != lemma.strip().lower() or any(character.isspace() for character in lemma):
             raise SpeechDataError(
                 f"{where}: a lemma is one lowercase token without spaces, got {lemma!r}"

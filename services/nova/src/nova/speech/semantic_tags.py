@@ -28,13 +28,12 @@ from types import MappingProxyType
 from nova.speech._data_files import (
     check_language,
     phrase_table_file,
-    read_json_object,
-    require_list,
-    require_object,
+    read_json_model,
 )
 from nova.speech.errors import SpeechDataError
 from nova.speech.tag_registry import TagRegistry
 from nova.speech.tokens import is_numeral, normalize_word
+from service_common.authored_data import AuthoredModel
 
 NUMBER_TAG = "NUMBER"
 """The tag given to numerals written in digits that no phrase covers."""
@@ -140,6 +139,14 @@ def parse_phrase(text: str, tag: str, origin: str) -> Phrase:
     return Phrase(tuple(elements), tag, origin)
 
 
+class PhraseTableFile(AuthoredModel):
+    """``semantic_tags.<language>.json``: semantic tag -> the phrases that carry it."""
+
+    language: str
+    description: str
+    phrases: dict[str, tuple[str, ...]]
+
+
 def load_phrase_table(directory: Traversable, language: str, registry: TagRegistry) -> PhraseTable:
     """Read and validate ``semantic_tags.<language>.json`` from ``directory``.
 
@@ -150,21 +157,18 @@ def load_phrase_table(directory: Traversable, language: str, registry: TagRegist
             element, or a phrase that appears twice.
     """
     file_name = phrase_table_file(language)
-    document = read_json_object(directory, file_name)
-    check_language(document, file_name, language)
-    groups = require_object(document.get("phrases"), f"{file_name}: field 'phrases'")
+    document = read_json_model(directory, file_name, PhraseTableFile)
+    check_language(document.language, file_name, language)
     phrases: list[Phrase] = []
     first_seen: dict[tuple[str, ...], Phrase] = {}
-    for tag, entries in groups.items():
+    for tag, entries in document.phrases.items():
         if tag not in registry:
             raise SpeechDataError(
                 f"{file_name}: phrases.{tag}: unknown tag {tag!r}, not in the registry "
                 f"semantic_tags.json{registry.suggest(tag)}"
             )
-        for index, entry in enumerate(require_list(entries, f"{file_name}: phrases.{tag}")):
+        for index, entry in enumerate(entries):
             origin = f"{file_name}: phrases.{tag}[{index}]"
-            if not isinstance(entry, str):
-                raise SpeechDataError(f"{origin}: expected a string, got {entry!r}")
             phrase = parse_phrase(entry, tag, origin)
             key = tuple(element.text for element in phrase.elements)
             earlier = first_seen.get(key)

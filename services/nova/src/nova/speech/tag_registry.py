@@ -15,16 +15,13 @@ from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from importlib.resources.abc import Traversable
 from types import MappingProxyType
+from typing import Annotated
 
-from nova.speech._data_files import (
-    REGISTRY_FILE,
-    packaged_data_directory,
-    read_json_object,
-    require_list,
-    require_object,
-    require_string,
-)
+from pydantic import Field
+
+from nova.speech._data_files import REGISTRY_FILE, packaged_data_directory, read_json_model
 from nova.speech.errors import SpeechDataError
+from service_common.authored_data import AuthoredModel
 
 _TAG_NAME = re.compile(r"[A-Z][A-Z0-9]*(?:_[A-Z0-9]+)*")
 
@@ -103,6 +100,25 @@ class TagRegistry:
         return f"; did you mean {' or '.join(close)}?" if close else ""
 
 
+NonEmptyText = Annotated[str, Field(min_length=1, pattern=r"\S")]
+
+
+class TagEntry(AuthoredModel):
+    """One tag of ``semantic_tags.json``."""
+
+    name: NonEmptyText
+    table_vii: bool = False
+    description: NonEmptyText
+    examples: dict[str, tuple[NonEmptyText, ...]] = Field(default_factory=dict)
+
+
+class TagRegistryFile(AuthoredModel):
+    """``semantic_tags.json``: every semantic tag (§4.2, Table VII)."""
+
+    description: str
+    tags: tuple[TagEntry, ...] = Field(min_length=1)
+
+
 def load_tag_registry(directory: Traversable | None = None) -> TagRegistry:
     """Read and validate ``semantic_tags.json`` from ``directory`` (default: the packaged data).
 
@@ -111,35 +127,18 @@ def load_tag_registry(directory: Traversable | None = None) -> TagRegistry:
     """
     if directory is None:
         return _packaged_registry()
-    document = read_json_object(directory, REGISTRY_FILE)
-    entries = require_list(document.get("tags"), f"{REGISTRY_FILE}: field 'tags'")
+    document = read_json_model(directory, REGISTRY_FILE, TagRegistryFile)
     tags: list[TagDefinition] = []
     seen: set[str] = set()
-    for index, entry in enumerate(entries):
-        where = f"{REGISTRY_FILE}: tags[{index}]"
-        item = require_object(entry, where)
-        name = require_string(item.get("name"), f"{where}.name")
-        where = f"{REGISTRY_FILE}: tags[{index}] ({name})"
-        if not _TAG_NAME.fullmatch(name):
+    for index, item in enumerate(document.tags):
+        where = f"{REGISTRY_FILE}: tags[{index}] ({item.name})"
+        if not _TAG_NAME.fullmatch(item.name):
             raise SpeechDataError(f"{where}: a tag name is upper case with underscores")
-        if name in seen:
+        if item.name in seen:
             raise SpeechDataError(f"{where}: the tag is defined twice")
-        seen.add(name)
-        description = require_string(item.get("description"), f"{where}.description")
-        in_table_vii = item.get("table_vii", False)
-        if not isinstance(in_table_vii, bool):
-            raise SpeechDataError(f"{where}.table_vii: expected true or false")
-        examples: dict[str, tuple[str, ...]] = {}
-        for language, words in require_object(
-            item.get("examples", {}), f"{where}.examples"
-        ).items():
-            examples[language] = tuple(
-                require_string(word, f"{where}.examples.{language}[{position}]")
-                for position, word in enumerate(require_list(words, f"{where}.examples.{language}"))
-            )
-        tags.append(TagDefinition(name, description, in_table_vii, MappingProxyType(examples)))
-    if not tags:
-        raise SpeechDataError(f"{REGISTRY_FILE}: field 'tags' is empty")
+        seen.add(item.name)
+        examples = MappingProxyType(dict(item.examples))
+        tags.append(TagDefinition(item.name, item.description, item.table_vii, examples))
     return TagRegistry(tuple(tags))
 
 
