@@ -122,3 +122,24 @@ def test_invalid_mappings_name_the_bad_key(edit: str, names: str) -> None:
 def test_mapping_that_is_not_json() -> None:
     with pytest.raises(MappingError, match="not valid JSON"):
         load_mapping(b"{nope")
+
+
+@pytest.mark.parametrize(
+    ("edit", "key"),
+    [
+        (lambda d: d["tracks"][0].update(required="false"), "tracks.0.required"),  # not a bool
+        (lambda d: d.update(link_window_s="10"), "link_window_s"),  # not a number
+        (lambda d: d["tracks"][0].update(optional=True), "tracks.0.optional"),  # unknown key
+        (lambda d: d.pop("name"), "name"),  # missing
+    ],
+)
+def test_the_packaged_mapping_edited_is_refused_naming_source_and_key(edit: Any, key: str) -> None:
+    from importlib import resources
+
+    text = resources.files("nova").joinpath("data/mappings/default.json").read_text("utf-8")
+    document = json.loads(text)
+    edit(document)
+    with pytest.raises(MappingError) as caught:
+        load_mapping(json.dumps(document), source="default.json")
+    assert "default.json" in caught.value.detail and key in caught.value.detail
+    assert key in caught.value.extensions["keys"]

@@ -78,11 +78,43 @@ def test_a_bad_data_entry_names_the_file_and_the_entry() -> None:
     import json
     from importlib import resources
 
-    from nova.speech_input.data_files import StructureData, validate_data
+    from nova.speech_input.data_files import StructureData, parse_data
     from nova.speech_input.errors import SpeechInputDataError
 
     path = resources.files("nova").joinpath("data", "speech_input", "structure.json")
     raw = json.loads(path.read_text(encoding="utf-8"))
     raw["languages"]["en"]["finite_verbs"].append("Is")
     with pytest.raises(SpeechInputDataError, match=r"structure\.json: languages\.en\.finite_verbs"):
-        validate_data("structure.json", raw, StructureData)
+        parse_data("structure.json", json.dumps(raw), StructureData)
+
+
+@pytest.mark.parametrize(
+    ("file_name", "model_name", "edit", "field"),
+    [
+        ("duration_model.json", "DurationModelData", ("digit_syllables", "2"), "digit_syllables"),
+        ("duration_model.json", "DurationModelData", ("emphasis", 1.2), "emphasis"),
+        ("structure.json", "StructureData", ("max_frame_words", None), "max_frame_words"),
+        ("timing.json", "TimingData", ("utterance_pause_s", "0.3"), "utterance_pause_s"),
+        ("tiers.json", "TierData", ("word_tiers", ["words"]), "word_tiers"),
+        ("tiers.json", "TierData", ("pause_labels", None), "pause_labels"),
+    ],
+)
+def test_wrong_type_unknown_key_or_missing_field_is_refused_naming_file_and_field(
+    file_name: str, model_name: str, edit: tuple[str, object], field: str
+) -> None:
+    import json
+    from importlib import resources
+
+    from nova.speech_input import data_files
+    from nova.speech_input.errors import SpeechInputDataError
+
+    path = resources.files("nova").joinpath("data", "speech_input", file_name)
+    raw = json.loads(path.read_text(encoding="utf-8"))
+    key, value = edit
+    if value is None:
+        del raw[key]  # a missing field
+    else:
+        raw[key] = value  # a wrong type ("2" for an int) or an unknown key
+    with pytest.raises(SpeechInputDataError, match=rf"{file_name}: {field}: ") as caught:
+        data_files.parse_data(file_name, json.dumps(raw), getattr(data_files, model_name))
+    assert caught.value.entry == field

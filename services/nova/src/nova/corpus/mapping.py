@@ -112,7 +112,9 @@ def canonical_lexeme(text: str) -> str:
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(frozen=True, extra="forbid")
+    """Strict types (no "false" for a bool, no "2" for a number), frozen, unknown keys refused."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid", strict=True)
 
 
 class TrackSpec(_Strict):
@@ -272,7 +274,8 @@ def load_mapping(data: bytes | str, source: str = "mapping file") -> TrackMappin
     if not isinstance(raw, dict):
         raise MappingError(f"The {source} must be a JSON object with 'name' and 'tracks'.")
     try:
-        return TrackMapping.model_validate(raw)
+        # Strict validation of the JSON text: arrays still become tuples, a string is no bool.
+        return TrackMapping.model_validate_json(data)
     except ValidationError as error:
         problems = []
         for item in error.errors()[:5]:

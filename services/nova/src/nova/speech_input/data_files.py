@@ -13,14 +13,14 @@ Every loader raises `SpeechInputDataError` naming the file and the entry when a 
 from __future__ import annotations
 
 import functools
-import json
 from collections.abc import Mapping
 from importlib import resources
 from typing import Annotated, Any, TypeVar
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+from pydantic import BaseModel, ConfigDict, Field, field_validator
 
 from nova.speech_input.errors import SpeechInputDataError, UnsupportedLanguageError
+from service_common.authored_data import parse_authored
 
 DATA_DIRECTORY = "speech_input"
 
@@ -31,7 +31,9 @@ NonNegativeFloat = Annotated[float, Field(ge=0.0, allow_inf_nan=False)]
 
 
 class _DataModel(BaseModel):
-    model_config = ConfigDict(frozen=True, extra="forbid", populate_by_name=True)
+    """Authored data: strict types (no "false" for a bool), frozen, unknown keys refused."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid", populate_by_name=True, strict=True)
 
 
 class SilentEnding(_DataModel):
@@ -124,28 +126,24 @@ class TierData(_DataModel):
 def _read(file_name: str, model: type[_Model]) -> _Model:
     resource = resources.files("nova").joinpath("data", DATA_DIRECTORY, file_name)
     try:
-        raw: Any = json.loads(resource.read_text(encoding="utf-8"))
+        text = resource.read_text(encoding="utf-8")
     except FileNotFoundError as error:
         raise SpeechInputDataError(file_name, "(file)", "is missing from the package") from error
-    except json.JSONDecodeError as error:
-        raise SpeechInputDataError(
-            file_name, f"line {error.lineno} column {error.colno}", f"invalid JSON: {error.msg}"
-        ) from error
-    return validate_data(file_name, raw, model)
+    return parse_data(file_name, text, model)
 
 
-def validate_data(file_name: str, raw: Any, model: type[_Model]) -> _Model:
-    """``raw`` (a parsed data file) as ``model``.
+def parse_data(file_name: str, text: str, model: type[_Model]) -> _Model:
+    """``text`` (the JSON of data file ``file_name``) as ``model``.
 
     Raises:
-        SpeechInputDataError: naming the file and the first failing entry.
+        SpeechInputDataError: not JSON, or naming the first failing field (a wrong type, an
+            unknown key, a missing field, a failed check).
     """
-    try:
-        return model.model_validate(raw)
-    except ValidationError as error:
-        first = error.errors()[0]
-        entry = ".".join(str(part) for part in first["loc"]) or "(top level)"
-        raise SpeechInputDataError(file_name, entry, first["msg"]) from error
+    return parse_authored(model, text, file_name, _data_error)
+
+
+def _data_error(file: str, field: str, problem: str) -> SpeechInputDataError:
+    return SpeechInputDataError(file, field, problem)
 
 
 @functools.cache
