@@ -210,7 +210,13 @@ class Character:
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    """Authored data: strict types (no "false" for a bool), frozen, unknown keys refused.
+
+    Validated from JSON text (`model_validate_json`), where strict mode still reads an array
+    as a tuple and an integer as a float.
+    """
+
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True)
 
 
 class _SpineFile(_Strict):
@@ -360,7 +366,7 @@ def _read_raw(character_id: str, seen: tuple[str, ...] = ()) -> dict[str, Any]:
 
 def _build(raw: dict[str, Any], skeleton: Skeleton, path: str) -> Character:
     try:
-        f = _CharacterFile.model_validate(raw)
+        f = _CharacterFile.model_validate_json(json.dumps(raw))
     except ValidationError as exc:
         raise CharacterDataError(f"{path}: {exc}") from exc
     try:

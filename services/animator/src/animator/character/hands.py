@@ -7,7 +7,6 @@ against the skeleton's limits.
 
 from __future__ import annotations
 
-import json
 from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import cache
@@ -16,11 +15,13 @@ from types import MappingProxyType
 from typing import Literal
 
 import numpy as np
+from pydantic import ConfigDict, Field
 
 from animator.character.character import CharacterDataError
 from animator.character.skeleton import Skeleton, load_skeleton
 from animator.quaternion import FloatArray
 from gesture_schemas.enums import Handshape
+from service_common.authored_data import AuthoredModel, parse_authored
 
 FINGER_JOINTS: tuple[str, ...] = ("Thumb", "Index", "Middle", "Ring", "Little")
 HANDS_FILE = "data/hands.json"
@@ -91,27 +92,44 @@ def _angles(
     return out
 
 
-@cache
-def load_hand_table() -> HandTable:
-    """The shipped hand table (parsed and validated once per process)."""
-    skeleton = load_skeleton()
-    raw = json.loads(resources.files("animator").joinpath(HANDS_FILE).read_text("utf-8"))
+class HandTableFile(AuthoredModel):
+    """`data/hands.json`: finger DOF (no side prefix) -> angle in degrees, per handshape."""
+
+    model_config = ConfigDict(populate_by_name=True)
+
+    comment: str | None = Field(default=None, alias="_comment")
+    relaxed_deg: dict[str, float]
+    handshapes_deg: dict[Handshape, dict[str, float]]
+
+
+def _hand_data_error(file: str, field_name: str, problem: str) -> CharacterDataError:
+    return CharacterDataError(f"{file}: {field_name}: {problem}")
+
+
+def parse_hand_table(text: str, skeleton: Skeleton, where: str = HANDS_FILE) -> HandTable:
+    """The hand table authored in `text`, for the finger DOFs of `skeleton`.
+
+    Raises:
+        CharacterDataError: a wrong type, an unknown key (a handshape the contract lacks) or a
+            missing field, named with the file; an unknown finger DOF; an angle out of range.
+    """
+    document = parse_authored(HandTableFile, text, where, _hand_data_error)
     names = finger_dof_names(skeleton)
     shapes = {
-        str(k): _angles(skeleton, names, v, f"handshapes[{k}]")
-        for k, v in raw["handshapes"].items()
+        shape.value: _angles(skeleton, names, angles, f"handshapes_deg[{shape.value}]")
+        for shape, angles in document.handshapes_deg.items()
     }
-    valid = {h.value for h in Handshape}
-    stray = sorted(set(shapes) - valid)
-    if stray:
-        raise CharacterDataError(
-            f"{HANDS_FILE}: handshapes {stray} are not contract handshapes; valid: "
-            f"{', '.join(sorted(valid))}"
-        )
     return HandTable(
         names,
-        _angles(skeleton, names, raw["relaxed"], "relaxed"),
+        _angles(skeleton, names, document.relaxed_deg, "relaxed_deg"),
         MappingProxyType(shapes),
         tuple(skeleton.dof_index("left" + n) for n in names),
         tuple(skeleton.dof_index("right" + n) for n in names),
     )
+
+
+@cache
+def load_hand_table() -> HandTable:
+    """The shipped hand table (parsed and validated once per process)."""
+    text = resources.files("animator").joinpath(HANDS_FILE).read_text("utf-8")
+    return parse_hand_table(text, load_skeleton())

@@ -17,7 +17,6 @@ clavicles and thighs. At most four influences per vertex, normalized.
 from __future__ import annotations
 
 import itertools
-import json
 from dataclasses import dataclass, field
 from functools import cache
 from importlib import resources
@@ -27,8 +26,10 @@ import numpy as np
 import trimesh
 from numpy.typing import NDArray
 
+from animator.character.body_mesh_file import BodyMeshFile
 from animator.character.skeleton import Skeleton, load_skeleton
 from animator.quaternion import FloatArray
+from service_common.authored_data import parse_authored
 
 MAX_INFLUENCES = 4
 """Joints per vertex: glTF's JOINTS_0 / WEIGHTS_0 carry four."""
@@ -543,8 +544,22 @@ def build_body_mesh(skeleton: Skeleton, data: dict[str, Any]) -> BodyMesh:
     return _assemble(parts)
 
 
+def parse_body_mesh_file(text: str, where: str = _DATA_FILE) -> BodyMeshFile:
+    """`text` validated as the body mesh file.
+
+    Raises:
+        BodyMeshError: a wrong type, an unknown key or a missing field, named with the file.
+    """
+    return parse_authored(BodyMeshFile, text, where, _body_mesh_error)
+
+
+def _body_mesh_error(file: str, field_name: str, problem: str) -> BodyMeshError:
+    return BodyMeshError(f"{file}: {field_name}: {problem}")
+
+
 @cache
 def body_mesh() -> BodyMesh:
     """The shipped character's body (built once per process)."""
     text = resources.files("animator").joinpath(_DATA_FILE).read_text("utf-8")
-    return build_body_mesh(load_skeleton(), json.loads(text))
+    document = parse_body_mesh_file(text)
+    return build_body_mesh(load_skeleton(), document.model_dump(exclude_none=True))

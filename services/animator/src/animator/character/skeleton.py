@@ -12,17 +12,19 @@ The skeleton is authored once in `data/skeleton.json`; the right side is mirrore
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass, field
 from functools import cache
 from importlib import resources
+from typing import Annotated
 
 import numpy as np
 from numpy.typing import NDArray
+from pydantic import ConfigDict, Field
 
 from animator import quaternion as quat
 from animator.quaternion import FloatArray
 from animator.rotations import decompose
+from service_common.authored_data import AuthoredModel, parse_authored
 
 ROOT_DOF_COUNT = 6
 """Root translation (3) and rotation (3) of the free joint (paper §1)."""
@@ -234,63 +236,116 @@ def _decompose(q: FloatArray, axes: FloatArray) -> FloatArray:
     return decompose(quat.to_matrix(q), axes)
 
 
-def _build(raw: dict[str, list[dict[str, object]]]) -> Skeleton:
-    entries: list[dict[str, object]] = list(raw["center"])
-    left = list(raw["left"])
-    entries += left
-    for e in left:
-        mirrored = dict(e)
-        mirrored["name"] = _mirror_name(str(e["name"]))
-        mirrored["parent"] = _mirror_name(str(e["parent"]))
-        mirrored["offset_m"] = list(_mirror_vector(e["offset_m"]))  # type: ignore[arg-type]
-        if e.get("tip_m") is not None:
-            mirrored["tip_m"] = list(_mirror_vector(e["tip_m"]))  # type: ignore[arg-type]
-        mirrored["dofs"] = [
-            {**d, "axis": list(_mirror_axis(d["axis"]))}
-            for d in e["dofs"]  # type: ignore[attr-defined]
-        ]
-        entries.append(mirrored)
+Vector3 = tuple[float, float, float]
+PositiveFloat = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
+
+
+class DofEntry(AuthoredModel):
+    """One hinge of a joint in `data/skeleton.json`: its local axis and its range in degrees."""
+
+    name: str = Field(min_length=1)
+    axis: Vector3
+    range_deg: tuple[float, float]
+
+
+class SegmentEntry(AuthoredModel):
+    """The capsule of the body part from a joint to its child (or its tip)."""
+
+    radius_m: PositiveFloat
+    mass_kg: PositiveFloat
+
+
+class JointEntry(AuthoredModel):
+    """One joint of `data/skeleton.json`; offsets from the parent in the rest pose, metres."""
+
+    name: str = Field(min_length=1)
+    parent: str | None
+    offset_m: Vector3
+    root: bool = False
+    dofs: tuple[DofEntry, ...]
+    segment: SegmentEntry
+    tip_m: Vector3 | None = None
+
+    def mirrored(self) -> JointEntry:
+        """The right-side twin of a left-side joint (y -> -y; axes (x, y, z) -> (-x, y, -z))."""
+        return self.model_copy(
+            update={
+                "name": _mirror_name(self.name),
+                "parent": None if self.parent is None else _mirror_name(self.parent),
+                "offset_m": _mirror_vector(list(self.offset_m)),
+                "tip_m": None if self.tip_m is None else _mirror_vector(list(self.tip_m)),
+                "dofs": tuple(
+                    dof.model_copy(update={"axis": _mirror_axis(list(dof.axis))})
+                    for dof in self.dofs
+                ),
+            }
+        )
+
+
+class SkeletonFile(AuthoredModel):
+    """`data/skeleton.json`: the centre joints and the left ones (the right side is mirrored)."""
+
+    model_config = ConfigDict(populate_by_name=True)
+
+    comment: tuple[str, ...] = Field(default=(), alias="_comment")
+    center: tuple[JointEntry, ...] = Field(min_length=1)
+    left: tuple[JointEntry, ...]
+
+
+SKELETON_FILE = "data/skeleton.json"
+
+
+def _skeleton_error(file: str, field_name: str, problem: str) -> SkeletonError:
+    return SkeletonError(f"{file}: {field_name}: {problem}")
+
+
+def parse_skeleton(text: str, where: str = f"animator/{SKELETON_FILE}") -> Skeleton:
+    """The skeleton authored in `text`.
+
+    Raises:
+        SkeletonError: a wrong type, an unknown key or a missing field (named with the file), or
+            an inconsistent skeleton (a joint twice, a parent after its child, a DOF axis that is
+            not a unit vector, an empty range, DOF axes of one joint not orthonormal).
+    """
+    return _build(parse_authored(SkeletonFile, text, where, _skeleton_error))
+
+
+def _build(document: SkeletonFile) -> Skeleton:
+    entries = [*document.center, *document.left, *(e.mirrored() for e in document.left)]
     index: dict[str, int] = {}
     joints: list[Joint] = []
     for i, e in enumerate(entries):
-        name = str(e["name"])
+        name = e.name
         if name in index:
             raise SkeletonError(f"joint {name!r} is defined twice")
-        parent_name = e.get("parent")
-        if parent_name is None:
+        if e.parent is None:
             parent = -1
-        elif str(parent_name) not in index:
-            raise SkeletonError(f"joint {name!r}: parent {parent_name!r} must be defined before it")
+        elif e.parent not in index:
+            raise SkeletonError(f"joint {name!r}: parent {e.parent!r} must be defined before it")
         else:
-            parent = index[str(parent_name)]
+            parent = index[e.parent]
         dofs = []
-        for d in e["dofs"]:  # type: ignore[attr-defined]
-            axis = np.asarray(d["axis"], dtype=np.float64)
-            norm = float(np.linalg.norm(axis))
+        for d in e.dofs:
+            norm = float(np.linalg.norm(np.asarray(d.axis, dtype=np.float64)))
             if abs(norm - 1.0) > 1e-9:
-                raise SkeletonError(f"{name}.{d['name']}: axis {d['axis']} is not a unit vector")
-            lo, hi = d["range_deg"]
+                raise SkeletonError(f"{name}.{d.name}: axis {list(d.axis)} is not a unit vector")
+            lo, hi = d.range_deg
             if not lo < hi:
-                raise SkeletonError(f"{name}.{d['name']}: range_deg {d['range_deg']} is empty")
-            x, y, z = (float(c) for c in axis)
-            dofs.append(
-                Dof(name, str(d["name"]), (x, y, z), float(np.radians(lo)), float(np.radians(hi)))
-            )
+                raise SkeletonError(f"{name}.{d.name}: range_deg {list(d.range_deg)} is empty")
+            dofs.append(Dof(name, d.name, d.axis, float(np.radians(lo)), float(np.radians(hi))))
         axes = np.array([d.axis for d in dofs]).reshape(-1, 3)
         if len(dofs) > 1 and not np.allclose(axes @ axes.T, np.eye(len(dofs)), atol=1e-9):
             raise SkeletonError(f"joint {name!r}: DOF axes must be orthonormal")
-        seg = e["segment"]
-        tip = e.get("tip_m")
         joints.append(
             Joint(
                 name=name,
                 index=i,
                 parent=parent,
-                offset_m=tuple(float(x) for x in e["offset_m"]),  # type: ignore[arg-type, attr-defined]
+                offset_m=e.offset_m,
                 dofs=tuple(dofs),
-                tip_m=None if tip is None else tuple(float(x) for x in tip),  # type: ignore[arg-type, attr-defined]
-                radius_m=float(seg["radius_m"]),  # type: ignore[index]
-                mass_kg=float(seg["mass_kg"]),  # type: ignore[index]
+                tip_m=e.tip_m,
+                radius_m=e.segment.radius_m,
+                mass_kg=e.segment.mass_kg,
             )
         )
         index[name] = i
@@ -305,5 +360,5 @@ def _build(raw: dict[str, list[dict[str, object]]]) -> Skeleton:
 @cache
 def load_skeleton() -> Skeleton:
     """The shipped skeleton (parsed and validated once per process)."""
-    text = resources.files("animator").joinpath("data/skeleton.json").read_text("utf-8")
-    return _build(json.loads(text))
+    text = resources.files("animator").joinpath(SKELETON_FILE).read_text("utf-8")
+    return parse_skeleton(text)

@@ -175,7 +175,13 @@ class AnimationLexicon:
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    """Authored data: strict types (no "false" for a bool), frozen, unknown keys refused.
+
+    Validated from JSON text (`model_validate_json`), where strict mode still reads an array
+    as a tuple and an integer as a float.
+    """
+
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True)
 
 
 def _unit3(v: tuple[float, float, float] | None, where: str) -> tuple[float, float, float] | None:
@@ -368,14 +374,14 @@ def load_animation_lexicon(layers: tuple[str, ...] = ("base",)) -> AnimationLexi
             f"{', '.join(missing)}"
         )
     try:
-        defaults = _DefaultsFile.model_validate(defaults_raw)
+        defaults = _DefaultsFile.model_validate_json(json.dumps(defaults_raw))
     except ValidationError as exc:
         raise LexiconDataError(f"lexicon defaults of {'+'.join(layers)}: {exc}") from exc
     entries: dict[str, LexemeAnimation] = {}
     for name in animated:
         try:
             entries[name] = _build_entry(
-                name, _EntryFile.model_validate(entries_raw[name]), defaults
+                name, _EntryFile.model_validate_json(json.dumps(entries_raw[name])), defaults
             )
         except (ValidationError, ValueError) as exc:
             raise LexiconDataError(f"lexicon {'+'.join(layers)} entry {name!r}: {exc}") from exc
