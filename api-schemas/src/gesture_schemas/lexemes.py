@@ -6,12 +6,11 @@ NOVA's gesture lexicon and the animator's animation lexicon must both cover it.
 
 from __future__ import annotations
 
-import json
 from enum import StrEnum
 from functools import cache
 from importlib import resources
 
-from pydantic import Field
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from gesture_schemas.base import ContractModel
 
@@ -55,18 +54,53 @@ class LexemeRegistry(ContractModel):
         raise KeyError(f"unknown lexeme {name!r}; known lexemes: {', '.join(self.names())}")
 
 
-@cache
-def lexeme_registry() -> LexemeRegistry:
-    """Load the registry from package data (once per process)."""
-    raw = json.loads(
-        resources.files("gesture_schemas").joinpath("data/lexemes.json").read_text("utf-8")
+REGISTRY_FILE = "gesture_schemas/data/lexemes.json"
+
+
+class _StrictLexeme(Lexeme):
+    model_config = ConfigDict(strict=True)
+
+
+class LexemeRegistryFile(BaseModel):
+    """`data/lexemes.json` as authored: strict types (no "false" for a bool), no unknown keys."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid", strict=True, populate_by_name=True)
+
+    comment: str | None = Field(default=None, alias="_comment")
+    lexemes: tuple[_StrictLexeme, ...] = Field(min_length=1)
+
+
+def parse_lexeme_registry(text: str, where: str = REGISTRY_FILE) -> LexemeRegistry:
+    """The registry authored in `text` (the JSON of `data/lexemes.json`).
+
+    Raises:
+        ValueError: naming the file and the first field that is wrong (a wrong type, an unknown
+            key, a missing field), or the lexemes listed more than once.
+    """
+    try:
+        document = LexemeRegistryFile.model_validate_json(text)
+    except ValidationError as error:
+        first = error.errors(include_url=False)[0]
+        field = "".join(
+            f"[{part}]" if isinstance(part, int) else f".{part}" for part in first["loc"]
+        ).lstrip(".")
+        raise ValueError(f"{where}: {field or '(top level)'}: {first['msg']}") from None
+    registry = LexemeRegistry(
+        lexemes=tuple(Lexeme(**entry.model_dump()) for entry in document.lexemes)
     )
-    registry = LexemeRegistry(lexemes=tuple(Lexeme(**entry) for entry in raw["lexemes"]))
     names = registry.names()
     duplicates = sorted({n for n in names if names.count(n) > 1})
     if duplicates:
-        raise ValueError(f"lexeme registry lists {duplicates} more than once")
+        raise ValueError(f"{where}: lexemes: {duplicates} are listed more than once")
     return registry
+
+
+@cache
+def lexeme_registry() -> LexemeRegistry:
+    """Load the registry from package data (once per process)."""
+    return parse_lexeme_registry(
+        resources.files("gesture_schemas").joinpath("data/lexemes.json").read_text("utf-8")
+    )
 
 
 @cache
