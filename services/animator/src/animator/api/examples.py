@@ -26,11 +26,15 @@ _CUP_SCRIPT: Final[dict[str, Any]] = {
                         "count": 1,
                         "trajectory": "curved",
                         "start_position": {
-                            "height": "chest", "distance": "close", "radial": "front",
+                            "height": "chest",
+                            "distance": "close",
+                            "radial": "front",
                             "hand_separation": 0.8,
                         },
                         "end_position": {
-                            "height": "chest", "distance": "normal", "radial": "front",
+                            "height": "chest",
+                            "distance": "normal",
+                            "radial": "front",
                             "hand_separation": 1.2,
                         },
                     },
@@ -40,23 +44,38 @@ _CUP_SCRIPT: Final[dict[str, Any]] = {
             "retraction": {"pose": "at-side", "start": 1.9},
         }
     ],
-}  # fmt: skip
+}
 
 CLIP_EXAMPLES: Final[dict[str, dict[str, Any]]] = {
     "glb": {
         "summary": "A two-handed Cup as a kinematic glTF clip",
-        "value": {"mode": "kinematic", "format": "glb", "fps": 30, "character": "jl",
-                  "script": _CUP_SCRIPT},
+        "value": {
+            "mode": "kinematic",
+            "format": "glb",
+            "fps": 30,
+            "character": "jl",
+            "script": _CUP_SCRIPT,
+        },
     },
     "json-dynamic": {
         "summary": "The same, simulated in MuJoCo, as joint tracks in JSON",
-        "value": {"mode": "dynamic", "format": "json", "fps": 30, "character": "default",
-                  "script": _CUP_SCRIPT},
+        "value": {
+            "mode": "dynamic",
+            "format": "json",
+            "fps": 30,
+            "character": "default",
+            "script": _CUP_SCRIPT,
+        },
     },
     "png": {
         "summary": "A contact sheet of the stroke end, to look at in the browser",
-        "value": {"mode": "kinematic", "format": "png", "fps": 30, "character": "mr",
-                  "script": _CUP_SCRIPT},
+        "value": {
+            "mode": "kinematic",
+            "format": "png",
+            "fps": 30,
+            "character": "mr",
+            "script": _CUP_SCRIPT,
+        },
     },
-}  # fmt: skip
+}
 """Examples of `POST /v1/clips` with a JSON ClipRequest."""

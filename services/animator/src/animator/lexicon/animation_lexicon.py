@@ -97,9 +97,15 @@ class AfterStrokePose:
     @property
     def is_zero(self) -> bool:
         return not any(
-            (self.vertical_m, self.horizontal_m, self.forearm_rotation_rad,
-             self.wrist_flexion_rad, self.wrist_deviation_rad, self.elbow_bend_rad)
-        )  # fmt: skip
+            (
+                self.vertical_m,
+                self.horizontal_m,
+                self.forearm_rotation_rad,
+                self.wrist_flexion_rad,
+                self.wrist_deviation_rad,
+                self.elbow_bend_rad,
+            )
+        )
 
 
 @dataclass(frozen=True)

@@ -164,10 +164,12 @@ class MotionTracks:
         chest = skeleton.joints[skeleton.joint_index("chest")]
         neck = skeleton.joints[skeleton.joint_index("neck")]
         slices = skeleton.dof_slices()
-        r_spine = root_rot @ hinge_chain(np.array([d.axis for d in spine.dofs]),
-                                         total[:, slices["spine"]])  # fmt: skip
-        r_chest = r_spine @ hinge_chain(np.array([d.axis for d in chest.dofs]),
-                                        total[:, slices["chest"]])  # fmt: skip
+        r_spine = root_rot @ hinge_chain(
+            np.array([d.axis for d in spine.dofs]), total[:, slices["spine"]]
+        )
+        r_chest = r_spine @ hinge_chain(
+            np.array([d.axis for d in chest.dofs]), total[:, slices["chest"]]
+        )
         neck_w = (
             root_pos
             + root_rot @ np.array(spine.offset_m)

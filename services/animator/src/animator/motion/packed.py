@@ -122,8 +122,7 @@ class PackedScalarTracks:
         if not tracks:
             raise TrackError("nothing to pack: no tracks")
         padded = [_padded(t) for t in tracks]
-        layout = _layout([t.name for t in tracks], [p[0] for p in padded],
-                         [p[2] for p in padded])  # fmt: skip
+        layout = _layout([t.name for t in tracks], [p[0] for p in padded], [p[2] for p in padded])
         names: list[str] = []
         chunks: list[FloatArray] = []
         row_track: list[int] = []

@@ -126,8 +126,11 @@ class ScalarTrack(_KeyedTrack[float]):
         k = int(np.searchsorted(times, time_s, side="right"))
         tr = self.transitions[k]
         u = np.array((time_s - times[k - 1]) / (times[k] - times[k - 1]))
-        s = float(progress(u, np.array(tr.tangent_start), np.array(tr.tangent_end),
-                           np.array(tr.warp_exponent)))  # fmt: skip
+        s = float(
+            progress(
+                u, np.array(tr.tangent_start), np.array(tr.tangent_end), np.array(tr.warp_exponent)
+            )
+        )
         return self.values[k - 1] + (self.values[k] - self.values[k - 1]) * s
 
     def _is_hold(self, i: int, j: int) -> bool:

@@ -253,10 +253,27 @@ def solve_arm_within_limits(
     """`solve_arm`, searching the swivel nearest the preferred one that keeps the shoulder's
     hinge angles within limits; where none does, the least violating one is clamped (and the
     wrist then misses its target: see `reach_error_m` and `limited`)."""
-    cands = arm_candidates(lengths, shoulder_w, collar_rotation_w, target_w, swivel_rad,
-                           upper_arm_axes, upper_arm_limits_rad)  # fmt: skip
+    cands = arm_candidates(
+        lengths,
+        shoulder_w,
+        collar_rotation_w,
+        target_w,
+        swivel_rad,
+        upper_arm_axes,
+        upper_arm_limits_rad,
+    )
     feasible = cands.violation_rad <= 1e-9
-    pick = np.where(feasible.any(axis=1), np.argmax(feasible, axis=1),
-                    np.argmin(cands.violation_rad, axis=1))  # fmt: skip
-    return select_candidates(lengths, cands, pick, shoulder_w, collar_rotation_w, target_w,
-                             swivel_rad, upper_arm_axes, upper_arm_limits_rad)  # fmt: skip
+    pick = np.where(
+        feasible.any(axis=1), np.argmax(feasible, axis=1), np.argmin(cands.violation_rad, axis=1)
+    )
+    return select_candidates(
+        lengths,
+        cands,
+        pick,
+        shoulder_w,
+        collar_rotation_w,
+        target_w,
+        swivel_rad,
+        upper_arm_axes,
+        upper_arm_limits_rad,
+    )

@@ -161,16 +161,23 @@ def solve_arm_poses(
     limits = character.arm_limits_rad()
     lengths = ArmLengths.of(skeleton)
     swivel = np.array([r.swivel_rad for r in requests])
-    args = (torso.upper_arm_position_w, torso.shoulder_rotation_w, targets_w, swivel, axes,
-            limits[2:5])  # fmt: skip
+    args = (
+        torso.upper_arm_position_w,
+        torso.shoulder_rotation_w,
+        targets_w,
+        swivel,
+        axes,
+        limits[2:5],
+    )
     cands = arm_candidates(lengths, *args)
     k = cands.count
     rep = np.repeat(np.arange(n), k)
     # score every swivel candidate: shoulder-limit violations first, then how well the palm
     # can be oriented from there, then the distance from the inclination's swivel (§6.3.1
     # steps 3-4 solved together, as this skeleton's forearm range couples them)
-    forearm_all = forearm_frame(skeleton, cands.trial.upper_arm_rotation_w,
-                                cands.trial.elbow_flexion_rad)  # fmt: skip
+    forearm_all = forearm_frame(
+        skeleton, cands.trial.upper_arm_rotation_w, cands.trial.elbow_flexion_rad
+    )
     expanded = [requests[int(i)] for i in rep]
     hand_all = _hand_angles(character, expanded, forearm_all, torso.chest_rotation_w[rep])
     error = hand_all.error_rad.reshape(n, k)

@@ -228,10 +228,16 @@ _UPLOAD_BODY = {
                     "type": "object",
                     "required": ["corpus"],
                     "properties": {
-                        "corpus": {"type": "string", "format": "binary",
-                                   "description": ".anvil, .eaf or .json corpus file"},
-                        "mapping": {"type": "string", "format": "binary",
-                                    "description": "track mapping JSON (default: the paper's)"},
+                        "corpus": {
+                            "type": "string",
+                            "format": "binary",
+                            "description": ".anvil, .eaf or .json corpus file",
+                        },
+                        "mapping": {
+                            "type": "string",
+                            "format": "binary",
+                            "description": "track mapping JSON (default: the paper's)",
+                        },
                         "speaker": {"type": "string", "description": "profile id"},
                         "language": {"type": "string", "description": "e.g. en"},
                         "format": {"type": "string", "enum": ["anvil", "elan", "json"]},
@@ -243,7 +249,7 @@ _UPLOAD_BODY = {
             JSON_TYPE: {"schema": SpeakerJsonRequest.model_json_schema()},
         },
     }
-}  # fmt: skip
+}
 
 
 def _not_modified(if_none_match: str | None, etag: str) -> bool:

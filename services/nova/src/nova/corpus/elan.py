@@ -44,10 +44,25 @@ _CONTAINMENT_SLACK_S = 1e-3
 """Slack in s when deciding that an aligned child annotation lies inside an element."""
 
 _ISO639_3_TO_1 = {
-    "eng": "en", "deu": "de", "ger": "de", "fra": "fr", "fre": "fr", "nld": "nl", "dut": "nl",
-    "spa": "es", "ita": "it", "por": "pt", "swe": "sv", "dan": "da", "nor": "no", "pol": "pl",
-    "rus": "ru", "jpn": "ja", "zho": "zh", "chi": "zh",
-}  # fmt: skip
+    "eng": "en",
+    "deu": "de",
+    "ger": "de",
+    "fra": "fr",
+    "fre": "fr",
+    "nld": "nl",
+    "dut": "nl",
+    "spa": "es",
+    "ita": "it",
+    "por": "pt",
+    "swe": "sv",
+    "dan": "da",
+    "nor": "no",
+    "pol": "pl",
+    "rus": "ru",
+    "jpn": "ja",
+    "zho": "zh",
+    "chi": "zh",
+}
 """ELAN 3.0 LANGUAGE ids are ISO 639-3; the corpus contract uses ISO 639-1."""
 
 # Required XML attributes per element, checked before pympi reads the file (pympi indexes them
@@ -70,8 +85,11 @@ _REQUIRED_ATTRIBUTES = {
     "LICENSE": ("LICENSE_URL",),
     "DESCRIPTION": ("LANG_REF",),
 }
-_IDS_WITH_DIGITS = {"TIME_SLOT": "TIME_SLOT_ID", "ALIGNABLE_ANNOTATION": "ANNOTATION_ID",
-                    "REF_ANNOTATION": "ANNOTATION_ID"}  # fmt: skip
+_IDS_WITH_DIGITS = {
+    "TIME_SLOT": "TIME_SLOT_ID",
+    "ALIGNABLE_ANNOTATION": "ANNOTATION_ID",
+    "REF_ANNOTATION": "ANNOTATION_ID",
+}
 
 
 @dataclass(frozen=True)
