@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass, field
+from typing import NamedTuple
 from xml.etree.ElementTree import Element, ParseError
 
 import defusedxml.ElementTree as safe_ElementTree
@@ -153,6 +154,18 @@ class SsmlText:
     unknown_elements: list[str] = field(default_factory=list)
 
 
+class _Visit(NamedTuple):
+    """One step of the iterative walk over the SSML tree."""
+
+    element: Element
+    inside: bool
+    """The element's own text is emphasized."""
+    around: bool
+    """The text around it (its tail) is emphasized."""
+    entering: bool
+    """True on the way down, False on the way back up (after the children)."""
+
+
 def read_ssml(text: str, *, pointer: str) -> SsmlText:
     """Read a ``<speak>`` document (see the module docstring), iteratively (no recursion).
 
@@ -173,8 +186,7 @@ def read_ssml(text: str, *, pointer: str) -> SsmlText:
             flags.extend([emphasized] * len(chunk))
             length += len(chunk)
 
-    # Stack entries: (element, emphasized inside it, emphasized around it, entering?).
-    stack: list[tuple[Element, bool, bool, bool]] = [(root, False, False, True)]
+    stack = [_Visit(root, inside=False, around=False, entering=True)]
     while stack:
         element, inside, around, entering = stack.pop()
         name = _local(str(element.tag))
@@ -186,13 +198,13 @@ def read_ssml(text: str, *, pointer: str) -> SsmlText:
             elif name not in _KNOWN:
                 unknown.add(name)
             add(element.text, inside)
-            stack.append((element, inside, around, False))
+            stack.append(_Visit(element, inside, around, entering=False))
             for child in reversed(list(element)):
                 child_inside = inside or (
                     _local(str(child.tag)) == "emphasis"
                     and child.get("level", "moderate") not in _NOT_EMPHASIS_LEVELS
                 )
-                stack.append((child, child_inside, inside, True))
+                stack.append(_Visit(child, child_inside, inside, entering=True))
         else:
             if name in ("s", "p"):
                 # A sentence or paragraph end also separates words: "plan.</s><s>It".
