@@ -10,7 +10,6 @@ from animator.api.problem_map import ANIMATOR_PROBLEMS
 from animator.character.character import load_character
 from animator.character.hands import HandTable, load_hand_table
 from animator.lexicon.animation_lexicon import load_animation_lexicon
-from animator.planning.demo_scripts import gesture, script_of
 from animator.planning.errors import (
     ContradictoryTimingError,
     HandshapeUnavailableError,
@@ -19,6 +18,7 @@ from animator.planning.errors import (
 )
 from animator.planning.planner import plan_tracks, validate_for_animation
 from gesture_schemas.enums import Handshape, RestPose
+from gesture_tools.synthetic.scripts import gesture, script_of
 from service_common.domain_errors import DomainError
 from service_common.problems import problem_kind
 

@@ -12,10 +12,10 @@ from fastapi import FastAPI
 from gesture_schemas.clip import AnimationOptions, ClipRequest
 from gesture_schemas.script import GestureScript
 from gesture_schemas.speech import TaggedSpeech
+from gesture_tools.synthetic.profile import synthetic_profile
 from nova.animator_client import AnimatorClient, AnimatorClientSettings
 from nova.api.routes_animate import clip_request_json
 from nova.pipeline import generate_script
-from nova.planner.bench import synthetic_profile
 from nova.speech import SpeechAnalyzer
 
 # The fixtures' types (conftest.py): FakeAnimator as `fake_animator`, FlakyTransport as
