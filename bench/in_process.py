@@ -83,7 +83,7 @@ def _bench_script() -> tuple[Any, str]:
     from gesture_tools.bench_support.planning import bench_analyzer, bench_profile
     from gesture_tools.evaluation.animatable import first_animatable_seeds
     from gesture_tools.synthetic.speech import bench_speech
-    from nova.planner.generate import generate_script
+    from nova.pipeline import generate_script
     from nova.planner.options import GenerationOptions
 
     profile, profile_name = bench_profile()

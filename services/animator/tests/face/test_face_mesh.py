@@ -4,8 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from animator.character.mesh import body_mesh
-from animator.face.face_mesh import face_morph_targets
+from animator.character.mesh import body_mesh, face_morph_targets
 from animator.face.vrm_expressions import VRM_PRESETS, vrm_expression_table
 
 ARKIT_TEXT = """

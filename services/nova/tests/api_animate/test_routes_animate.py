@@ -15,7 +15,7 @@ from gesture_schemas.speech import TaggedSpeech
 from gesture_tools.synthetic.profile import synthetic_profile
 from nova.animator_client import AnimatorClient, AnimatorClientSettings
 from nova.api.routes_animate import clip_request_json
-from nova.planner.generate import generate_script
+from nova.pipeline import generate_script
 from nova.speech import SpeechAnalyzer
 
 # The fixtures' types (conftest.py): FakeAnimator as `fake_animator`, FlakyTransport as

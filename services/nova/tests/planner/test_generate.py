@@ -15,7 +15,8 @@ from gesture_tools.synthetic.lookup_analyzer import LookupAnalyzer
 from gesture_tools.synthetic.profile import synthetic_profile
 from gesture_tools.synthetic.speech import BENCH_PHRASES, bench_speech
 from nova.phonetics import with_phonemes
-from nova.planner.generate import generate_script, plan
+from nova.pipeline import generate_script
+from nova.planner.generate import plan
 from nova.planner.lexicon import gesture_lexicon
 from nova.planner.options import GenerationOptions
 from nova.planner.positions import distances_to
@@ -198,8 +199,8 @@ FRESH_PROCESS = """
 import sys
 from gesture_tools.synthetic.profile import synthetic_profile
 from gesture_tools.synthetic.speech import BENCH_PHRASES, bench_speech
-from nova.planner.generate import generate_script
 from gesture_tools.synthetic.lookup_analyzer import LookupAnalyzer
+from nova.pipeline import generate_script
 script = generate_script(bench_speech(), synthetic_profile(), LookupAnalyzer(BENCH_PHRASES), seed=7)
 sys.stdout.write(script.model_dump_json())
 """

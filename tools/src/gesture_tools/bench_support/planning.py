@@ -23,8 +23,8 @@ from collections.abc import Sequence
 from gesture_schemas.profile import GestureProfile
 from gesture_tools.synthetic.speech import bench_speech
 from nova.phonetics import g2p, with_phonemes
+from nova.pipeline import generate_script
 from nova.planner.analysis import AnalysisLike, Analyzer
-from nova.planner.generate import generate_script
 from nova.planner.options import GenerationOptions
 from nova.profile.shipped import shipped_profiles
 from nova.speech import SpeechAnalyzer

@@ -41,8 +41,8 @@ from gesture_tools.evaluation.style_model import ScriptFeatures, StyleModel
 from gesture_tools.evaluation.texts import EvaluationText, load_texts
 from gesture_tools.evaluation.timing_summary import TimingSummary, summarize
 from gesture_tools.launch.launched import launched_services
+from nova.pipeline import generate_script
 from nova.planner.analysis import Analyzer
-from nova.planner.generate import generate_script
 from nova.planner.options import GenerationOptions
 
 MODES = ("kinematic", "dynamic")

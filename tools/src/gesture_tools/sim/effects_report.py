@@ -11,10 +11,11 @@ overall, for each timing compensation asked for.
 
 from __future__ import annotations
 
+import argparse
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Final
+from typing import Final, Literal
 
 import numpy as np
 
@@ -220,3 +221,34 @@ def render(t: EffectsTally, compensations: Sequence[str], speakers: Sequence[str
                 f"{np.percentile(errors, 90) * 1000:>11.0f}  {errors.size}"
             )
     return "\n".join(lines)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """`python -m gesture_tools.sim.effects_report`: the effects and stroke timing on NOVA's
+    scripts for the evaluation texts."""
+    parser = argparse.ArgumentParser(prog="python -m gesture_tools.sim.effects_report")
+    parser.add_argument("--character", default="default")
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument(
+        "--scripts", type=Path, default=NOVA_SCRIPTS, help="directory of GestureScript JSON files"
+    )
+    parser.add_argument("--tension", default=None, help="low, medium, high or a factor")
+    args = parser.parse_args(argv)
+    paths = sorted(args.scripts.glob("*.json"))
+    tension: Literal["low", "medium", "high"] | float | None = None
+    if args.tension in ("low", "medium", "high"):
+        tension = args.tension
+    elif args.tension is not None:
+        tension = float(args.tension)
+    result = tally(paths, character_id=args.character, tension=tension, seed=args.seed)
+    speakers = sorted({speaker_of(p) for p in paths})
+    print(
+        f"{len(paths)} scripts, character {args.character}, "
+        f"tension {tension or 'the character default'}"
+    )
+    print(render(result, ("lag", "paper"), speakers))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

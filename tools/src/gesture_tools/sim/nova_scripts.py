@@ -42,7 +42,7 @@ def planned_scripts(
 ) -> Iterator[tuple[str, GestureScript]]:
     """(file name, script) for every evaluation text in `speech_dir` (or those in `names`) and
     speaker."""
-    from nova.planner.generate import generate_script
+    from nova.pipeline import generate_script
     from nova.planner.options import GenerationOptions
     from nova.profile.shipped import shipped_profiles
     from nova.speech import SpeechAnalyzer

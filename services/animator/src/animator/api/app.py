@@ -20,6 +20,7 @@ from animator.api import (
     routes_lexicon,
     routes_mjcf,
 )
+from animator.api.problem_map import ANIMATOR_PROBLEMS
 from animator.settings import AnimatorSettings
 from service_common.app_factory import build_app
 
@@ -60,4 +61,5 @@ def create_app(settings: AnimatorSettings | None = None) -> FastAPI:
         ready=not_ready,
         routers=ROUTERS,
         lifespan=lifespan,
+        problem_map=ANIMATOR_PROBLEMS,
     )

@@ -34,7 +34,7 @@ from gesture_schemas.enums import (
     RestPose,
     RotationDirection,
 )
-from service_common.errors import NotFoundError, ServiceError
+from service_common.domain_errors import DomainError
 
 CHARACTER_IDS: tuple[str, ...] = ("default", "jl", "mr")
 """The shipped characters, one file each in data/characters/."""
@@ -53,14 +53,11 @@ ARM_DOFS: tuple[str, ...] = (
 """An arm's nine DOFs, named without the side prefix (`left` + name is the skeleton DOF)."""
 
 
-class CharacterError(ServiceError):
+class CharacterError(DomainError):
     """Root of the character errors."""
 
-    status = 500
-    title = "Character Error"
 
-
-class UnknownCharacterError(NotFoundError, CharacterError):
+class UnknownCharacterError(CharacterError):
     """No character has the requested id; `valid` lists the ids."""
 
     def __init__(self, character_id: str) -> None:
@@ -213,7 +210,13 @@ class Character:
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    """Authored data: strict types (no "false" for a bool), frozen, unknown keys refused.
+
+    Validated from JSON text (`model_validate_json`), where strict mode still reads an array
+    as a tuple and an integer as a float.
+    """
+
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True)
 
 
 class _SpineFile(_Strict):
@@ -363,7 +366,7 @@ def _read_raw(character_id: str, seen: tuple[str, ...] = ()) -> dict[str, Any]:
 
 def _build(raw: dict[str, Any], skeleton: Skeleton, path: str) -> Character:
     try:
-        f = _CharacterFile.model_validate(raw)
+        f = _CharacterFile.model_validate_json(json.dumps(raw))
     except ValidationError as exc:
         raise CharacterDataError(f"{path}: {exc}") from exc
     try:

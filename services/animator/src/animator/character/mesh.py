@@ -18,7 +18,6 @@ clavicles and thighs. At most four influences per vertex, normalized.
 from __future__ import annotations
 
 import itertools
-import json
 from dataclasses import dataclass, field
 from functools import cache
 from importlib import resources
@@ -28,9 +27,11 @@ import numpy as np
 import trimesh
 from numpy.typing import NDArray
 
+from animator.character.body_mesh_file import BodyMeshFile
 from animator.character.skeleton import Skeleton, load_skeleton
-from animator.face.face_mesh import face_parts
+from animator.face.face_mesh import MorphTargets, build_morph_targets, face_parts
 from animator.quaternion import FloatArray
+from service_common.authored_data import parse_authored
 
 MAX_INFLUENCES = 4
 """Joints per vertex: glTF's JOINTS_0 / WEIGHTS_0 carry four."""
@@ -552,8 +553,29 @@ def build_body_mesh(skeleton: Skeleton, data: dict[str, Any]) -> BodyMesh:
     return _assemble(parts)
 
 
+def parse_body_mesh_file(text: str, where: str = _DATA_FILE) -> BodyMeshFile:
+    """`text` validated as the body mesh file.
+
+    Raises:
+        BodyMeshError: a wrong type, an unknown key or a missing field, named with the file.
+    """
+    return parse_authored(BodyMeshFile, text, where, _body_mesh_error)
+
+
+def _body_mesh_error(file: str, field_name: str, problem: str) -> BodyMeshError:
+    return BodyMeshError(f"{file}: {field_name}: {problem}")
+
+
 @cache
 def body_mesh() -> BodyMesh:
     """The shipped character's body (built once per process)."""
     text = resources.files("animator").joinpath(_DATA_FILE).read_text("utf-8")
-    return build_body_mesh(load_skeleton(), json.loads(text))
+    document = parse_body_mesh_file(text)
+    return build_body_mesh(load_skeleton(), document.model_dump(exclude_none=True))
+
+
+@cache
+def face_morph_targets() -> MorphTargets:
+    """The shipped body's morph targets (animator.face.face_mesh), built once per process."""
+    mesh = body_mesh()
+    return build_morph_targets(mesh.vertices_m, mesh.part_of_vertex, mesh.part_names)

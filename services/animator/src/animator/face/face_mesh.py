@@ -10,7 +10,6 @@ Only vertices that some target moves are stored (sparse), as glTF's sparse acces
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from functools import cache
 
 import numpy as np
 import trimesh
@@ -221,12 +220,3 @@ def build_morph_targets(
     stacked = np.stack(dense)
     moved = np.flatnonzero(np.any(np.abs(stacked) > 1e-9, axis=(0, 2)))
     return MorphTargets(names, moved.astype(np.int64), stacked[:, moved], len(vertices_m))
-
-
-@cache
-def face_morph_targets() -> MorphTargets:
-    """The shipped body's morph targets (built once per process)."""
-    from animator.character.mesh import body_mesh
-
-    mesh = body_mesh()
-    return build_morph_targets(mesh.vertices_m, mesh.part_of_vertex, mesh.part_names)

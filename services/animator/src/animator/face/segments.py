@@ -1,8 +1,8 @@
 """What the face is animated from, as the animator's own small value objects.
 
 The contract (GestureScript 1.1) carries phonemes per word and a `face` section planned by NOVA;
-`animator.face.script_face` reads them into these types, so the numerical core does not depend on
-the contract's field names. Times are seconds from the start of the clip.
+`animator.planning.script_face` reads them into these types, so the numerical core does not
+depend on the contract's field names. Times are seconds from the start of the clip.
 """
 
 from __future__ import annotations
@@ -10,10 +10,10 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from service_common.errors import UnprocessableError
+from service_common.domain_errors import DomainError
 
 
-class FaceInputError(UnprocessableError):
+class FaceInputError(DomainError):
     """Phonemes, raises or blinks that cannot be animated (unordered, non-finite, unknown): a
     422 problem when it reaches the HTTP layer. The contract already refuses most of these; this
     guards the core for callers that build the value objects themselves."""

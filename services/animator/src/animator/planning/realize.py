@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 from animator.character.character import Character
-from animator.face.script_face import attach_face
 from animator.motion.sampled import SampledMotion
 from animator.planning.planner import plan_tracks
+from animator.planning.script_face import attach_face
 from gesture_schemas.script import GestureScript
 
 

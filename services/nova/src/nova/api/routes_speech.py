@@ -26,12 +26,12 @@ from starlette.responses import Response
 
 from gesture_schemas.speech import TaggedSpeech
 from nova.api.routes_scripts import PHONEME_SOURCE_HEADER, check_limits
+from nova.api.speech_problems import speech_problem, synthesizer_problem
 from nova.phonetics import phoneme_source_summary
 from nova.phonetics.errors import EspeakSynthesisError, EspeakUnavailableError
 from nova.phonetics.wav import WAV_MEDIA_TYPE, duration_s, wav_bytes
 from nova.speech_input.convert import synthesize_speech
 from nova.speech_input.errors import SpeechInputError
-from nova.speech_input.problems import speech_problem, synthesizer_problem
 from nova.speech_input.request import LANGUAGE_PATTERN, EspeakInput, SpeechInputOptions
 from service_common.errors import UnprocessableError
 
