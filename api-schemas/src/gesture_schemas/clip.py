@@ -30,6 +30,8 @@ class ClipFormat(StrEnum):
     JSON = "json"
     PNG = "png"
     MP4 = "mp4"
+    VRMA = "vrma"
+    """VRM Animation (glTF binary with `VRMC_vrm_animation` 1.0): plays on any VRM 1.0 avatar."""
 
 
 CLIP_MEDIA_TYPES: dict[ClipFormat, str] = {
@@ -38,6 +40,7 @@ CLIP_MEDIA_TYPES: dict[ClipFormat, str] = {
     ClipFormat.JSON: "application/json",
     ClipFormat.PNG: "image/png",
     ClipFormat.MP4: "video/mp4",
+    ClipFormat.VRMA: "model/gltf-binary",
 }
 """The content type the animator answers for each format."""
 

@@ -8,7 +8,7 @@ says so (`service_common.openapi`).
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from contextlib import AbstractAsyncContextManager
 from typing import Any
 
@@ -51,10 +51,12 @@ def build_app(
     routers: Sequence[APIRouter] = (),
     lifespan: Lifespan | None = None,
     configure_logs: bool = True,
+    body_limits_by_path: Mapping[str, int] | None = None,
 ) -> FastAPI:
     """Build a service app. Settings are stored at `app.state.settings`, metrics at
     `app.state.metrics` (see `metrics_registry`); `ready(app)` backs `/readyz`.
 
+    `body_limits_by_path` raises (or lowers) the body limit of single routes, e.g. an upload.
     `configure_logs` installs the JSON log handler at `settings.log_level` (the default; an
     embedding program that configures logging itself passes False).
     """
@@ -73,7 +75,11 @@ def build_app(
             Middleware(RequestIdMiddleware),
             Middleware(AccessLogMiddleware),
             Middleware(MetricsMiddleware, metrics=metrics),
-            Middleware(BodyLimitMiddleware, max_body_bytes=settings.max_body_bytes),
+            Middleware(
+                BodyLimitMiddleware,
+                max_body_bytes=settings.max_body_bytes,
+                path_limits=body_limits_by_path,
+            ),
             Middleware(UnhandledErrorMiddleware),
         ],
     )

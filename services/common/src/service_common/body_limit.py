@@ -7,6 +7,8 @@ body (no `Content-Length`) or one longer than it claimed is cut off as soon as i
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 from starlette.exceptions import HTTPException
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
@@ -31,19 +33,31 @@ class BodyTooLargeError(HTTPException):
 
 
 class BodyLimitMiddleware:
-    """Pure ASGI middleware enforcing `max_body_bytes` on every HTTP request body."""
+    """Pure ASGI middleware enforcing `max_body_bytes` on every HTTP request body.
 
-    def __init__(self, app: ASGIApp, max_body_bytes: int = DEFAULT_MAX_BODY_BYTES) -> None:
-        if max_body_bytes <= 0:
-            raise ValueError(f"max_body_bytes must be positive, got {max_body_bytes}")
+    `path_limits` gives single routes (exact paths, e.g. an upload) a limit of their own.
+    """
+
+    def __init__(
+        self,
+        app: ASGIApp,
+        max_body_bytes: int = DEFAULT_MAX_BODY_BYTES,
+        path_limits: Mapping[str, int] | None = None,
+    ) -> None:
+        limits = dict(path_limits or {})
+        for limit in (max_body_bytes, *limits.values()):
+            if limit <= 0:
+                raise ValueError(f"body limits must be positive, got {limit}")
         self.app = app
         self.max_body_bytes = max_body_bytes
+        self.path_limits = limits
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         if scope["type"] != "http":
             await self.app(scope, receive, send)
             return
         path = scope["path"]
+        limit = self.path_limits.get(path, self.max_body_bytes)
         try:
             declared = _declared_length(scope)
         except ValueError:
@@ -52,8 +66,8 @@ class BodyLimitMiddleware:
             )
             await response(scope, receive, send)
             return
-        if declared is not None and declared > self.max_body_bytes:
-            error = BodyTooLargeError(self.max_body_bytes, declared)
+        if declared is not None and declared > limit:
+            error = BodyTooLargeError(limit, declared)
             await problem_response(413, error.detail, instance=path)(scope, receive, send)
             return
 
@@ -65,8 +79,8 @@ class BodyLimitMiddleware:
             message = await receive()
             if message["type"] == "http.request":
                 received += len(message.get("body", b""))
-                if received > self.max_body_bytes:
-                    raise BodyTooLargeError(self.max_body_bytes)
+                if received > limit:
+                    raise BodyTooLargeError(limit)
             return message
 
         async def send_tracking(message: Message) -> None:

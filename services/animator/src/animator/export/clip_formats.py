@@ -9,6 +9,7 @@ from __future__ import annotations
 from animator.export.bvh import encode_bvh
 from animator.export.gltf import encode_glb
 from animator.export.json_clip import encode_json_clip
+from animator.export.vrma import encode_vrma
 from animator.motion.sampled import SampledMotion
 from gesture_schemas import ClipFormat
 
@@ -24,6 +25,8 @@ def encode_clip(motion: SampledMotion, clip_format: ClipFormat) -> bytes:
         return encode_bvh(motion)
     if clip_format is ClipFormat.JSON:
         return encode_json_clip(motion)
+    if clip_format is ClipFormat.VRMA:
+        return encode_vrma(motion)
     if clip_format is ClipFormat.PNG:
         from animator.preview.contact_sheet import encode_contact_sheet
 

@@ -318,3 +318,10 @@ def encode_glb(motion: SampledMotion) -> bytes:
             binary,
         )
     )
+
+
+def static_document() -> tuple[dict[str, Any], bytes]:
+    """The clip-independent document (skinned body, T-pose) and its binary buffer, for writers
+    that extend it (`animator.export.vrm`). The dict is shared: copy before changing it."""
+    static = _static_document()
+    return static.gltf, static.binary

@@ -228,13 +228,15 @@ class MotionTracks:
 
     def sample(self, fps: int) -> SampledMotion:
         """The motion at `fps` frames per second (all frames at once)."""
-        local, root = self.pose_at(self.frame_times(fps))
+        times = self.frame_times(fps)
+        local, root = self.pose_at(times)
         return SampledMotion(
             skeleton=self.character.skeleton,
             fps=fps,
             local_rotations=local,
             root_position_w=root,
             markers=self.markers,
+            gaze_target_w=np.ascontiguousarray(self.gaze.sample(times).T),
         )
 
     def desired_angles(self, fps: int) -> DesiredAngles:

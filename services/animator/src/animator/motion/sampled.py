@@ -35,6 +35,8 @@ class SampledMotion:
     root_position_w: FloatArray = field(repr=False)
     """(T, 3) world position of the root joint (hips), metres."""
     markers: tuple[Marker, ...] = ()
+    gaze_target_w: FloatArray | None = field(default=None, repr=False)
+    """(T, 3) world point the eyes look at, metres, when the realizer knows it (else None)."""
 
     def __post_init__(self) -> None:
         t = self.local_rotations.shape[0]
@@ -45,6 +47,8 @@ class SampledMotion:
             )
         if self.root_position_w.shape != (t, 3):
             raise ValueError(f"root_position_w must be ({t}, 3), got {self.root_position_w.shape}")
+        if self.gaze_target_w is not None and self.gaze_target_w.shape != (t, 3):
+            raise ValueError(f"gaze_target_w must be ({t}, 3), got {self.gaze_target_w.shape}")
         if self.fps < 1:
             raise ValueError(f"fps must be >= 1, got {self.fps}")
         if not (
