@@ -2,15 +2,31 @@
 
 from __future__ import annotations
 
+import os
+from pathlib import Path
+
 from pydantic import Field
 from pydantic_settings import SettingsConfigDict
 
 from service_common.settings import ServiceSettings
 
 
+def default_data_dir() -> Path:
+    """`$XDG_STATE_HOME/animator`, else `~/.local/state/animator`, else `./var/animator`."""
+    state_home = os.environ.get("XDG_STATE_HOME")
+    if state_home:
+        return Path(state_home) / "animator"
+    try:
+        return Path.home() / ".local" / "state" / "animator"
+    except RuntimeError:
+        return Path("var") / "animator"
+
+
 class AnimatorSettings(ServiceSettings):
     """`ANIMATOR_HOST`, `ANIMATOR_PORT`, `ANIMATOR_MAX_BODY_BYTES`, `ANIMATOR_LOG_LEVEL`,
-    `ANIMATOR_MAX_CLIP_S`, `ANIMATOR_MAX_DYNAMIC_CLIP_S`, `ANIMATOR_MAX_VIDEO_S`."""
+    `ANIMATOR_MAX_CLIP_S`, `ANIMATOR_MAX_DYNAMIC_CLIP_S`, `ANIMATOR_MAX_VIDEO_S`,
+    `ANIMATOR_DATA_DIR`, `ANIMATOR_MAX_AVATAR_BYTES`, `ANIMATOR_MAX_AVATAR_VERTICES`,
+    `ANIMATOR_MAX_AVATAR_JOINTS`, `ANIMATOR_MAX_AVATAR_ACCESSORS`."""
 
     model_config = SettingsConfigDict(env_prefix="ANIMATOR_")
 
@@ -36,3 +52,27 @@ class AnimatorSettings(ServiceSettings):
             "as the clip plays, so longer videos would hold a worker for minutes."
         ),
     )
+    data_dir: Path = Field(
+        default_factory=default_data_dir,
+        description="Writable directory for the animator's state (uploaded avatars below).",
+    )
+    max_avatar_bytes: int = Field(
+        default=30 * 1024 * 1024,
+        gt=0,
+        description="Largest .vrm that POST /v1/characters accepts (the body limit of that "
+        "route is this plus 64 KiB for the multipart envelope).",
+    )
+    max_avatar_vertices: int = Field(
+        default=1_000_000, gt=0, description="Most mesh vertices in an uploaded avatar."
+    )
+    max_avatar_joints: int = Field(
+        default=1024, gt=0, description="Most skin joints in an uploaded avatar."
+    )
+    max_avatar_accessors: int = Field(
+        default=8192, gt=0, description="Most glTF accessors in an uploaded avatar."
+    )
+
+    @property
+    def avatar_dir(self) -> Path:
+        """Where uploaded avatars are stored: `<data_dir>/avatars`."""
+        return self.data_dir / "avatars"

@@ -221,12 +221,17 @@ def make_vrm(
         "meshes": [
             {
                 "primitives": [
-                    {"attributes": {"POSITION": 0, "JOINTS_0": 1, "WEIGHTS_0": 2},
-                     "indices": 3, "material": 0}
+                    {
+                        "attributes": {"POSITION": 0, "JOINTS_0": 1, "WEIGHTS_0": 2},
+                        "indices": 3,
+                        "material": 0,
+                    }
                 ]
             }
-        ],  # fmt: skip
-        "materials": [{"name": "skin", "pbrMetallicRoughness": {"baseColorFactor": [0.8, 0.6, 0.5, 1]}}],
+        ],
+        "materials": [
+            {"name": "skin", "pbrMetallicRoughness": {"baseColorFactor": [0.8, 0.6, 0.5, 1]}}
+        ],
         "skins": [{"joints": [index[b] for b in names], "inverseBindMatrices": 4}],
         "accessors": accessors,
         "bufferViews": views,

@@ -13,12 +13,21 @@ from importlib.metadata import version
 
 from fastapi import APIRouter, FastAPI
 
-from animator.api import routes_characters, routes_clips, routes_lexicon, routes_mjcf
+from animator.api import (
+    routes_avatars,
+    routes_characters,
+    routes_clips,
+    routes_lexicon,
+    routes_mjcf,
+)
+from animator.character.avatar_store import AvatarStore
+from animator.character.vrm_document import AvatarLimits
 from animator.settings import AnimatorSettings
 from service_common.app_factory import build_app
 
 ROUTERS: tuple[APIRouter, ...] = (
     routes_characters.router,
+    routes_avatars.router,
     routes_mjcf.router,
     routes_lexicon.router,
     routes_clips.router,
@@ -45,12 +54,26 @@ def not_ready(app: FastAPI) -> Iterable[str]:
 
 def create_app(settings: AnimatorSettings | None = None) -> FastAPI:
     """Build the animator; `settings` default to the environment, read now (not at import)."""
-    return build_app(
+    settings = settings if settings is not None else AnimatorSettings()
+    app = build_app(
         title="Animator",
         version=version("animator"),
         description=DESCRIPTION,
-        settings=settings if settings is not None else AnimatorSettings(),
+        settings=settings,
         ready=not_ready,
         routers=ROUTERS,
         lifespan=lifespan,
+        body_limits_by_path={
+            routes_avatars.UPLOAD_PATH: routes_avatars.upload_body_limit(settings)
+        },
     )
+    app.state.avatars = AvatarStore(
+        settings.avatar_dir,
+        AvatarLimits(
+            max_bytes=settings.max_avatar_bytes,
+            max_vertices=settings.max_avatar_vertices,
+            max_joints=settings.max_avatar_joints,
+            max_accessors=settings.max_avatar_accessors,
+        ),
+    )
+    return app

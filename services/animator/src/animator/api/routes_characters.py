@@ -2,18 +2,24 @@
 
 The detail view shows the skeleton (VRM joint names, parents, rest offsets in metres in the
 internal frame, hinge DOFs with limits in degrees; 89 DOFs with the root's six) and a summary of
-the character's parameters (§6.2–6.3). Unknown ids are a 404 problem listing the valid ones.
+the character's parameters (§6.2–6.3); `?format=vrm` gives the character as a VRM 1.0 avatar.
+Uploaded avatars (`POST /v1/characters`) are listed after the shipped characters. Unknown ids
+are a 404 problem listing the valid ones.
 """
 
 from __future__ import annotations
 
 import math
+from typing import Annotated, Literal
 
-from fastapi import APIRouter
+from fastapi import APIRouter, Query
 from fastapi.concurrency import run_in_threadpool
 from pydantic import BaseModel, ConfigDict, Field
+from starlette.responses import Response
 
-from animator.character.character import Character, character_ids, load_character
+from animator.api.character_lookup import AvatarStoreDep, all_character_ids, find_character
+from animator.api.routes_avatars import get_character_vrm
+from animator.character.character import Character
 from animator.character.skeleton import ROOT_DOF_COUNT
 
 router = APIRouter(prefix="/v1", tags=["characters"])
@@ -140,16 +146,32 @@ def _detail(character: Character) -> CharacterDetail:
 
 
 @router.get("/characters", summary="The characters clips can be animated on")
-async def list_characters() -> CharacterList:
-    characters = [await run_in_threadpool(load_character, cid) for cid in character_ids()]
+async def list_characters(store: AvatarStoreDep) -> CharacterList:
+    characters = [
+        (await run_in_threadpool(find_character, store, cid)).character
+        for cid in all_character_ids(store)
+    ]
     return CharacterList(characters=tuple(_summary(c) for c in characters))
 
 
 @router.get(
     "/characters/{character_id}",
     summary="A character's skeleton, DOFs and parameters",
-    responses={404: {"description": "Unknown character; `valid` lists the ids."}},
+    response_model=CharacterDetail,
+    responses={
+        200: {"content": {"model/gltf-binary": {}}},
+        404: {"description": "Unknown character; `valid` lists the ids."},
+    },
 )
-async def get_character(character_id: str) -> CharacterDetail:
-    character = await run_in_threadpool(load_character, character_id)
-    return _detail(character)
+async def get_character(
+    character_id: str,
+    store: AvatarStoreDep,
+    format: Annotated[
+        Literal["json", "vrm"] | None,
+        Query(description="`vrm`: the character as a VRM 1.0 avatar (as `/vrm`)."),
+    ] = None,
+) -> CharacterDetail | Response:
+    if format == "vrm":
+        return await get_character_vrm(character_id, store)
+    found = await run_in_threadpool(find_character, store, character_id)
+    return _detail(found.character)

@@ -24,8 +24,15 @@ from fastapi.concurrency import run_in_threadpool
 from pydantic import ValidationError
 from starlette.responses import Response
 
+from animator.api.character_lookup import (
+    AvatarStoreDep,
+    FoundCharacter,
+    UnknownCharacterIdError,
+    find_character,
+)
 from animator.api.examples import CLIP_EXAMPLES
-from animator.character.character import Character, UnknownCharacterError, load_character
+from animator.character.avatar_store import AvatarStore
+from animator.character.character import Character
 from animator.export.clip_formats import FILE_EXTENSIONS, encode_clip
 from animator.motion.sampled import SampledMotion
 from animator.planning import realize_kinematic
@@ -255,15 +262,28 @@ def _check_lexemes(parsed: _ParsedRequest) -> None:
         )
 
 
-def _character(parsed: _ParsedRequest) -> Character:
+def _character(parsed: _ParsedRequest, store: AvatarStore) -> FoundCharacter:
     try:
-        return load_character(parsed.options.character)
-    except UnknownCharacterError as error:
+        found = find_character(store, parsed.options.character)
+    except UnknownCharacterIdError as error:
         raise UnprocessableError(
             error.detail,
             errors=[FieldError(pointer=f"{parsed.option_pointer}/character", detail=error.detail)],
             valid=error.extensions.get("valid", []),
         ) from None
+    if found.avatar is not None and parsed.options.mode is RealizationMode.DYNAMIC:
+        raise UnprocessableError(
+            f"mode 'dynamic' is not available for the uploaded avatar "
+            f"{parsed.options.character!r}: the MuJoCo model is built for shipped characters "
+            "only; use mode 'kinematic' (every format works).",
+            errors=[
+                FieldError(
+                    pointer=f"{parsed.option_pointer}/mode",
+                    detail="uploaded avatars are animated in mode 'kinematic'",
+                )
+            ],
+        )
+    return found
 
 
 def _seed(parsed: _ParsedRequest) -> int:
@@ -280,15 +300,16 @@ def _safe_filename_part(text: str) -> str:
 def _realize_and_encode(
     realize: Realizer,
     script: GestureScript,
-    character: Character,
+    found: FoundCharacter,
     options: AnimationOptions,
     seed: int,
 ) -> bytes:
+    character: Character = found.character
     extra = (
         {"compensation": options.dynamic_timing} if options.mode is RealizationMode.DYNAMIC else {}
     )
     motion = realize(script, character, fps=options.fps, seed=seed, **extra)
-    return encode_clip(motion, options.format)
+    return encode_clip(motion, options.format, found.avatar)
 
 
 _CLIP_RESPONSES: dict[int | str, dict[str, Any]] = {
@@ -334,6 +355,7 @@ _REQUEST_BODY = {
 async def create_clip(
     request: Request,
     realizers: Annotated[Realizers, Depends(get_realizers)],
+    store: AvatarStoreDep,
     mode: Annotated[RealizationMode | None, Query(description="Text form only.")] = None,
     format: Annotated[ClipFormat | None, Query(description="Text form only.")] = None,
     fps: Annotated[
@@ -372,7 +394,7 @@ async def create_clip(
     realize = realizers.get(parsed.options.mode)
     _check_length(parsed, request.app.state.settings)
     _check_lexemes(parsed)
-    character_model = await run_in_threadpool(_character, parsed)
+    character_model = await run_in_threadpool(_character, parsed, store)
     content = await run_in_threadpool(
         _realize_and_encode,
         realize,

@@ -49,9 +49,7 @@ def build_avatar(data: bytes, character_id: str, limits: AvatarLimits) -> Avatar
     humanoid = read_humanoid(document)
     base = load_character(BASE_CHARACTER)
     fitted = fit_skeleton(base.skeleton, humanoid)
-    character = avatar_character(
-        base, fitted, character_id, avatar_name(document, character_id)
-    )
+    character = avatar_character(base, fitted, character_id, avatar_name(document, character_id))
     return Avatar(
         character=character,
         document=document,

@@ -116,8 +116,7 @@ def _check_counts(gltf: dict[str, Any], limits: AvatarLimits) -> None:
         joints += len(skin.get("joints", [])) if isinstance(skin, dict) else 0
     if joints > limits.max_joints:
         raise _fail(
-            f"the avatar's skins have {joints} joints, more than the limit of "
-            f"{limits.max_joints}",
+            f"the avatar's skins have {joints} joints, more than the limit of {limits.max_joints}",
             limit=limits.max_joints,
         )
     accessors = gltf.get("accessors", [])

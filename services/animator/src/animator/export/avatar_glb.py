@@ -98,7 +98,5 @@ def encode_avatar_glb(motion: SampledMotion, avatar: Avatar) -> bytes:
         channel(node, "rotation", raw_xyzw[:, i])
     document["bufferViews"] = builder.buffer_views
     document["accessors"] = builder.accessors
-    document["animations"] = [
-        {"name": ANIMATION_NAME, "samplers": samplers, "channels": channels}
-    ]
+    document["animations"] = [{"name": ANIMATION_NAME, "samplers": samplers, "channels": channels}]
     return pack(document, bytes(builder.binary))

@@ -6,6 +6,7 @@ imported only when asked for (they start an OpenGL context).
 
 from __future__ import annotations
 
+from animator.character.avatar import Avatar
 from animator.export.bvh import encode_bvh
 from animator.export.gltf import encode_glb
 from animator.export.json_clip import encode_json_clip
@@ -17,16 +18,26 @@ FILE_EXTENSIONS: dict[ClipFormat, str] = {f: f.value for f in ClipFormat}
 """File name extension of each format (the format's own name)."""
 
 
-def encode_clip(motion: SampledMotion, clip_format: ClipFormat) -> bytes:
-    """The motion in `clip_format`. CPU-bound: run it off the event loop."""
+def encode_clip(
+    motion: SampledMotion, clip_format: ClipFormat, avatar: Avatar | None = None
+) -> bytes:
+    """The motion in `clip_format`. CPU-bound: run it off the event loop.
+
+    For an uploaded `avatar`, .glb is the avatar's own file animated and .vrma writes only the
+    bones it has; the other formats depend on the skeleton alone.
+    """
     if clip_format is ClipFormat.GLB:
+        if avatar is not None:
+            from animator.export.avatar_glb import encode_avatar_glb
+
+            return encode_avatar_glb(motion, avatar)
         return encode_glb(motion)
     if clip_format is ClipFormat.BVH:
         return encode_bvh(motion)
     if clip_format is ClipFormat.JSON:
         return encode_json_clip(motion)
     if clip_format is ClipFormat.VRMA:
-        return encode_vrma(motion)
+        return encode_vrma(motion, avatar.present_bones if avatar is not None else None)
     if clip_format is ClipFormat.PNG:
         from animator.preview.contact_sheet import encode_contact_sheet
 
