@@ -29,3 +29,15 @@ def gltf_validator() -> Callable[[bytes], dict[str, Any]]:
 @pytest.fixture(scope="session")
 def validator_problems() -> Callable[[dict[str, Any]], list[dict[str, Any]]]:
     return _load_tool("gltf_validator").problems  # type: ignore[no-any-return]
+
+
+@pytest.fixture(scope="session")
+def three_vrm() -> Callable[[list[dict[str, Any]]], list[dict[str, Any]]]:
+    """probe(jobs) -> what three.js + three-vrm in headless Chromium saw. Skipped outside CI."""
+    return _load_tool("three_vrm").require_three_vrm()  # type: ignore[no-any-return]
+
+
+@pytest.fixture(scope="session")
+def make_vrm() -> Callable[..., bytes]:
+    """make_vrm(**options) -> the bytes of a small VRM 1.0 test avatar (tests/tools/make_vrm)."""
+    return _load_tool("make_vrm").make_vrm  # type: ignore[no-any-return]

@@ -5,8 +5,9 @@
 // raw bones plus the lookAt direction.
 //
 //   node three_vrm_probe.mjs <request.json>
-//   request: {"vrm": path, "vrma": path | null, "rawAnimation": bool, "times": [s...],
-//             "bones": [name...]}  (rawAnimation: play the .vrm's own glTF animation instead)
+//   request: {"jobs": [job...]}, one browser session for all; prints {"results": [...]}
+//   job: {"vrm": path, "vrma": path | null, "rawAnimation": bool, "times": [s...],
+//         "bones": [name...]}  (rawAnimation: play the .vrm's own glTF animation instead)
 import { createServer } from "node:http";
 import { readFileSync } from "node:fs";
 import { mkdtempSync, rmSync } from "node:fs";
@@ -31,12 +32,14 @@ const page = `<!doctype html><html><head>
 import * as THREE from "three";
 import { GLTFLoader } from "three/addons/loaders/GLTFLoader.js";
 import { VRMLoaderPlugin } from "@pixiv/three-vrm";
-import { VRMAnimationLoaderPlugin, createVRMAnimationClip } from "@pixiv/three-vrm-animation";
-window.probe = async (req) => {
+import {
+  VRMAnimationLoaderPlugin, VRMLookAtQuaternionProxy, createVRMAnimationClip,
+} from "@pixiv/three-vrm-animation";
+window.probe = async (req, index) => {
   const loader = new GLTFLoader();
   loader.register((parser) => new VRMLoaderPlugin(parser));
   loader.register((parser) => new VRMAnimationLoaderPlugin(parser));
-  const gltf = await loader.loadAsync("/files/avatar.vrm");
+  const gltf = await loader.loadAsync("/files/" + index + "/avatar.vrm");
   const vrm = gltf.userData.vrm;
   if (!vrm) throw new Error("three-vrm found no VRM in the avatar");
   const out = {
@@ -58,9 +61,14 @@ window.probe = async (req) => {
     mixer = new THREE.AnimationMixer(gltf.scene);
     mixer.clipAction(clip).play();
   } else if (req.vrma) {
-    const anim = await loader.loadAsync("/files/clip.vrma");
+    const anim = await loader.loadAsync("/files/" + index + "/clip.vrma");
     const animations = anim.userData.vrmAnimations;
     if (!animations || animations.length === 0) throw new Error("no VRM animation in the .vrma");
+    if (vrm.lookAt) {
+      const proxy = new VRMLookAtQuaternionProxy(vrm.lookAt);
+      proxy.name = "lookAtQuaternionProxy";
+      vrm.scene.add(proxy);
+    }
     const clip = createVRMAnimationClip(animations[0], vrm);
     out.tracks = clip.tracks.map((t) => t.name);
     out.duration = clip.duration;
@@ -96,11 +104,19 @@ window.probe = async (req) => {
 window.probeReady = true;
 </script></head><body></body></html>`;
 
-const files = { "/files/avatar.vrm": request.vrm, "/files/clip.vrma": request.vrma };
+const files = {};
+request.jobs.forEach((job, i) => {
+  files[`/files/${i}/avatar.vrm`] = job.vrm;
+  if (job.vrma) files[`/files/${i}/clip.vrma`] = job.vrma;
+});
 const types = { ".js": "text/javascript", ".mjs": "text/javascript" };
 const server = createServer((req, res) => {
   const url = decodeURIComponent(new URL(req.url, "http://127.0.0.1").pathname);
   try {
+    if (url === "/favicon.ico") {
+      res.writeHead(204);
+      return res.end();
+    }
     if (url === "/") {
       res.writeHead(200, { "content-type": "text/html" });
       return res.end(page);
@@ -139,9 +155,11 @@ try {
   tab.on("pageerror", (e) => logs.push(`pageerror: ${e.message}`));
   await tab.goto(`http://127.0.0.1:${port}/`);
   await tab.waitForFunction(() => window.probeReady === true, null, { timeout: 30000 });
-  const result = await tab.evaluate((req) => window.probe(req), request);
-  result.console = logs;
-  process.stdout.write(JSON.stringify(result));
+  const results = [];
+  for (let i = 0; i < request.jobs.length; i++) {
+    results.push(await tab.evaluate(([req, index]) => window.probe(req, index), [request.jobs[i], i]));
+  }
+  process.stdout.write(JSON.stringify({ results, console: logs }));
 } catch (e) {
   process.stderr.write(String(e && e.stack ? e.stack : e));
   code = 1;
