@@ -19,10 +19,11 @@ import numpy as np
 
 from animator.character.avatar_skeleton import FittedSkeleton
 from animator.character.character import BodyPart, Character, HeightRule, Space
+from animator.quaternion import FloatArray
 
 
 def _shoulder_width_m(fitted: FittedSkeleton, character: Character) -> tuple[float, float]:
-    def width(positions: np.ndarray) -> float:  # type: ignore[type-arg]
+    def width(positions: FloatArray) -> float:
         sk = fitted.skeleton
         return float(
             np.linalg.norm(

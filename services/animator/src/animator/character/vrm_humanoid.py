@@ -88,19 +88,21 @@ def read_humanoid(document: VrmDocument) -> VrmHumanoid:
             parents[child] = i
     local = np.array([_local_matrix(node, i) for i, node in enumerate(nodes)]).reshape(n, 4, 4)
     world = np.empty_like(local)
-    done = [False] * n
-
-    def resolve(i: int, depth: int = 0) -> FloatArray:
-        if depth > n:
-            raise AvatarError("the node hierarchy has a cycle")
-        if not done[i]:
-            p = parents[i]
-            world[i] = local[i] if p < 0 else resolve(p, depth + 1) @ local[i]
-            done[i] = True
-        return world[i]
-
-    for i in range(n):
-        resolve(i)
+    # parents before children, iteratively (a deep hierarchy must not exhaust the stack)
+    order = [i for i in range(n) if parents[i] < 0]
+    kids: list[list[int]] = [[] for _ in range(n)]
+    for i, p in enumerate(parents):
+        if p >= 0:
+            kids[p].append(i)
+    k = 0
+    while k < len(order):
+        i = order[k]
+        p = parents[i]
+        world[i] = local[i] if p < 0 else world[p] @ local[i]
+        order.extend(kids[i])
+        k += 1
+    if len(order) != n:
+        raise AvatarError("the node hierarchy has a cycle (some nodes are their own ancestors)")
 
     humanoid = document.vrm.get("humanoid")
     bones_raw = humanoid.get("humanBones") if isinstance(humanoid, dict) else None
