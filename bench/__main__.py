@@ -14,6 +14,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import asdict
 from pathlib import Path
 
+from bench.avatars import avatar_figures
 from bench.figures import Figure, Missing, Row, render_table
 from bench.http_latency import latency_figures
 from bench.in_process import dynamic_figures, kinematic_figures, planning_figures
@@ -60,6 +61,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             *_guarded("planning", planning_figures, 1 if smoke else 50),
             *_guarded("kinematic → .glb", kinematic_figures, 1 if smoke else 20),
             *_guarded("dynamic simulation", dynamic_figures, 1 if smoke else 3),
+            *_guarded("avatars", avatar_figures, 1 if smoke else 10),
         ]
     if not args.no_http:
         rows += _http_rows(1 if smoke else 20)
