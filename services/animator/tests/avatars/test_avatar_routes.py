@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import Any
 
 import httpx
+import mujoco
 import pytest
 from fastapi import FastAPI
 
@@ -75,6 +76,12 @@ async def test_upload_builds_a_character_that_every_kinematic_format_animates(
             assert report["issues"]["numErrors"] == 0, report["issues"]["messages"][:3]
     glb = await client.post("/v1/clips", json=script_body("shorty", "glb"))
     assert b"VRMC_vrm" in glb.content[:20000]  # the avatar's own document, animated
+    mjcf = await client.get("/v1/characters/shorty/mjcf")
+    assert mjcf.status_code == 200
+    model = mujoco.MjModel.from_xml_string(mjcf.text)
+    default = mujoco.MjModel.from_xml_string((await client.get("/v1/characters/default/mjcf")).text)
+    assert model.nq == default.nq  # 89 DOF (+1: the free joint's quaternion)
+    assert 0.5 < model.body_mass.sum() / default.body_mass.sum() < 0.9  # a smaller body
     dynamic = await client.post(
         "/v1/clips", json={**script_body("shorty", "glb"), "mode": "dynamic"}
     )
@@ -134,3 +141,15 @@ async def test_shipped_characters_download_as_vrm_and_unknown_ids_list_the_valid
     assert missing.status_code == 422
     assert missing.json()["valid"] == ["default", "jl", "mr"]
     assert (await client.get("/v1/characters/nobody/vrm")).status_code == 404
+
+
+async def test_previews_draw_the_mannequin_on_the_avatars_proportions(
+    client: httpx.AsyncClient, make_vrm: Callable[..., bytes]
+) -> None:
+    assert (await upload(client, make_vrm(height_m=1.5), id="small")).status_code == 201
+    png = await client.post("/v1/clips", json=script_body("small", "png"))
+    assert png.status_code == 200 and png.content[:8] == b"\x89PNG\r\n\x1a\n"
+    assert (await upload(client, make_vrm(neck=False), id="noneck")).status_code == 201
+    refused = await client.post("/v1/clips", json=script_body("noneck", "png"))
+    assert refused.status_code == 422 and "neck" in refused.json()["detail"]
+    assert refused.json()["errors"][0]["pointer"] == "/format"

@@ -2,7 +2,8 @@
 
 The document is the one the dynamic mode simulates (`animator.sim.mjcf`): hinges with limits,
 capsules with masses, position actuators at medium tension, feet welded to mocap anchors.
-Unknown ids are a 404 problem listing the valid ones.
+An uploaded avatar's model is its fitted skeleton with the default character's gains. Unknown
+ids are a 404 problem listing the valid ones.
 """
 
 from __future__ import annotations
@@ -11,9 +12,19 @@ from fastapi import APIRouter
 from fastapi.concurrency import run_in_threadpool
 from starlette.responses import Response
 
-from animator.sim.characters import character_mjcf
+from animator.api.character_lookup import AvatarStoreDep, find_character
+from animator.character.avatar_store import AvatarStore
+from animator.sim.characters import avatar_mjcf, character_mjcf
 
 router = APIRouter(prefix="/v1", tags=["characters"])
+
+
+def _mjcf(store: AvatarStore, character_id: str) -> str:
+    found = find_character(store, character_id)
+    if found.avatar is None:
+        return character_mjcf(character_id)
+    return avatar_mjcf(found.character)
+
 
 MJCF_MEDIA_TYPE = "application/xml"
 
@@ -27,6 +38,6 @@ MJCF_MEDIA_TYPE = "application/xml"
         404: {"description": "Unknown character; `valid` lists the ids."},
     },
 )
-async def get_character_mjcf(character_id: str) -> Response:
-    xml = await run_in_threadpool(character_mjcf, character_id)
+async def get_character_mjcf(character_id: str, store: AvatarStoreDep) -> Response:
+    xml = await run_in_threadpool(_mjcf, store, character_id)
     return Response(content=xml, media_type=MJCF_MEDIA_TYPE)

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from animator.character.mesh import body_mesh
+from animator.character.mannequin import body_mesh_for
 from animator.character.skinning import skin_vertices
 from animator.motion.sampled import SampledMotion
 from animator.preview.osmesa import offscreen_renderer
@@ -73,7 +73,7 @@ def render_frames(
     out = np.empty((len(frames), view.height_px, view.width_px, 3), dtype=np.uint8)
     if len(frames) == 0:
         return out
-    mesh = body_mesh()
+    mesh = body_mesh_for(motion.skeleton)
     skeleton = motion.skeleton
     centre = motion.root_position_w[:, :2].mean(axis=0)
     with offscreen_renderer(view.width_px, view.height_px) as renderer:

@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import cache
 
-from animator.character.character import load_character
+from animator.character.character import Character, load_character
 from animator.character.skeleton import Skeleton
 from animator.sim.gains import GainTable, load_gain_table
 from animator.sim.mjcf import build_mjcf
@@ -42,3 +42,12 @@ def character_sim(character_id: str) -> CharacterSim:
 def character_mjcf(character_id: str) -> str:
     """The MJCF document served at `GET /v1/characters/{id}/mjcf`."""
     return character_sim(character_id).model.xml
+
+
+def avatar_mjcf(character: Character, base_id: str = "default") -> str:
+    """The MuJoCo model of a character built from an uploaded avatar: its fitted skeleton
+    (lengths, radii, masses scaled to the body) with the base character's gain table, compiled
+    by MuJoCo before it is returned. (Mode dynamic simulates shipped characters only.)"""
+    gains = load_gain_table(base_id, character.skeleton)
+    xml = mjcf_for(character.id, character.skeleton, gains)
+    return compile_model(character.skeleton, xml).xml
