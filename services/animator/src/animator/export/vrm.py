@@ -49,23 +49,27 @@ def vrm_meta(name: str, version: str) -> dict[str, Any]:
 def encode_vrm(
     name: str,
     version: str,
-    morph_binds: Mapping[str, tuple[int, int]] | None = None,
+    morph_binds: Mapping[str, Mapping[int, float]] | None = None,
 ) -> bytes:
     """The character body as .vrm bytes.
 
-    morph_binds: VRM expression name -> (mesh index, morph target index) for the expressions
-    the mesh can show; none without a face.
+    morph_binds: VRM expression name -> {morph target index of the body mesh: weight} for the
+    expressions the mesh can show (the face's ARKit targets through its VRM table); none
+    without a face.
     """
     gltf, binary = static_document()
     document = copy.deepcopy(gltf)
     nodes = document["nodes"]
     bones = {node["name"]: {"node": i} for i, node in enumerate(nodes) if "mesh" not in node}
     expressions: dict[str, Any] = {"preset": {}, "custom": {}}
-    for expression, (mesh, target) in sorted((morph_binds or {}).items()):
+    body_node = next(i for i, n in enumerate(nodes) if n.get("mesh") == 0)
+    for expression, binds in sorted((morph_binds or {}).items()):
         group = "preset" if expression in _PRESETS else "custom"
-        body_node = next(i for i, n in enumerate(nodes) if n.get("mesh") == mesh)
         expressions[group][expression] = {
-            "morphTargetBinds": [{"node": body_node, "index": target, "weight": 1.0}],
+            "morphTargetBinds": [
+                {"node": body_node, "index": int(i), "weight": float(w)}
+                for i, w in sorted(binds.items())
+            ],
             "isBinary": False,
         }
     extension = {
