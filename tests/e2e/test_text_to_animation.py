@@ -82,6 +82,26 @@ def test_text_to_script_to_a_glb_the_khronos_validator_passes(
     assert report["info"]["animationCount"] >= 1
 
 
+def test_text_to_vrma_through_animate(
+    nova: httpx.Client, gltf_validator: Callable[[bytes], dict[str, Any]]
+) -> None:
+    """`format: "vrma"` passes through NOVA's animation options to the animator."""
+    seed, _ = animatable_seed(nova, "jl", TEXT)
+    body = {
+        **script_body("jl", TEXT, seed),
+        "animation": {"mode": "kinematic", "format": "vrma", "fps": 30, "character": "jl"},
+    }
+    response = nova.post("/v1/animate", json=body)
+    assert response.status_code == 200, response.text
+    assert response.headers["content-type"] == CLIP_MEDIA_TYPES[ClipFormat.VRMA]
+    assert response.headers["content-disposition"].endswith('.vrma"')
+    length = int.from_bytes(response.content[12:16], "little")
+    document = json.loads(response.content[20 : 20 + length])
+    assert document["extensions"]["VRMC_vrm_animation"]["specVersion"] == "1.0"
+    issues = gltf_validator(response.content)["issues"]
+    assert issues["numErrors"] == 0 and issues["numWarnings"] == 0, issues["messages"][:5]
+
+
 def test_text_to_bvh_through_animate(nova: httpx.Client) -> None:
     seed, script = animatable_seed(nova, "mr", TEXT)
     body = {
