@@ -1,5 +1,5 @@
 """Avatars over HTTP: upload (201 + Location, atomic, 409/413/415/422), listing, the VRM of any
-character, and every kinematic format with `character: "<uploaded id>"`."""
+character, MJCF, and every mode and format with `character: "<uploaded id>"`."""
 
 from __future__ import annotations
 
@@ -10,6 +10,7 @@ from typing import Any
 
 import httpx
 import mujoco
+import numpy as np
 import pytest
 from fastapi import FastAPI
 
@@ -48,7 +49,7 @@ async def upload(client: httpx.AsyncClient, data: bytes, **fields: str) -> httpx
     )
 
 
-async def test_upload_builds_a_character_that_every_kinematic_format_animates(
+async def test_upload_builds_a_character_that_every_mode_and_format_animates(
     client: httpx.AsyncClient,
     make_vrm: Callable[..., bytes],
     settings: AnimatorSettings,
@@ -83,9 +84,24 @@ async def test_upload_builds_a_character_that_every_kinematic_format_animates(
     assert model.nq == default.nq  # 89 DOF (+1: the free joint's quaternion)
     assert 0.5 < model.body_mass.sum() / default.body_mass.sum() < 0.9  # a smaller body
     dynamic = await client.post(
-        "/v1/clips", json={**script_body("shorty", "glb"), "mode": "dynamic"}
+        "/v1/clips", json={**script_body("shorty", "json"), "mode": "dynamic"}
     )
-    assert dynamic.status_code == 422 and dynamic.json()["errors"][0]["pointer"] == "/mode"
+    assert dynamic.status_code == 200, dynamic.text
+    kinematic = (await client.post("/v1/clips", json=script_body("shorty", "json"))).json()
+    simulated = dynamic.json()
+    names = simulated["skeleton"]["joint_names"]
+    assert simulated["skeleton"]["rest_offsets_m"] == kinematic["skeleton"]["rest_offsets_m"]
+    hand = names.index("leftHand")
+    frames = min(len(simulated["world_positions_m"]), len(kinematic["world_positions_m"]))
+    gap = [
+        np.linalg.norm(np.subtract(a[hand], b[hand]))
+        for a, b in zip(
+            simulated["world_positions_m"][:frames],
+            kinematic["world_positions_m"][:frames],
+            strict=True,
+        )
+    ]
+    assert max(gap) < 0.05  # MuJoCo tracks the avatar's own kinematic clip
 
 
 async def test_the_same_file_without_id_names_the_same_avatar(

@@ -38,6 +38,7 @@ from animator.motion.sampled import SampledMotion
 from animator.planning import realize_kinematic
 from animator.settings import AnimatorSettings
 from animator.sim import realize_dynamic
+from animator.sim.characters import register_avatar
 from gesture_schemas import (
     CLIP_MEDIA_TYPES,
     DEFAULT_FPS,
@@ -272,17 +273,7 @@ def _character(parsed: _ParsedRequest, store: AvatarStore) -> FoundCharacter:
             valid=error.extensions.get("valid", []),
         ) from None
     if found.avatar is not None and parsed.options.mode is RealizationMode.DYNAMIC:
-        raise UnprocessableError(
-            f"mode 'dynamic' is not available for the uploaded avatar "
-            f"{parsed.options.character!r}: the MuJoCo model is built for shipped characters "
-            "only; use mode 'kinematic' (every format works).",
-            errors=[
-                FieldError(
-                    pointer=f"{parsed.option_pointer}/mode",
-                    detail="uploaded avatars are animated in mode 'kinematic'",
-                )
-            ],
-        )
+        register_avatar(found.character)  # its MuJoCo model, for the dynamic realizer
     return found
 
 
