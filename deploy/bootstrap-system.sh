@@ -16,6 +16,7 @@ NOVA_PACKAGES=(
 )
 ANIMATOR_PACKAGES=(
   libosmesa6  # offscreen OpenGL on the CPU for the png/mp4 previews (pyrender, PYOPENGL_PLATFORM=osmesa)
+  chromium    # headless browser for the tests that play .vrm/.vrma in three-vrm (playwright-core drives it)
 )
 
 target="${1:-all}"
