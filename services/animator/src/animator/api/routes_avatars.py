@@ -23,7 +23,7 @@ from starlette.datastructures import UploadFile
 from starlette.responses import JSONResponse, Response
 
 from animator.api.character_lookup import AvatarStoreDep, find_character
-from animator.character.avatar_store import AVATAR_ID_PATTERN, AvatarStore
+from animator.character.avatar_store import AVATAR_ID_PATTERN, AvatarExistsError, AvatarStore
 from animator.character.character import character_ids
 from animator.export.vrm import encode_vrm
 from animator.settings import AnimatorSettings
@@ -111,10 +111,7 @@ def _choose_id(store: AvatarStore, data: bytes, given: str | None) -> tuple[str,
             shipped=list(character_ids()),
         )
     if store.exists(given):
-        raise ConflictError(
-            f"an avatar with id {given!r} exists already; choose another id (or omit it, and "
-            "the id is derived from the file).",
-        )
+        raise AvatarExistsError(given)
     return given, False
 
 

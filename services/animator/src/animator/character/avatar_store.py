@@ -1,8 +1,8 @@
 """Uploaded avatars on disk: `<data_dir>/avatars/<id>.vrm`, written atomically.
 
-A file is written to a temporary name in the same directory, flushed and fsynced, then renamed
-over its final name (atomic on POSIX), so a reader sees the old file or the new one, never a
-part. Only files that were built successfully are stored. Built avatars are cached per process
+A file is written to a temporary name in the same directory, flushed and fsynced, then linked
+to its final name (atomic on POSIX, and refused if the name exists), so a reader never sees a
+part and an id is never overwritten. Only files that were built successfully are stored. Built avatars are cached per process
 by id and content digest.
 """
 
@@ -16,11 +16,22 @@ from pathlib import Path
 
 from animator.character.avatar import Avatar, build_avatar
 from animator.character.vrm_document import AvatarLimits
+from service_common.errors import ConflictError
 
 AVATAR_ID_PATTERN = r"^[a-z][a-z0-9_-]{0,31}$"
 """Ids of uploaded avatars: those of the `character` field of a clip request."""
 _ID = re.compile(AVATAR_ID_PATTERN)
 SUFFIX = ".vrm"
+
+
+class AvatarExistsError(ConflictError):
+    """An avatar with this id is stored already (ids are never overwritten)."""
+
+    def __init__(self, avatar_id: str) -> None:
+        super().__init__(
+            f"an avatar with id {avatar_id!r} exists already; choose another id (or omit it, "
+            "and the id is derived from the file)."
+        )
 
 
 class AvatarStore:
@@ -53,7 +64,9 @@ class AvatarStore:
         return _ID.match(avatar_id) is not None and self.path(avatar_id).is_file()
 
     def save(self, avatar_id: str, data: bytes) -> Avatar:
-        """Build the avatar from `data` and, only if that succeeds, store the bytes atomically."""
+        """Build the avatar from `data` and, only if that succeeds, store the bytes atomically
+        under a new id: the finished file is hard-linked to its name, which fails if the name
+        exists, so two uploads racing for one id cannot overwrite each other (409)."""
         avatar = build_avatar(data, avatar_id, self.limits)
         target = self.path(avatar_id)
         self.root.mkdir(parents=True, exist_ok=True)
@@ -63,10 +76,11 @@ class AvatarStore:
                 handle.write(data)
                 handle.flush()
                 os.fsync(handle.fileno())
-            os.replace(tmp, target)
-        except BaseException:
+            os.link(tmp, target)
+        except FileExistsError:
+            raise AvatarExistsError(avatar_id) from None
+        finally:
             Path(tmp).unlink(missing_ok=True)
-            raise
         with self._lock:
             self._cache[avatar_id] = (_stamp(target), avatar)
         return avatar

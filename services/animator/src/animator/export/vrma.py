@@ -33,6 +33,7 @@ from animator.export.humanoid_pose import (
     humanoid_bones,
     normalized_rotations,
 )
+from animator.export.vrm_expression_weights import VRMA_PRESETS
 from animator.motion.sampled import SampledMotion
 from animator.poses.gaze import EYE_OFFSET_HEAD_M
 from animator.quaternion import FloatArray
@@ -42,15 +43,7 @@ EXTENSION = "VRMC_vrm_animation"
 ANIMATION_NAME = "gesture"
 LOOK_AT_NODE_NAME = "lookAt"
 
-VRM_PRESET_EXPRESSIONS: frozenset[str] = frozenset(
-    {
-        "happy", "angry", "sad", "relaxed", "surprised",
-        "aa", "ih", "ou", "ee", "oh",
-        "blink", "blinkLeft", "blinkRight",
-        "neutral",
-    }
-)  # fmt: skip
-"""VRM 1.0's preset expressions a .vrma may animate (the look* presets belong to lookAt)."""
+
 
 
 class VrmaExportError(ValueError):
@@ -158,7 +151,7 @@ def encode_vrma(
             values = np.zeros((frame_count, 3), dtype=np.float32)
             values[:, 0] = weights
             channel(node, "translation", values)
-            (preset if name in VRM_PRESET_EXPRESSIONS else custom)[name] = {"node": node}
+            (preset if name in VRMA_PRESETS else custom)[name] = {"node": node}
         extension["expressions"] = {k: v for k, v in (("preset", preset), ("custom", custom)) if v}
     for i, kids in children.items():
         if kids:
