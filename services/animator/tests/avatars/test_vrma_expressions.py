@@ -9,9 +9,9 @@ import struct
 import numpy as np
 import pytest
 
-from animator.export.bench import demo_motion
 from animator.export.vrm_expression_weights import expression_weights
 from animator.export.vrma import encode_vrma
+from gesture_tools.synthetic.motion import demo_motion
 
 TARGETS = ["jawOpen", "mouthFunnel", "mouthPucker", "eyeBlinkLeft", "eyeBlinkRight",
            "browInnerUp"]  # fmt: skip

@@ -2,8 +2,8 @@
 
 A file is written to a temporary name in the same directory, flushed and fsynced, then linked
 to its final name (atomic on POSIX, and refused if the name exists), so a reader never sees a
-part and an id is never overwritten. Only files that were built successfully are stored. Built avatars are cached per process
-by id and content digest.
+part and an id is never overwritten. Only files that were built successfully are stored.
+Built avatars are cached per process by id and file stamp (modification time and size).
 """
 
 from __future__ import annotations

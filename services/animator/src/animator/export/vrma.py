@@ -44,8 +44,6 @@ ANIMATION_NAME = "gesture"
 LOOK_AT_NODE_NAME = "lookAt"
 
 
-
-
 class VrmaExportError(ValueError):
     """The motion cannot be written as .vrma (too few frames, times not distinct)."""
 
