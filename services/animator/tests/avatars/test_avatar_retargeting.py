@@ -12,16 +12,16 @@ from animator.character.avatar import build_avatar
 from animator.character.character import Character, load_character
 from animator.character.clearance import hand_clearance_m
 from animator.character.vrm_document import AvatarLimits
-from animator.planning.demo_scripts import (
+from animator.planning.planner import plan_tracks
+from gesture_schemas.enums import Distance, Handedness, Height, Inclination, Radial, RestPose
+from gesture_schemas.script import Gesture, GestureScript
+from gesture_tools.synthetic.scripts import (
     dense_script,
     gesture,
     position,
     script_of,
     single_gesture_script,
 )
-from animator.planning.planner import plan_tracks
-from gesture_schemas.enums import Distance, Handedness, Height, Inclination, Radial, RestPose
-from gesture_schemas.script import Gesture, GestureScript
 
 SEED = 7
 BODIES = {

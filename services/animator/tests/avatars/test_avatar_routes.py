@@ -15,9 +15,9 @@ import pytest
 from fastapi import FastAPI
 
 from animator.api.app import create_app
-from animator.planning.demo_scripts import dense_script
 from animator.settings import AnimatorSettings
 from gesture_schemas import CLIP_MEDIA_TYPES, ClipFormat
+from gesture_tools.synthetic.scripts import dense_script
 
 pytestmark = pytest.mark.anyio
 

@@ -25,9 +25,9 @@ from animator.api.app import create_app
 from animator.character.character import load_character
 from animator.export.humanoid_pose import chain_world_pose
 from animator.planning import realize_kinematic
-from animator.planning.demo_scripts import dense_script
 from animator.poses.gaze import EYE_OFFSET_HEAD_M
 from animator.settings import AnimatorSettings
+from gesture_tools.synthetic.scripts import dense_script
 
 pytestmark = pytest.mark.anyio
 

@@ -19,7 +19,7 @@ from animator.export.vrm import encode_vrm
 from animator.export.vrma import encode_vrma
 from animator.motion.sampled import SampledMotion
 from animator.planning import realize_kinematic
-from animator.planning.demo_scripts import dense_script
+from gesture_tools.synthetic.scripts import dense_script
 
 ALLOWED_INFOS = {"UNSUPPORTED_EXTENSION", "NODE_EMPTY"}
 """Validator messages allowed: VRM extensions are unknown to it; .vrma leaf bones carry nothing."""
