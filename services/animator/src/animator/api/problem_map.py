@@ -9,7 +9,10 @@ from __future__ import annotations
 
 from typing import Final
 
+from animator.character.avatar_store import AvatarExistsError
 from animator.character.character import CharacterError, UnknownCharacterError
+from animator.character.mannequin import NoMannequinError
+from animator.character.vrm_document import AvatarError
 from animator.face.segments import FaceInputError
 from animator.lexicon.animation_lexicon import LexiconError, UnknownLexemeError
 from animator.planning.errors import ScriptRealizationError
@@ -30,6 +33,10 @@ ANIMATOR_PROBLEMS: Final[ProblemMap] = {
     UnknownLexemeError: ProblemKind(404, "Not Found"),
     # A script the contract accepts but this animator cannot animate.
     ScriptRealizationError: ProblemKind(422, "Script Cannot Be Animated"),
+    # Uploaded avatars (VRM 1.0): unusable files, taken ids, previews they cannot have.
+    AvatarError: ProblemKind(422, "Unusable Avatar"),
+    AvatarExistsError: ProblemKind(409, "Conflict"),
+    NoMannequinError: ProblemKind(422, "No Preview For This Avatar"),
     # Phonemes the face cannot shape (times, symbols).
     FaceInputError: ProblemKind(422, "Face Cannot Be Animated"),
     # The MuJoCo realization (§6.6).

@@ -16,7 +16,7 @@ Axes. Blender's BVH importer (io_anim_bvh) reads with `axis_forward='-Z', axis_u
 default, i.e. it maps the file's -Z to Blender's forward +Y and the file's +Y to Blender's up +Z
 (Blender's front view looks along +Y, so a figure that faces the front-view camera faces -Y).
 A file character that stands along +Y and faces +Z therefore imports upright, facing -Y: facing
-the front view. That is the Y-up, +Z-facing frame of `animator.export.frames` (the same as glTF),
+the front view. That is the Y-up, +Z-facing frame of `animator.frames` (the same as glTF),
 and the character's left is the file's +X. Every vector and rotation is converted with it.
 """
 
@@ -29,7 +29,7 @@ import numpy as np
 
 from animator import quaternion as quat
 from animator.character.skeleton import Skeleton
-from animator.export.frames import quaternions_to_y_up, vectors_to_y_up
+from animator.frames import quaternions_to_y_up, vectors_to_y_up
 from animator.motion.sampled import SampledMotion
 from animator.quaternion import FloatArray
 

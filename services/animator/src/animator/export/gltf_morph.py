@@ -15,8 +15,8 @@ import numpy as np
 import pygltflib
 from numpy.typing import NDArray
 
-from animator.export.frames import vectors_to_y_up
 from animator.face.face_mesh import MorphTargets
+from animator.frames import vectors_to_y_up
 from animator.quaternion import FloatArray
 
 _FLOAT = pygltflib.FLOAT

@@ -18,7 +18,8 @@ from typing import Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from animator.character.mesh import body_mesh, face_morph_targets
+from animator.character.mannequin import body_mesh_for
+from animator.character.mesh import face_morph_targets
 from animator.character.skinning import skin_vertices
 from animator.motion.sampled import SampledMotion
 from animator.preview.osmesa import offscreen_renderer
@@ -84,7 +85,7 @@ def render_frames(
     out = np.empty((len(frames), view.height_px, view.width_px, 3), dtype=np.uint8)
     if len(frames) == 0:
         return out
-    mesh = body_mesh()
+    mesh = body_mesh_for(motion.skeleton)
     skeleton = motion.skeleton
     centre = motion.root_position_w[:, :2].mean(axis=0)
     with offscreen_renderer(view.width_px, view.height_px) as renderer:
