@@ -3,6 +3,9 @@
 #
 #   deploy/bootstrap-system.sh [all|nova|animator]      (default: all)
 #
+# `all` (the development machine and CI: `make bootstrap`) adds the test tools of TEST_PACKAGES;
+# a service's image installs only its own list.
+#
 # As root it installs them with apt-get (no sudo needed: CI and image builds run as root). As any
 # other user it names the missing packages and the command to install them, and exits 0, so that
 # `make` goes on. Where there is no dpkg (not Debian or Ubuntu) it says so and exits 0.
@@ -16,6 +19,9 @@ NOVA_PACKAGES=(
 )
 ANIMATOR_PACKAGES=(
   libosmesa6  # offscreen OpenGL on the CPU for the png/mp4 previews (pyrender, PYOPENGL_PLATFORM=osmesa)
+)
+TEST_PACKAGES=(
+  chromium  # the browser of the Playwright tests (tests/browser), never downloaded by Playwright
 )
 
 target="${1:-all}"
@@ -34,6 +40,9 @@ if [ "$target" != animator ]; then
 fi
 if [ "$target" != nova ]; then
   wanted+=(${ANIMATOR_PACKAGES[@]+"${ANIMATOR_PACKAGES[@]}"})
+fi
+if [ "$target" = all ]; then
+  wanted+=(${TEST_PACKAGES[@]+"${TEST_PACKAGES[@]}"})
 fi
 
 if [ "${#wanted[@]}" -eq 0 ]; then

@@ -1,14 +1,15 @@
 """`build_app`: a FastAPI app with the shared plumbing that both services use.
 
 Middleware, outermost first: request id, access log, metrics, body limit, unhandled errors.
-Routes: `/healthz`, `/readyz`, `/metrics`, Swagger UI at `/docs`, OpenAPI at `/openapi.json`,
-then the service's routers. Every error is `application/problem+json`, and the OpenAPI document
-says so (`service_common.openapi`).
+Routes: `/healthz`, `/readyz`, `/metrics`, Swagger UI at `/docs` and ReDoc at `/redoc`
+(self-hosted, `service_common.docs`), OpenAPI at `/openapi.json`, then the service's routers.
+Every error is `application/problem+json`, and the OpenAPI document says so
+(`service_common.openapi`).
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from contextlib import AbstractAsyncContextManager
 from typing import Any
 
@@ -17,6 +18,8 @@ from starlette.middleware import Middleware
 
 from service_common.access_log import AccessLogMiddleware
 from service_common.body_limit import BodyLimitMiddleware
+from service_common.docs import docs_router
+from service_common.docs_assets import DocsAssets
 from service_common.health import ReadinessCheck, always_ready, health_router
 from service_common.logging import configure_logging
 from service_common.metrics import HttpMetrics, MetricsMiddleware, metrics_router
@@ -26,6 +29,15 @@ from service_common.request_id import RequestIdMiddleware
 from service_common.settings import ServiceSettings
 
 Lifespan = Callable[[FastAPI], AbstractAsyncContextManager[None]]
+
+OPERATIONS_TAG: dict[str, str] = {
+    "name": "operations",
+    "description": "Liveness (`/healthz`), readiness (`/readyz`) and Prometheus metrics "
+    "(`/metrics`), the same on both services, for probes and monitoring. Every error of every "
+    "route is an RFC 9457 `application/problem+json` body with a `detail` and the `request_id`. "
+    'README: section *HTTP surface* ("Both services also have").',
+}
+"""The tag of the shared operational routes (`service_common.health`, `.metrics`)."""
 
 
 class ServiceApp(FastAPI):
@@ -51,9 +63,13 @@ def build_app(
     routers: Sequence[APIRouter] = (),
     lifespan: Lifespan | None = None,
     configure_logs: bool = True,
+    tags: Sequence[Mapping[str, str]] = (),
 ) -> FastAPI:
     """Build a service app. Settings are stored at `app.state.settings`, metrics at
     `app.state.metrics` (see `metrics_registry`); `ready(app)` backs `/readyz`.
+
+    `tags` name and describe the service's OpenAPI tags, in the order /docs shows them (the
+    `operations` tag of the shared routes comes last).
 
     `configure_logs` installs the JSON log handler at `settings.log_level` (the default; an
     embedding program that configures logging itself passes False).
@@ -66,9 +82,11 @@ def build_app(
         version=version,
         description=description,
         lifespan=lifespan,
-        docs_url="/docs",
+        # Served by `docs_router` from local files, not FastAPI's pages that load a CDN.
+        docs_url=None,
         redoc_url=None,
         openapi_url="/openapi.json",
+        openapi_tags=[dict(tag) for tag in tags] + [OPERATIONS_TAG],
         middleware=[
             Middleware(RequestIdMiddleware),
             Middleware(AccessLogMiddleware),
@@ -82,6 +100,14 @@ def build_app(
     install_problem_handlers(app)
     app.include_router(health_router(ready))
     app.include_router(metrics_router())
+    app.include_router(
+        docs_router(
+            title=title,
+            openapi_url="/openapi.json",
+            assets=DocsAssets(settings.docs_assets_dir),
+            env_var=f"{settings.model_config.get('env_prefix', '')}DOCS_ASSETS_DIR".upper(),
+        )
+    )
     for router in routers:
         app.include_router(router)
     return app

@@ -1,23 +1,36 @@
-"""OpenAPI documentation of the problem+json error responses.
+"""OpenAPI documentation of the problem+json error responses, and a document without dangling refs.
 
 FastAPI documents a 422 with its own `HTTPValidationError` body, which these services never send.
-`document_problems` rewrites a generated schema so that every error response of every operation
-is `application/problem+json` with the `Problem` schema, and adds the errors that the shared
-plumbing can produce: 400/413/415/422 for operations with a body, 422 for operations with
-parameters, 500 for all. A route that declares `responses={404: {"description": ...}}` gets the
-problem body for it without saying more.
+`document_problems` rewrites a generated schema so that:
+
+* every error response of every operation is `application/problem+json` with the `Problem`
+  schema and an example (the route's own when it gives one, see `problem_doc`; else one built
+  from the status and the response's description), and the errors that the shared plumbing can
+  produce are declared: 400/413/415/422 for operations with a body, 422 for operations with
+  parameters, 500 for all. A route that declares `responses={404: {"description": ...}}` gets
+  the problem body and an example for it without saying more;
+* 503 and 429 responses document their `Retry-After` header, every response its `X-Request-ID`;
+* JSON Schemas that a route put inline (`openapi_extra` with `Model.model_json_schema()`) keep
+  no `#/$defs/...` reference, which would dangle in the document: their `$defs` move to
+  `components/schemas` and the references follow (`hoist_inline_defs`).
 """
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, Final
 
 from gesture_schemas.problem import PROBLEM_MEDIA_TYPE, Problem
+from service_common.problems import status_title
 from service_common.request_id import REQUEST_ID_HEADER
 
 _METHODS = ("get", "put", "post", "delete", "options", "head", "patch", "trace")
 _FASTAPI_VALIDATION_SCHEMAS = ("HTTPValidationError", "ValidationError")
-_PROBLEM_REF = "#/components/schemas/Problem"
+_COMPONENTS_PREFIX = "#/components/schemas/"
+_PROBLEM_REF = _COMPONENTS_PREFIX + "Problem"
+_DEFS_PREFIX = "#/$defs/"
+
+EXAMPLE_REQUEST_ID: Final = "3f2c5e0a9b8d4c71a6e2f1d0c9b8a7e6"
+"""The request id shown in the generated problem examples."""
 
 _BODY_ERRORS = {
     "400": "Malformed JSON; the detail gives the line, column and character position.",
@@ -27,26 +40,44 @@ _BODY_ERRORS = {
 }
 _PARAMETER_ERRORS = {"422": _BODY_ERRORS["422"]}
 _ALWAYS = {"500": "Unexpected server error; the detail carries the request id to quote."}
+_RETRY_AFTER_STATUSES = ("429", "503")
+
+
+def problem_doc(status: int, description: str, detail: str, **extensions: Any) -> dict[str, Any]:
+    """A `responses` entry for a route: `description` and a problem example with `detail`.
+
+    `extensions` are the example's extension members (`valid=["jl", "mr"]`, `errors=[...]`).
+    """
+    example: dict[str, Any] = {
+        "type": "about:blank",
+        "title": status_title(status),
+        "status": status,
+        "detail": detail,
+        "request_id": EXAMPLE_REQUEST_ID,
+        **extensions,
+    }
+    return {"description": description, "content": {PROBLEM_MEDIA_TYPE: {"example": example}}}
 
 
 def document_problems(schema: dict[str, Any]) -> dict[str, Any]:
     """Rewrite `schema` (an OpenAPI document) in place as described above; returns it."""
     components = schema.setdefault("components", {}).setdefault("schemas", {})
-    problem_schema = Problem.model_json_schema(ref_template="#/components/schemas/{model}")
+    problem_schema = Problem.model_json_schema(ref_template=_COMPONENTS_PREFIX + "{model}")
     components.update(problem_schema.pop("$defs", {}))
     components["Problem"] = problem_schema
-    for path_item in schema.get("paths", {}).values():
+    for path, path_item in schema.get("paths", {}).items():
         for method in _METHODS:
             operation = path_item.get(method)
             if operation is not None:
-                _document_operation(operation)
-    if not _references(schema, "#/components/schemas/HTTPValidationError"):
+                _document_operation(operation, path)
+    hoist_inline_defs(schema)
+    if not _references(schema, _COMPONENTS_PREFIX + "HTTPValidationError"):
         for name in _FASTAPI_VALIDATION_SCHEMAS:
             components.pop(name, None)
     return schema
 
 
-def _document_operation(operation: dict[str, Any]) -> None:
+def _document_operation(operation: dict[str, Any], path: str) -> None:
     responses: dict[str, Any] = operation.setdefault("responses", {})
     added = dict(_ALWAYS)
     if "requestBody" in operation:
@@ -56,14 +87,99 @@ def _document_operation(operation: dict[str, Any]) -> None:
     for code, description in added.items():
         responses.setdefault(code, {"description": description})
     for code, response in responses.items():
+        headers = response.setdefault("headers", {})
         if _is_error(code):
-            response["content"] = {PROBLEM_MEDIA_TYPE: {"schema": {"$ref": _PROBLEM_REF}}}
             if response.get("description") in (None, "", "Validation Error"):
                 response["description"] = _BODY_ERRORS.get(code, "Error (RFC 9457 problem).")
-        response.setdefault("headers", {})[REQUEST_ID_HEADER] = {
+            given = response.get("content", {}).get(PROBLEM_MEDIA_TYPE, {})
+            media: dict[str, Any] = {"schema": {"$ref": _PROBLEM_REF}}
+            if "examples" in given:
+                media["examples"] = given["examples"]
+            else:
+                media["example"] = given.get("example") or _generated_example(
+                    code, response["description"], path
+                )
+            response["content"] = {PROBLEM_MEDIA_TYPE: media}
+            if code in _RETRY_AFTER_STATUSES:
+                headers.setdefault(
+                    "Retry-After",
+                    {
+                        "description": "Seconds to wait before trying again.",
+                        "schema": {"type": "integer", "minimum": 0},
+                    },
+                )
+        headers[REQUEST_ID_HEADER] = {
             "description": "The request's id: the client's, when valid, else a new one.",
             "schema": {"type": "string"},
         }
+
+
+def _generated_example(code: str, description: str, path: str) -> dict[str, Any]:
+    status = int(code) if code.isdigit() else 500
+    example: dict[str, Any] = {
+        "type": "about:blank",
+        "title": status_title(status),
+        "status": status,
+        "detail": description,
+        "instance": path,
+        "request_id": EXAMPLE_REQUEST_ID,
+    }
+    if status == 422:
+        example["errors"] = [{"pointer": "/seed", "detail": "Input should be greater than or "
+                              "equal to 0 (got -1)"}]  # fmt: skip
+    return example
+
+
+def hoist_inline_defs(schema: dict[str, Any]) -> None:
+    """Move every `$defs` below `paths` into `components/schemas`; rewrite `#/$defs/X` refs.
+
+    A definition equal to the component of its name is shared; one that differs (a route's
+    own model that happens to share a contract model's name) is added as `X2`, `X3`, ... and the
+    references of its own inline schema follow.
+    """
+    components: dict[str, Any] = schema.setdefault("components", {}).setdefault("schemas", {})
+    for root in _inline_roots(schema.get("paths", {})):
+        defs: dict[str, Any] = root.pop("$defs")
+        renamed: dict[str, str] = {}
+        for name, definition in defs.items():
+            as_component = _with_refs(definition, {})
+            candidate, suffix = name, 1
+            while candidate in components and components[candidate] != as_component:
+                suffix += 1
+                candidate = f"{name}{suffix}"
+            renamed[name] = candidate
+        for name, definition in defs.items():
+            components[renamed[name]] = _with_refs(definition, renamed)
+        root.update(_with_refs({k: v for k, v in root.items()}, renamed))
+
+
+def _inline_roots(node: Any) -> list[dict[str, Any]]:
+    """Every dict below `node` that carries `$defs` (a model's inline JSON Schema)."""
+    found: list[dict[str, Any]] = []
+    if isinstance(node, dict):
+        if isinstance(node.get("$defs"), dict):
+            found.append(node)
+        for key, value in node.items():
+            if key != "$defs":
+                found.extend(_inline_roots(value))
+    elif isinstance(node, list):
+        for item in node:
+            found.extend(_inline_roots(item))
+    return found
+
+
+def _with_refs(node: Any, renamed: dict[str, str]) -> Any:
+    """A copy of `node` whose `#/$defs/X` refs point at `components/schemas/<renamed X>`."""
+    if isinstance(node, dict):
+        copy = {key: _with_refs(value, renamed) for key, value in node.items()}
+        ref = copy.get("$ref")
+        if isinstance(ref, str) and ref.startswith(_DEFS_PREFIX):
+            name = ref.removeprefix(_DEFS_PREFIX)
+            copy["$ref"] = _COMPONENTS_PREFIX + renamed.get(name, name)
+        return copy
+    if isinstance(node, list):
+        return [_with_refs(item, renamed) for item in node]
+    return node
 
 
 def _is_error(code: str) -> bool:

@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Literal
 
 from pydantic import Field, field_validator
 from pydantic_settings import BaseSettings, SettingsConfigDict
+
+from service_common.docs_assets import default_docs_assets_dir
 
 DEFAULT_MAX_BODY_BYTES = 2_000_000
 """Largest request body accepted unless a service's settings say otherwise."""
@@ -30,6 +33,11 @@ class ServiceSettings(BaseSettings):
         default=DEFAULT_MAX_BODY_BYTES, gt=0, description="Largest accepted request body."
     )
     log_level: LogLevel = Field(default="INFO", description="Level of the JSON log on stderr.")
+    docs_assets_dir: Path = Field(
+        default_factory=default_docs_assets_dir,
+        description="Folder with the npm packages swagger-ui-dist/ and redoc/ that /docs and "
+        "/redoc serve (default: the checkout's node_modules; a container image copies them).",
+    )
 
     @field_validator("log_level", mode="before")
     @classmethod

@@ -28,8 +28,33 @@ ROUTERS: tuple[APIRouter, ...] = (
 DESCRIPTION = (
     "The animator turns a GestureScript into motion of an 89-DOF character, kinematically or "
     "simulated in MuJoCo, and exports glTF, BVH or JSON (Neff, Kipp, Albrecht & Seidel, "
-    "ACM TOG 27(1), 2008, §6). Every error is an RFC 9457 `application/problem+json`."
+    "ACM TOG 27(1), 2008, §6). Every error is an RFC 9457 `application/problem+json`. "
+    "Every operation below has a ready example: *Try it out*, then *Execute*. The same document "
+    "as ReDoc: [/redoc](/redoc); as JSON: [/openapi.json](/openapi.json)."
 )
+
+TAGS: tuple[dict[str, str], ...] = (
+    {
+        "name": "clips",
+        "description": "Animate a gesture script: a ClipRequest (the script and how to realize "
+        "it: mode kinematic or dynamic in MuJoCo, format glb, bvh, json, png or mp4, fps, "
+        "character, seed) or the script's text form with the options as query parameters; the "
+        "answer is the file, to download (§6). README: section *HTTP surface* (the animator).",
+    },
+    {
+        "name": "characters",
+        "description": "The bodies clips are animated on: each character's skeleton (VRM joint "
+        "names, 89 DOF with their limits), its parameters (§6.2–6.3), and its MuJoCo model "
+        "(MJCF) to load in your own tools. README: section *HTTP surface* (the animator).",
+    },
+    {
+        "name": "lexicon",
+        "description": "The animation lexicon (§4.1.3, Table VI): the lexemes the animator "
+        "animates, with hand orientations, posture variants, after-stroke timing, progressive "
+        "form and tension, for a character's lexicon layers. README: section *HTTP surface*.",
+    },
+)
+"""The animator's OpenAPI tags, in the order /docs shows them."""
 
 
 @asynccontextmanager
@@ -53,4 +78,5 @@ def create_app(settings: AnimatorSettings | None = None) -> FastAPI:
         ready=not_ready,
         routers=ROUTERS,
         lifespan=lifespan,
+        tags=TAGS,
     )

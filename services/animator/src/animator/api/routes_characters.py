@@ -8,17 +8,30 @@ the character's parameters (§6.2–6.3). Unknown ids are a 404 problem listing 
 from __future__ import annotations
 
 import math
+from typing import Annotated, Final
 
-from fastapi import APIRouter
+from fastapi import APIRouter, Path
 from fastapi.concurrency import run_in_threadpool
 from pydantic import BaseModel, ConfigDict, Field
 
 from animator.character.character import Character, character_ids, load_character
 from animator.character.skeleton import ROOT_DOF_COUNT
+from service_common.openapi import problem_doc
 
 router = APIRouter(prefix="/v1", tags=["characters"])
 
 FRAME = "Z up; the character faces +X; its left is +Y; metres"
+
+CHARACTER_ID: Final = Path(
+    description="Character id (GET /v1/characters).",
+    openapi_examples={"jl": {"summary": "The character of speaker JL", "value": "jl"}},
+)
+UNKNOWN_CHARACTER_DOC: Final = problem_doc(
+    404,
+    "Unknown character; `valid` lists the ids.",
+    "Unknown character 'robot'; valid values: 'default', 'jl', 'mr'.",
+    valid=["default", "jl", "mr"],
+)
 
 
 class _Out(BaseModel):
@@ -148,8 +161,8 @@ async def list_characters() -> CharacterList:
 @router.get(
     "/characters/{character_id}",
     summary="A character's skeleton, DOFs and parameters",
-    responses={404: {"description": "Unknown character; `valid` lists the ids."}},
+    responses={404: UNKNOWN_CHARACTER_DOC},
 )
-async def get_character(character_id: str) -> CharacterDetail:
+async def get_character(character_id: Annotated[str, CHARACTER_ID]) -> CharacterDetail:
     character = await run_in_threadpool(load_character, character_id)
     return _detail(character)

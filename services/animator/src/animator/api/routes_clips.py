@@ -24,7 +24,7 @@ from fastapi.concurrency import run_in_threadpool
 from pydantic import ValidationError
 from starlette.responses import Response
 
-from animator.api.examples import CLIP_EXAMPLES
+from animator.api.examples import CLIP_EXAMPLES, CUP_TEXT_SCRIPT
 from animator.character.character import Character, UnknownCharacterError, load_character
 from animator.export.clip_formats import FILE_EXTENSIONS, encode_clip
 from animator.motion.sampled import SampledMotion
@@ -49,6 +49,7 @@ from gesture_schemas import (
 )
 from gesture_schemas.text_form import parse_text_script
 from service_common.errors import BadRequestError, ServiceError, UnprocessableError
+from service_common.openapi_media import CONTENT_DISPOSITION_HEADER, clip_content
 from service_common.problems import field_errors
 
 router = APIRouter(prefix="/v1", tags=["clips"])
@@ -294,7 +295,8 @@ def _realize_and_encode(
 _CLIP_RESPONSES: dict[int | str, dict[str, Any]] = {
     200: {
         "description": "The clip, as a file to save (Content-Disposition: attachment).",
-        "content": {media: {} for media in CLIP_MEDIA_TYPES.values()},
+        "content": clip_content(),
+        "headers": {"Content-Disposition": CONTENT_DISPOSITION_HEADER},
     },
     400: {"description": "Malformed JSON, or query options with a JSON body."},
     415: {"description": f"A body other than {JSON_MEDIA_TYPE} or {TEXT_FORM_MEDIA_TYPE}."},
@@ -306,10 +308,7 @@ _REQUEST_BODY = {
         "required": True,
         "content": {
             JSON_MEDIA_TYPE: {
-                "schema": {
-                    "type": "object",
-                    "description": "A ClipRequest (api-schemas/json/clip-request.schema.json).",
-                },
+                "schema": ClipRequest.model_json_schema(),
                 "examples": CLIP_EXAMPLES,
             },
             TEXT_FORM_MEDIA_TYPE: {
@@ -317,7 +316,8 @@ _REQUEST_BODY = {
                     "type": "string",
                     "description": "A gesture script in the paper's text form (appendix); "
                     "options as query parameters.",
-                }
+                },
+                "example": CUP_TEXT_SCRIPT,
             },
         },
     }

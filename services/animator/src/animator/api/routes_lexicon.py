@@ -14,6 +14,7 @@ from fastapi import APIRouter, Query
 from fastapi.concurrency import run_in_threadpool
 from pydantic import BaseModel, ConfigDict, Field
 
+from animator.api.routes_characters import UNKNOWN_CHARACTER_DOC
 from animator.character.character import load_character
 from animator.lexicon.animation_lexicon import (
     AnimationLexicon,
@@ -111,7 +112,7 @@ def _lexicon_of(character_id: str) -> tuple[str, AnimationLexicon]:
 @router.get(
     "/lexicon",
     summary="The animated lexemes and their animation lexicon data",
-    responses={404: {"description": "Unknown character; `valid` lists the ids."}},
+    responses={404: UNKNOWN_CHARACTER_DOC},
 )
 async def get_lexicon(
     character: Annotated[

@@ -7,10 +7,13 @@ Unknown ids are a 404 problem listing the valid ones.
 
 from __future__ import annotations
 
+from typing import Annotated
+
 from fastapi import APIRouter
 from fastapi.concurrency import run_in_threadpool
 from starlette.responses import Response
 
+from animator.api.routes_characters import CHARACTER_ID, UNKNOWN_CHARACTER_DOC
 from animator.sim.characters import character_mjcf
 
 router = APIRouter(prefix="/v1", tags=["characters"])
@@ -23,10 +26,13 @@ MJCF_MEDIA_TYPE = "application/xml"
     summary="The character as a MuJoCo MJCF model",
     response_class=Response,
     responses={
-        200: {"content": {MJCF_MEDIA_TYPE: {}}, "description": "MJCF XML."},
-        404: {"description": "Unknown character; `valid` lists the ids."},
+        200: {
+            "content": {MJCF_MEDIA_TYPE: {"schema": {"type": "string"}}},
+            "description": "MJCF XML, to load with `mujoco.MjModel.from_xml_string`.",
+        },
+        404: UNKNOWN_CHARACTER_DOC,
     },
 )
-async def get_character_mjcf(character_id: str) -> Response:
+async def get_character_mjcf(character_id: Annotated[str, CHARACTER_ID]) -> Response:
     xml = await run_in_threadpool(character_mjcf, character_id)
     return Response(content=xml, media_type=MJCF_MEDIA_TYPE)

@@ -35,8 +35,49 @@ ROUTERS: tuple[APIRouter, ...] = (
 
 DESCRIPTION = (
     "NOVA plans gestures in a speaker's style from tagged speech (Neff, Kipp, Albrecht & Seidel, "
-    "ACM TOG 27(1), 2008, §4–§5). Every error is an RFC 9457 `application/problem+json`."
+    "ACM TOG 27(1), 2008, §4–§5). Every error is an RFC 9457 `application/problem+json`. "
+    "Every operation below has a ready example: *Try it out*, then *Execute*. The same document "
+    "as ReDoc: [/redoc](/redoc); as JSON: [/openapi.json](/openapi.json)."
 )
+
+TAGS: tuple[dict[str, str], ...] = (
+    {
+        "name": "scripts",
+        "description": "Plan a gesture script: a speaker's profile and tagged speech (words with "
+        "timings, theme/rheme/focus) in, the gestures, head and body rotations out (§5), as JSON "
+        "or, with `Accept: text/x-gesture-script`, in the text form of the paper's appendix. "
+        "`speech` may be a TaggedSpeech, a TTS or aligner document, or plain text. README: "
+        "sections *HTTP surface* and *Speech input*.",
+    },
+    {
+        "name": "animate",
+        "description": "Text in, clip out: NOVA plans the script as `POST /v1/scripts` does and "
+        "has the animator realize it (kinematic or simulated in MuJoCo) as glTF, BVH, JSON, PNG "
+        "or MP4; the answer is the file, to download. README: sections *Quick start* and *HTTP "
+        "surface*.",
+    },
+    {
+        "name": "speakers",
+        "description": "Speaker profiles (§4.2): build one from an annotated corpus (ANVIL, "
+        "ELAN or native JSON, uploaded as a file or sent as JSON), list them, fetch a summary or "
+        "the full GestureProfile with an ETag. The shipped `jl` and `mr` are read-only. README: "
+        "sections *HTTP surface* and *Demo speakers `jl` and `mr`*.",
+    },
+    {
+        "name": "recreations",
+        "description": "Re-create an annotated corpus segment as a gesture script (Fig. 2, the "
+        "bottom path): the annotated gestures of the segment, timed and placed as the paper's "
+        "re-creation does, optionally named after a stored profile. README: section *HTTP "
+        "surface*.",
+    },
+    {
+        "name": "lexicon",
+        "description": "The shared gesture lexicon (§3.1): every lexeme with its description, "
+        "category, whether the animator models it, and the handshapes NOVA may give it "
+        "(§5.2.2). README: section *HTTP surface*.",
+    },
+)
+"""NOVA's OpenAPI tags, in the order /docs shows them."""
 
 
 @asynccontextmanager
@@ -62,4 +103,5 @@ def create_app(settings: NovaSettings | None = None) -> FastAPI:
         ready=not_ready,
         routers=ROUTERS,
         lifespan=lifespan,
+        tags=TAGS,
     )

@@ -26,7 +26,7 @@ from fastapi.concurrency import run_in_threadpool
 from pydantic import Field
 from starlette.responses import Response
 
-from gesture_schemas.clip import CLIP_MEDIA_TYPES, AnimationOptions
+from gesture_schemas.clip import AnimationOptions
 from gesture_schemas.problem import FieldError
 from nova.animator_client import (
     AnimatorClient,
@@ -39,7 +39,9 @@ from nova.animator_client import (
 from nova.api import routes_scripts
 from nova.api.examples import ANIMATE_EXAMPLES
 from nova.api.routes_scripts import JSON_MEDIA_TYPE, ScriptRequest
+from nova.api.routes_speakers import UNKNOWN_SPEAKER_DOC
 from service_common.errors import ServiceError, ServiceUnavailableError
+from service_common.openapi_media import CONTENT_DISPOSITION_HEADER, clip_content
 
 ANIMATION_POINTER: Final = "/animation"
 """Where the animation options sit in NOVA's request body."""
@@ -139,9 +141,10 @@ router = APIRouter(prefix="/v1", tags=["animate"])
 _RESPONSES: dict[int | str, dict[str, Any]] = {
     200: {
         "description": "The clip with the animator's content type, as a file to save.",
-        "content": {media: {} for media in CLIP_MEDIA_TYPES.values()},
+        "content": clip_content(),
+        "headers": {"Content-Disposition": CONTENT_DISPOSITION_HEADER},
     },
-    404: {"description": "Unknown speaker; `valid` lists the known ids."},
+    404: UNKNOWN_SPEAKER_DOC,
     413: {"description": "More words or a longer speech than the server accepts."},
     422: {"description": "Invalid speech or options, or the animator refused them."},
     502: {"description": "The animator failed; its problem is in `upstream`."},

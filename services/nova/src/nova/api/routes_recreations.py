@@ -22,9 +22,15 @@ from starlette.concurrency import run_in_threadpool
 
 from gesture_schemas.corpus import AnnotatedCorpus
 from gesture_schemas.script import GestureScript
+from nova.api.examples import (
+    CORPUS_FILE_DESCRIPTION,
+    RECREATION_EXAMPLES,
+    RECREATION_UPLOAD_EXAMPLE,
+)
 from nova.api.routes_speakers import (
     JSON_TYPE,
     MULTIPART,
+    UNKNOWN_SPEAKER_DOC,
     LimitsDep,
     ParsedBody,
     StoreDep,
@@ -57,27 +63,35 @@ _BODY = {
     "requestBody": {
         "required": True,
         "content": {
-            JSON_TYPE: {"schema": RecreationJsonRequest.model_json_schema()},
+            JSON_TYPE: {
+                "schema": RecreationJsonRequest.model_json_schema(),
+                "examples": RECREATION_EXAMPLES,
+            },
             MULTIPART: {
                 "schema": {
                     "type": "object",
                     "required": ["corpus", "start", "end"],
                     "properties": {
-                        "corpus": {"type": "string", "format": "binary"},
-                        "mapping": {"type": "string", "format": "binary"},
-                        "start": {"type": "number"},
-                        "end": {"type": "number"},
-                        "profile": {"type": "string"},
+                        "corpus": {"type": "string", "format": "binary",
+                                   "description": CORPUS_FILE_DESCRIPTION},
+                        "mapping": {"type": "string", "format": "binary",
+                                    "description": "Track mapping JSON (default: the paper's)."},
+                        "start": {"type": "number", "minimum": 0,
+                                  "description": "Segment start in s."},
+                        "end": {"type": "number", "exclusiveMinimum": 0,
+                                "description": "Segment end in s."},
+                        "profile": {"type": "string", "description": "Stored profile id."},
                         "time_origin": {"type": "string", "enum": ["segment", "corpus"]},
                         "speaker": {"type": "string"},
                         "language": {"type": "string"},
                         "format": {"type": "string", "enum": ["anvil", "elan", "json"]},
                     },
-                }
+                },
+                "example": RECREATION_UPLOAD_EXAMPLE,
             },
         },
     }
-}
+}  # fmt: skip
 
 
 def _seconds(fields: dict[str, str], name: str) -> float:
@@ -130,6 +144,13 @@ def _recreate(parsed: ParsedBody, store: ProfileStore, limits: ImportLimits) -> 
     response_model=GestureScript,
     summary="Re-create an annotated corpus segment as a gesture script (Fig. 2)",
     openapi_extra=_BODY,
+    responses={
+        400: {"description": "Malformed JSON, corpus file or form field; or no `corpus` part."},
+        404: UNKNOWN_SPEAKER_DOC,
+        413: {"description": "The upload is larger than the limit (`limit_bytes`)."},
+        415: {"description": f"A body other than {JSON_TYPE} or {MULTIPART}."},
+        422: {"description": "The corpus or the segment is invalid."},
+    },
 )
 async def create_recreation(request: Request, store: StoreDep, limits: LimitsDep) -> Response:
     parsed = await parse_corpus_body(request, limits)

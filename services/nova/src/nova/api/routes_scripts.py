@@ -21,8 +21,8 @@ from starlette.responses import Response
 from gesture_schemas.script import GestureScript
 from gesture_schemas.speech import TaggedSpeech
 from gesture_schemas.text_form import TEXT_SCRIPT_MEDIA_TYPE, render_text_script
-from nova.api.examples import SCRIPT_EXAMPLES
-from nova.api.routes_speakers import get_profile_store
+from nova.api.examples import SCRIPT_EXAMPLES, TEXT_SCRIPT_EXAMPLE
+from nova.api.routes_speakers import UNKNOWN_SPEAKER_DOC, get_profile_store
 from nova.planner.analysis import Analyzer
 from nova.planner.content_words import primary_language
 from nova.planner.errors import PlanningError
@@ -161,9 +161,11 @@ _RESPONSES: dict[int | str, dict[str, Any]] = {
     200: {
         "description": "The gesture script, as JSON or (Accept: text/x-gesture-script) in the "
         "text form of the paper's appendix.",
-        "content": {TEXT_SCRIPT_MEDIA_TYPE: {"schema": {"type": "string"}}},
+        "content": {
+            TEXT_SCRIPT_MEDIA_TYPE: {"schema": {"type": "string"}, "example": TEXT_SCRIPT_EXAMPLE}
+        },
     },
-    404: {"description": "Unknown speaker; `valid` lists the known ids."},
+    404: UNKNOWN_SPEAKER_DOC,
     406: {"description": "The Accept header allows neither JSON nor the text form."},
     413: {"description": "More words or a longer speech than the server accepts."},
     422: {"description": "Invalid speech or options, or an unsupported language."},
@@ -179,7 +181,13 @@ _RESPONSES: dict[int | str, dict[str, Any]] = {
 def create_script(
     body: Annotated[ScriptRequest, Body(openapi_examples=SCRIPT_EXAMPLES)],
     request: Request,
-    accept: Annotated[str | None, Header()] = None,
+    accept: Annotated[
+        str | None,
+        Header(
+            description=f"{JSON_MEDIA_TYPE} (default) or {TEXT_SCRIPT_MEDIA_TYPE} for the "
+            "paper's text form (in Swagger UI: the media type menu of the answer).",
+        ),
+    ] = None,
 ) -> Response:
     """Plan gestures, head and body rotations for `speech` in the style of `speaker`.
 

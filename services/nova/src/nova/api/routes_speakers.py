@@ -16,25 +16,32 @@ from __future__ import annotations
 
 import json
 from dataclasses import dataclass
-from typing import Annotated, Any
+from typing import Annotated, Any, Final
 
-from fastapi import APIRouter, Depends, Header, Request
+from fastapi import APIRouter, Depends, Header, Path, Request
 from fastapi.responses import JSONResponse, Response
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 from starlette.concurrency import run_in_threadpool
 from starlette.datastructures import UploadFile
 
 from gesture_schemas.profile import GestureProfile, Smoothing
+from nova.api.examples import (
+    CORPUS_FILE_DESCRIPTION,
+    SPEAKER_EXAMPLES,
+    SPEAKER_UPLOAD_EXAMPLE,
+)
 from nova.corpus.assemble import validation_problem
 from nova.corpus.errors import CorpusTooLargeError, MalformedJsonError
 from nova.corpus.limits import ImportLimits, upload_limits
 from nova.corpus.upload import CorpusUpload, check_speaker, import_upload
 from nova.profile.builder import AnalyzerLike, BuilderOptions, build_profile
+from nova.profile.errors import UnknownSpeakerError
 from nova.profile.shipped import shipped_profiles
 from nova.profile.store import ProfileStore, if_match_allows
 from nova.profile.summary import ProfileSummary
 from nova.settings import NovaSettings
 from service_common.errors import BadRequestError, ServiceError
+from service_common.openapi import problem_doc
 
 MULTIPART = "multipart/form-data"
 JSON_TYPE = "application/json"
@@ -223,27 +230,61 @@ _UPLOAD_BODY = {
     "requestBody": {
         "required": True,
         "content": {
+            JSON_TYPE: {
+                "schema": SpeakerJsonRequest.model_json_schema(),
+                "examples": SPEAKER_EXAMPLES,
+            },
             MULTIPART: {
                 "schema": {
                     "type": "object",
                     "required": ["corpus"],
                     "properties": {
                         "corpus": {"type": "string", "format": "binary",
-                                   "description": ".anvil, .eaf or .json corpus file"},
+                                   "description": CORPUS_FILE_DESCRIPTION},
                         "mapping": {"type": "string", "format": "binary",
-                                    "description": "track mapping JSON (default: the paper's)"},
-                        "speaker": {"type": "string", "description": "profile id"},
+                                    "description": "Track mapping JSON (default: the paper's, "
+                                    "services/nova/src/nova/data/mappings/default.json)."},
+                        "speaker": {"type": "string", "pattern": "^[a-z][a-z0-9_-]{0,63}$",
+                                    "description": "Profile id (default: the corpus's)."},
                         "language": {"type": "string", "description": "e.g. en"},
-                        "format": {"type": "string", "enum": ["anvil", "elan", "json"]},
+                        "format": {"type": "string", "enum": ["anvil", "elan", "json"],
+                                   "description": "Default: from the file name."},
                         "smoothing": {"type": "string", "enum": ["none", "additive"]},
-                        "alpha": {"type": "number"},
+                        "alpha": {"type": "number", "minimum": 0, "maximum": 10},
                     },
-                }
+                },
+                "example": SPEAKER_UPLOAD_EXAMPLE,
             },
-            JSON_TYPE: {"schema": SpeakerJsonRequest.model_json_schema()},
         },
     }
 }  # fmt: skip
+
+_ETAG_HEADER = {"description": "Strong ETag of the stored profile.", "schema": {"type": "string"}}
+_LOCATION_HEADER = {
+    "description": "/v1/speakers/{id} of the profile.",
+    "schema": {"type": "string"},
+}
+UNKNOWN_SPEAKER_DOC: Final = problem_doc(
+    404,
+    "Unknown speaker; `valid` lists the known ids.",
+    "Unknown speaker 'nobody'; known speakers: jl, mr.",
+    title="Unknown speaker",
+    type=UnknownSpeakerError.type,
+    valid=["jl", "mr"],
+)
+_NOT_MODIFIED = {
+    "description": "If-None-Match carried the current ETag: nothing changed, no body.",
+    "headers": {"ETag": _ETAG_HEADER},
+}
+_READ_RESPONSES: Final[dict[int | str, dict[str, Any]]] = {
+    200: {"headers": {"ETag": _ETAG_HEADER}},
+    304: _NOT_MODIFIED,
+    404: UNKNOWN_SPEAKER_DOC,
+}
+_SPEAKER_ID = Path(
+    description="Speaker profile id (GET /v1/speakers).",
+    openapi_examples={"jl": {"summary": "The shipped speaker JL", "value": "jl"}},
+)
 
 
 def _not_modified(if_none_match: str | None, etag: str) -> bool:
@@ -256,7 +297,35 @@ def _not_modified(if_none_match: str | None, etag: str) -> bool:
     response_model=ProfileSummary,
     summary="Build a speaker profile from an annotated corpus (§4.2)",
     openapi_extra=_UPLOAD_BODY,
-    responses={200: {"description": "Replaced (If-Match matched)", "model": ProfileSummary}},
+    responses={
+        201: {
+            "description": "Created.",
+            "headers": {"Location": _LOCATION_HEADER, "ETag": _ETAG_HEADER},
+        },
+        200: {
+            "description": "Replaced (If-Match matched).",
+            "model": ProfileSummary,
+            "headers": {"Location": _LOCATION_HEADER, "ETag": _ETAG_HEADER},
+        },
+        400: {"description": "Malformed JSON, corpus file or form field; or no `corpus` part."},
+        409: problem_doc(
+            409,
+            "The id exists (send If-Match with its ETag to replace it) or is shipped.",
+            "Speaker 'tiny-demo' already exists. To replace it, send If-Match with its "
+            'current ETag "5d41402abc4b2a76b9719d911017c592".',
+            etag='"5d41402abc4b2a76b9719d911017c592"',
+        ),
+        412: problem_doc(
+            412,
+            "If-Match does not match the profile's current ETag, or it does not exist.",
+            'If-Match "0000" does not match the current ETag '
+            "\"5d41402abc4b2a76b9719d911017c592\" of speaker 'tiny-demo'; fetch it again "
+            "before replacing it.",
+        ),
+        413: {"description": "The upload is larger than the limit (`limit_bytes`)."},
+        415: {"description": f"A body other than {MULTIPART} or {JSON_TYPE}."},
+        422: {"description": "The corpus is invalid or cannot be built into a profile."},
+    },
 )
 async def create_speaker(
     request: Request,
@@ -282,10 +351,13 @@ def list_speakers(store: StoreDep) -> SpeakerList:
 
 
 @router.get(
-    "/speakers/{speaker_id}", response_model=ProfileSummary, summary="A speaker profile summary"
+    "/speakers/{speaker_id}",
+    response_model=ProfileSummary,
+    summary="A speaker profile summary",
+    responses=_READ_RESPONSES,
 )
 def get_speaker(
-    speaker_id: str,
+    speaker_id: Annotated[str, _SPEAKER_ID],
     store: StoreDep,
     if_none_match: Annotated[str | None, Header()] = None,
 ) -> Response:
@@ -299,9 +371,10 @@ def get_speaker(
     "/speakers/{speaker_id}/profile",
     response_model=GestureProfile,
     summary="The full gesture profile (statistics and GestureDB)",
+    responses=_READ_RESPONSES,
 )
 def get_speaker_profile(
-    speaker_id: str,
+    speaker_id: Annotated[str, _SPEAKER_ID],
     store: StoreDep,
     if_none_match: Annotated[str | None, Header()] = None,
 ) -> Response:
