@@ -4,13 +4,14 @@ Nothing is downloaded: Playwright (the Python package) only drives the system br
 `deploy/bootstrap-system.sh` installs (`chromium` in its test list). Fixtures for any browser test
 put in this folder (Swagger, a viewer, VRM pages):
 
-* `chromium` (session): the launched browser (`chromium.new_context()` for a page of your own). Without the binary, or without the `playwright`
-  package, the tests skip with the reason; under CI (`CI` set, where the bootstrap installs it)
-  its absence fails instead.
+* `chromium` (session): the launched browser (`chromium.new_context()` for a page of your
+  own). Without the binary, or without the `playwright` package, the tests skip with the
+  reason; under CI (`CI` set, where the bootstrap installs it) its absence fails instead.
 * `offline_page`: a new page in a fresh context in which every request is intercepted: requests
   to 127.0.0.1 (or `localhost`, or `data:`/`blob:` URLs) go through, any other host is aborted
   and recorded, and the test fails at teardown naming them. `page_errors` (JavaScript errors
-  and console errors) is recorded the same way for the test to assert on.
+  and console errors) and `blocked_by_policy` (loads the page's own Content-Security-Policy
+  refused, so they were never sent) are recorded for the test to assert on.
 * `services` (module): NOVA and the animator as real processes on free loopback ports.
 
 Chromium runs with the flags COMMON.md prescribes (headless, no sandbox, no GPU, no background
@@ -46,6 +47,7 @@ CHROMIUM_ARGS = (
 )
 LOCAL_HOSTS = frozenset({"127.0.0.1", "localhost", "[::1]", "::1"})
 LOCAL_SCHEMES = frozenset({"data", "blob", "about"})
+CSP_VIOLATION = "violates the following Content Security Policy directive"
 
 
 def _unavailable(reason: str) -> None:
@@ -68,7 +70,9 @@ def playwright_driver() -> Iterator[Playwright]:
 def chromium(playwright_driver: Playwright) -> Iterator[Browser]:
     """The system Chromium (Playwright gives it a fresh temporary user-data-dir)."""
     if not (CHROMIUM.is_file() and os.access(CHROMIUM, os.X_OK)):
-        _unavailable(f"{CHROMIUM} is missing; install Debian's chromium (deploy/bootstrap-system.sh)")
+        _unavailable(
+            f"{CHROMIUM} is missing; install Debian's chromium (deploy/bootstrap-system.sh)"
+        )
     browser = playwright_driver.chromium.launch(
         executable_path=str(CHROMIUM), headless=True, args=list(CHROMIUM_ARGS)
     )
@@ -92,6 +96,8 @@ class OfflinePage:
     foreign_requests: list[str] = field(default_factory=list)
     requests: list[str] = field(default_factory=list)
     page_errors: list[str] = field(default_factory=list)
+    blocked_by_policy: list[str] = field(default_factory=list)
+    """Console reports of loads the page's Content-Security-Policy refused (never sent)."""
 
 
 @pytest.fixture
@@ -109,7 +115,11 @@ def offline_page(chromium: Browser) -> Iterator[OfflinePage]:
             route.abort("blockedbyclient")
 
     def console(message: Any) -> None:
-        if message.type == "error":
+        if message.type != "error":
+            return
+        if CSP_VIOLATION in message.text:
+            offline.blocked_by_policy.append(message.text)
+        else:
             offline.page_errors.append(f"console: {message.text}")
 
     context.route("**/*", guard)
