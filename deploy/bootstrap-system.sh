@@ -3,9 +3,8 @@
 #
 #   deploy/bootstrap-system.sh [all|nova|animator]      (default: all)
 #
-# `all` (the development machine and CI: `make bootstrap`) adds the test tools of TEST_PACKAGES;
-# a service's image installs only its own list.
-#
+# `all` (what `make` runs) adds the packages the tests need; a service's name (what its image
+# runs) installs only that service's.
 # As root it installs them with apt-get (no sudo needed: CI and image builds run as root). As any
 # other user it names the missing packages and the command to install them, and exits 0, so that
 # `make` goes on. Where there is no dpkg (not Debian or Ubuntu) it says so and exits 0.
@@ -20,8 +19,12 @@ NOVA_PACKAGES=(
 ANIMATOR_PACKAGES=(
   libosmesa6  # offscreen OpenGL on the CPU for the png/mp4 previews (pyrender, PYOPENGL_PLATFORM=osmesa)
 )
+# What the tests need beyond the services (target `all` only; the images never get these).
 TEST_PACKAGES=(
-  chromium  # the browser of the Playwright tests (tests/browser), never downloaded by Playwright
+  docker.io       # tests/docker: the Docker engine that builds the images and runs the stack
+  docker-compose  # tests/docker: Compose v1, used where the `docker compose` plugin is missing
+  debootstrap     # tests/docker: the local base image (deploy/docker-base-image.sh)
+  chromium        # tests/browser: the browser Playwright drives (never downloaded by Playwright)
 )
 
 target="${1:-all}"
