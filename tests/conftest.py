@@ -1,15 +1,17 @@
-"""Fixtures for the cross-service tests: the repository root, HTTP without proxies, and the
-Khronos glTF-Validator."""
+"""Fixtures for the cross-service tests: the repository root, HTTP without proxies, the
+Khronos glTF-Validator, and both services as real processes shared by the session."""
 
 from __future__ import annotations
 
 import importlib.util
 import urllib.request
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
 import pytest
+
+from gesture_tools.launch.launched import LaunchedServices, launched_services
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 VALIDATOR_TOOL = REPO_ROOT / "services" / "animator" / "tests" / "tools" / "gltf_validator.py"
@@ -50,3 +52,13 @@ def gltf_validator() -> Callable[[bytes], dict[str, Any]]:
     spec.loader.exec_module(tool)
     validate: Callable[[bytes], dict[str, Any]] = tool.require_validator()
     return validate
+
+
+@pytest.fixture(scope="session")
+def shared_services(tmp_path_factory: pytest.TempPathFactory) -> Iterator[LaunchedServices]:
+    """NOVA and the animator started by the launcher on free loopback ports, once per session,
+    for tests that only read or whose writes go to this session's own NOVA data directory
+    (the contract run, the browser tests). A test that needs a fresh stack starts its own."""
+    data_dir = tmp_path_factory.mktemp("shared-nova-data")
+    with launched_services(env={"NOVA_DATA_DIR": str(data_dir)}, cwd=REPO_ROOT) as launched:
+        yield launched

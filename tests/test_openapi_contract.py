@@ -18,7 +18,6 @@ from typing import Any
 
 import httpx
 import pytest
-from fastapi import FastAPI
 
 from animator.api.app import create_app as create_animator
 from animator.settings import AnimatorSettings

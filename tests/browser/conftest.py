@@ -4,7 +4,7 @@ Nothing is downloaded: Playwright (the Python package) only drives the system br
 `deploy/bootstrap-system.sh` installs (`chromium` in its test list). Fixtures for any browser test
 put in this folder (Swagger, a viewer, VRM pages):
 
-* `chromium` (session): the launched browser (`chromium.new_context()` for a page of your
+* `chromium` (module): the launched browser (`chromium.new_context()` for a page of your
   own). Without the binary, or without the `playwright` package, the tests skip with the
   reason; under CI (`CI` set, where the bootstrap installs it) its absence fails instead.
 * `offline_page`: a new page in a fresh context in which every request is intercepted: requests
@@ -12,7 +12,8 @@ put in this folder (Swagger, a viewer, VRM pages):
   and recorded, and the test fails at teardown naming them. `page_errors` (JavaScript errors
   and console errors) and `blocked_by_policy` (loads the page's own Content-Security-Policy
   refused, so they were never sent) are recorded for the test to assert on.
-* `services` (module): NOVA and the animator as real processes on free loopback ports.
+* `shared_services` (session, `tests/conftest.py`): NOVA and the animator as real processes on
+  free loopback ports.
 
 Chromium runs with the flags COMMON.md prescribes (headless, no sandbox, no GPU, no background
 networking, component updates or sync) and a fresh user-data-dir per session.
@@ -29,12 +30,9 @@ from urllib.parse import urlsplit
 
 import pytest
 
-from nova.evaluation.launched import LaunchedServices, launched_services
-
 if TYPE_CHECKING:
     from playwright.sync_api import Browser, Page, Playwright, Request, Route
 
-REPO_ROOT = Path(__file__).resolve().parents[2]
 CHROMIUM = Path(os.environ.get("CHROMIUM_PATH", "/usr/bin/chromium"))
 CHROMIUM_ARGS = (
     "--headless",
@@ -56,7 +54,9 @@ def _unavailable(reason: str) -> None:
     pytest.skip(reason)
 
 
-@pytest.fixture(scope="session")
+# Module scope, not session: Playwright's sync API runs an asyncio loop in this thread for as long
+# as it is open, and the anyio tests of other modules cannot start theirs while it runs.
+@pytest.fixture(scope="module")
 def playwright_driver() -> Iterator[Playwright]:
     try:
         from playwright.sync_api import sync_playwright
@@ -66,7 +66,7 @@ def playwright_driver() -> Iterator[Playwright]:
         yield driver
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="module")
 def chromium(playwright_driver: Playwright) -> Iterator[Browser]:
     """The system Chromium (Playwright gives it a fresh temporary user-data-dir)."""
     if not (CHROMIUM.is_file() and os.access(CHROMIUM, os.X_OK)):
@@ -132,10 +132,3 @@ def offline_page(chromium: Browser) -> Iterator[OfflinePage]:
     assert not offline.foreign_requests, (
         f"the page requested hosts other than this machine: {offline.foreign_requests}"
     )
-
-
-@pytest.fixture(scope="module")
-def services(tmp_path_factory: pytest.TempPathFactory) -> Iterator[LaunchedServices]:
-    data_dir = tmp_path_factory.mktemp("nova-data")
-    with launched_services(env={"NOVA_DATA_DIR": str(data_dir)}, cwd=REPO_ROOT) as launched:
-        yield launched

@@ -3,8 +3,8 @@
 Both services run as real processes on 127.0.0.1; every request of the pages is intercepted and
 any host but this machine fails the test (`offline_page`). Swagger UI and ReDoc must render every
 operation of the service's own /openapi.json, and on /docs "Try it out" then "Execute" on the
-(first) example of every operation that changes nothing must get one of its documented success
-statuses.
+(first) example of every operation that changes no stored state must get one of its documented
+success statuses (one page load per service does both).
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ from typing import Any
 import httpx
 import pytest
 
-from nova.evaluation.launched import LaunchedServices
+from gesture_tools.launch.launched import LaunchedServices
 
 METHODS = ("get", "put", "post", "delete", "patch")
 DESTRUCTIVE = frozenset({("post", "/v1/speakers")})
@@ -52,8 +52,8 @@ def documented_operations(document: dict[str, Any]) -> list[DocumentedOperation]
 
 
 @pytest.fixture(params=["nova", "animator"], scope="module")
-def service_url(request: pytest.FixtureRequest, services: LaunchedServices) -> str:
-    url: str = services.nova_url if request.param == "nova" else services.animator_url
+def service_url(request: pytest.FixtureRequest, shared_services: LaunchedServices) -> str:
+    url: str = shared_services.nova_url if request.param == "nova" else shared_services.animator_url
     return url
 
 
@@ -63,7 +63,7 @@ def document(service_url: str) -> Iterator[dict[str, Any]]:
         yield client.get(f"{service_url}/openapi.json").json()
 
 
-def test_swagger_ui_renders_every_operation_offline(
+def test_swagger_ui_renders_and_executes_every_example_offline(
     offline_page: Any, service_url: str, document: dict[str, Any]
 ) -> None:
     page = offline_page.page
@@ -71,11 +71,31 @@ def test_swagger_ui_renders_every_operation_offline(
     operations = documented_operations(document)
     page.wait_for_selector(".opblock", timeout=RENDER_TIMEOUT_MS)
     shown = {page.locator(".opblock").nth(i).get_attribute("id") for i in range(len(operations))}
-    expected = {f"operations-{op.tag}-{op.operation_id}" for op in operations}
-    assert shown == expected
+    assert shown == {f"operations-{op.tag}-{op.operation_id}" for op in operations}
     assert page.locator(".opblock").count() == len(operations)
     assert page.locator(".info .title").first.inner_text().startswith(document["info"]["title"])
     assert any(url.endswith("/docs/assets/favicon-32x32.png") for url in offline_page.requests)
+
+    executed = []
+    for operation in operations:
+        if (operation.method, operation.path) in DESTRUCTIVE:
+            continue
+        block = page.locator(f"#operations-{operation.tag}-{operation.operation_id}")
+        block.locator(".opblock-summary").first.click()
+        block.locator("button.try-out__btn").click()
+        block.locator("button.execute").click()
+        status_cell = block.locator(".live-responses-table .response .response-col_status")
+        status_cell.first.wait_for(timeout=EXECUTE_TIMEOUT_MS)
+        status = int(status_cell.first.inner_text().strip().split()[0])
+        assert status in operation.success, (
+            f"{operation.name}: {status}; "
+            f"{block.locator('.live-responses-table').first.inner_text()[:500]}"
+        )
+        executed.append(operation.name)
+        block.locator(".opblock-summary").first.click()  # fold it again
+    assert len(executed) == len(operations) - len(
+        [op for op in operations if (op.method, op.path) in DESTRUCTIVE]
+    )
     assert not offline_page.page_errors, offline_page.page_errors
     assert not offline_page.blocked_by_policy, offline_page.blocked_by_policy
 
@@ -96,31 +116,3 @@ def test_redoc_renders_every_operation_offline(
     # image hides itself on error). Anything else refused (a script, a style, a fetch) would
     # be a page that does not work.
     assert all("img-src" in report for report in offline_page.blocked_by_policy)
-
-
-def test_try_it_out_executes_every_example(
-    offline_page: Any, service_url: str, document: dict[str, Any]
-) -> None:
-    page = offline_page.page
-    page.goto(f"{service_url}/docs")
-    page.wait_for_selector(".opblock", timeout=RENDER_TIMEOUT_MS)
-    executed = []
-    for operation in documented_operations(document):
-        if (operation.method, operation.path) in DESTRUCTIVE:
-            continue
-        block = page.locator(f"#operations-{operation.tag}-{operation.operation_id}")
-        block.locator(".opblock-summary").first.click()
-        block.locator("button.try-out__btn").click()
-        block.locator("button.execute").click()
-        status_cell = block.locator(".live-responses-table .response .response-col_status")
-        status_cell.first.wait_for(timeout=EXECUTE_TIMEOUT_MS)
-        status = int(status_cell.first.inner_text().strip().split()[0])
-        assert status in operation.success, (
-            f"{operation.name}: {status}; "
-            f"{block.locator('.live-responses-table').first.inner_text()[:500]}"
-        )
-        executed.append(operation.name)
-        block.locator(".opblock-summary").first.click()  # fold it again
-    assert len(executed) >= len(documented_operations(document)) - len(DESTRUCTIVE)
-    assert not offline_page.page_errors, offline_page.page_errors
-    assert not offline_page.blocked_by_policy, offline_page.blocked_by_policy

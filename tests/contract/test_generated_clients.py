@@ -64,7 +64,8 @@ def _tsconfig(files: list[str]) -> dict[str, Any]:
             "lib": ["es2022", "dom"],
             "module": "esnext",
             "moduleResolution": "bundler",
-            "skipLibCheck": True,  # our files are checked; the .d.ts of TypeScript and openapi-fetch are not ours
+            # Our .ts files are all checked; the .d.ts of TypeScript and openapi-fetch are not ours.
+            "skipLibCheck": True,
             "noUncheckedIndexedAccess": True,
             "types": [],
             "paths": {"openapi-fetch": [str(NODE_MODULES / "openapi-fetch")]},

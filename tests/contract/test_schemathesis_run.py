@@ -11,7 +11,6 @@ derandomized, so it takes the same cases (and about the same time) every run.
 from __future__ import annotations
 
 from collections.abc import Iterator
-from pathlib import Path
 from typing import Any
 
 import pytest
@@ -26,18 +25,10 @@ from schemathesis.specs.openapi.checks import (
     status_code_conformance,
 )
 
-from nova.evaluation.launched import LaunchedServices, launched_services
+from gesture_tools.launch.launched import LaunchedServices
 
-REPO_ROOT = Path(__file__).resolve().parents[2]
 MAX_EXAMPLES = 12
 CHECKS = [not_a_server_error, status_code_conformance, response_schema_conformance]
-
-
-@pytest.fixture(scope="module")
-def services(tmp_path_factory: pytest.TempPathFactory) -> Iterator[LaunchedServices]:
-    data_dir = tmp_path_factory.mktemp("nova-data")
-    with launched_services(env={"NOVA_DATA_DIR": str(data_dir)}, cwd=REPO_ROOT) as launched:
-        yield launched
 
 
 @pytest.fixture(scope="module")
@@ -55,13 +46,13 @@ def _schema(session: requests.Session, url: str) -> Any:
 
 
 @pytest.fixture(scope="module")
-def nova_schema(services: LaunchedServices, session: requests.Session) -> Any:
-    return _schema(session, services.nova_url)
+def nova_schema(shared_services: LaunchedServices, session: requests.Session) -> Any:
+    return _schema(session, shared_services.nova_url)
 
 
 @pytest.fixture(scope="module")
-def animator_schema(services: LaunchedServices, session: requests.Session) -> Any:
-    return _schema(session, services.animator_url)
+def animator_schema(shared_services: LaunchedServices, session: requests.Session) -> Any:
+    return _schema(session, shared_services.animator_url)
 
 
 BOUNDED = settings(
@@ -100,14 +91,14 @@ def _run(schema: Any, base_url: str, session: requests.Session) -> list[str]:
 
 
 def test_nova_answers_as_documented(
-    nova_schema: Any, services: LaunchedServices, session: requests.Session
+    nova_schema: Any, shared_services: LaunchedServices, session: requests.Session
 ) -> None:
-    failures = _run(nova_schema, services.nova_url, session)
+    failures = _run(nova_schema, shared_services.nova_url, session)
     assert not failures, "\n\n".join(failures)
 
 
 def test_animator_answers_as_documented(
-    animator_schema: Any, services: LaunchedServices, session: requests.Session
+    animator_schema: Any, shared_services: LaunchedServices, session: requests.Session
 ) -> None:
-    failures = _run(animator_schema, services.animator_url, session)
+    failures = _run(animator_schema, shared_services.animator_url, session)
     assert not failures, "\n\n".join(failures)
