@@ -14,5 +14,8 @@
     showCommonExtensions: true,
     // The default validator badge is an image from a public site: no request leaves the host.
     validatorUrl: null,
+    // Highlighting a large answer (a 250 kB gesture profile, an MJCF model) freezes the tab for
+    // seconds; plain text shows at once.
+    syntaxHighlight: { activated: false },
   });
 })();
