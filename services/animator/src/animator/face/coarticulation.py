@@ -1,0 +1,147 @@
+"""Articulator tracks from timed phonemes: the Cohen & Massaro (1993) dominance model.
+
+The paper's §6 generates "facial animation for lip-synch [Cohen and Massaro 1993] that takes into
+account coarticulation". Each segment s (a phoneme, or a rest segment in a pause) has a target
+T_sp for every articulatory parameter p and a dominance
+
+    D_sp(t) = alpha_sp * exp(-theta_sp * |t - centre_s|^c_sp),
+
+theta_sp being the anticipatory rate before the centre and the carryover rate after it. A
+parameter's track is the dominance-weighted mean of the targets,
+
+    F_p(t) = sum_s D_sp(t) T_sp / sum_s D_sp(t).
+
+Vectorized over frames x segments x parameters. By default each frame mixes the
+`window_segments` segments on either side of it (pauses are tiled with rest segments, so these
+span well beyond where any dominance matters); `window=None` mixes every segment, the model
+exactly as written (a test checks that the two agree).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from animator.face.coarticulation_data import CoarticulationTables, coarticulation_tables
+from animator.face.segments import FaceInputError, PhonemeSegment
+from animator.quaternion import FloatArray
+
+FAR_S = 1000.0
+"""Distance given to window slots beyond the first or last segment (dominance exp(-1000 θ) = 0)."""
+
+
+@dataclass(frozen=True)
+class Segments:
+    """The segments a clip's mouth is mixed from, rest segments included, in time order."""
+
+    start_s: FloatArray
+    """(N,) seconds."""
+    end_s: FloatArray
+    """(N,) seconds."""
+    rows: NDArray[np.int64]
+    """(N,) rows of `CoarticulationTables` (0 = rest)."""
+
+    @property
+    def centre_s(self) -> FloatArray:
+        return np.asarray(0.5 * (self.start_s + self.end_s), dtype=np.float64)
+
+
+def build_segments(
+    phonemes: tuple[PhonemeSegment, ...],
+    duration_s: float,
+    tables: CoarticulationTables | None = None,
+) -> Segments:
+    """The phonemes as table rows, with pauses (gaps >= `min_pause_s`, and before the first and
+    after the last phoneme) tiled by rest segments of at most `rest_segment_max_s`."""
+    tables = tables or coarticulation_tables()
+    data = tables.data
+    try:
+        rows = [tables.row(p.symbol) for p in phonemes]
+    except KeyError as error:
+        raise FaceInputError(str(error.args[0])) from None
+    starts = np.array([p.start_s for p in phonemes], dtype=np.float64)
+    ends = np.array([p.end_s for p in phonemes], dtype=np.float64)
+    last_end = float(ends.max()) if len(ends) else 0.0
+    # Pauses: [previous end, start] before each phoneme, and [last end, clip end] after them.
+    gap_from = np.concatenate(([0.0], ends))
+    gap_to = np.concatenate((starts, [max(duration_s, last_end + 1e-3)]))
+    gap = gap_to - gap_from
+    is_pause = gap >= data.min_pause_s
+    is_pause[0] |= gap[0] > 0  # the mouth rests before the first phoneme, however soon it comes
+    is_pause[-1] |= gap[-1] > 0
+    tiles = np.where(is_pause, np.maximum(1, np.ceil(gap / data.rest_segment_max_s - 1e-9)), 0)
+    tiles = tiles.astype(np.int64)
+    pause = np.repeat(np.arange(len(gap)), tiles)  # the gap each rest tile lies in
+    j = np.arange(len(pause)) - np.repeat(np.cumsum(tiles) - tiles, tiles)
+    step = gap[pause] / tiles[pause]
+    rest_start = gap_from[pause] + j * step
+    rest_end = np.where(j == tiles[pause] - 1, gap_to[pause], rest_start + step)
+    # Order: the rest tiles of gap k come right before phoneme k.
+    order_key = np.concatenate((pause - 0.5, np.arange(len(phonemes), dtype=np.float64)))
+    order = np.argsort(order_key, kind="stable")
+    all_start = np.concatenate((rest_start, starts))[order]
+    all_end = np.concatenate((rest_end, ends))[order]
+    all_rows = np.concatenate(
+        (np.zeros(len(pause), dtype=np.int64), np.asarray(rows, dtype=np.int64))
+    )
+    return Segments(all_start, all_end, all_rows[order])
+
+
+def articulator_tracks(
+    segments: Segments,
+    times_s: FloatArray,
+    tables: CoarticulationTables | None = None,
+    *,
+    window: int | None = -1,
+) -> FloatArray:
+    """F_p(t) at the given times. times_s: (T,) -> (T, P), P = len(tables.parameters).
+
+    `window`: segments mixed on each side of a frame; -1 (default) the data's
+    `window_segments`, None every segment. Segments whose centre lies before a frame are seen
+    with their carryover rate, the others with their anticipatory rate.
+    """
+    tables = tables or coarticulation_tables()
+    t = np.asarray(times_s, dtype=np.float64)
+    centres = segments.centre_s
+    n = len(centres)
+    p = len(tables.parameters)
+    if window == -1:
+        window = tables.data.window_segments
+    if window is None:
+        tau = t[:, None] - centres[None, :]  # (T, N), > 0 after the centre
+        entry = tables.packed[segments.rows][None]  # (1, N, 5P)
+        log_alpha, theta_ant, theta_car, exponent, target = (
+            entry[..., k * p : (k + 1) * p] for k in range(5)
+        )
+        theta = np.where((tau < 0)[..., None], theta_ant, theta_car)
+        log_d = log_alpha - theta * np.abs(tau)[..., None] ** exponent
+        # Normalize in log space: far from every segment the dominances underflow, not their ratio.
+        d = np.exp(log_d - log_d.max(axis=1, keepdims=True))
+        return np.asarray((d * target).sum(axis=1) / d.sum(axis=1), dtype=np.float64)
+    # Frames lie between centres i-1 < t <= i: the `window` segments on either side, those
+    # before the frame (seen after their centre: carryover) then those at or after it.
+    nearest = np.searchsorted(centres, t)
+    candidates = nearest[:, None] + np.arange(-window, window)[None, :]  # (T, 2H)
+    valid = (candidates >= 0) & (candidates < n)
+    candidates = np.clip(candidates, 0, n - 1)
+    # float32 inside the window: half the memory traffic; the weights need 6 digits, not 15.
+    entry = tables.packed[segments.rows].astype(np.float32)[candidates]  # (T, 2H, 5P)
+    log_alpha, theta_ant, theta_car, exponent, target = (
+        entry[..., k * p : (k + 1) * p] for k in range(5)
+    )
+    theta = np.concatenate((theta_car[:, :window], theta_ant[:, window:]), axis=1)
+    # An invalid slot lies FAR_S away: its dominance is 0 next to any real segment's.
+    tau = np.where(valid, np.abs(t[:, None] - centres[candidates]), FAR_S).astype(np.float32)
+    tau = tau[..., None]
+    if tables.exponents_1_or_2:  # |tau|^c for c in {1, 2} without a general power
+        powered = tau + (exponent - 1.0) * (tau * tau - tau)
+    else:
+        powered = tau**exponent
+    log_d = log_alpha - theta * powered
+    # Normalize by the larger dominance of the two segments around the frame (the nearest in
+    # time): deep inside a long segment every dominance underflows, their ratio does not.
+    reference = log_d[:, window - 1 : window + 1].max(axis=1, keepdims=True)
+    d = np.exp(log_d - reference)
+    return np.asarray(np.einsum("twp,twp->tp", d, target) / d.sum(axis=1), dtype=np.float64)
