@@ -55,6 +55,12 @@ TAGS: tuple[dict[str, str], ...] = (
         "(MJCF) to load in your own tools. README: section *HTTP surface* (the animator).",
     },
     {
+        "name": "face",
+        "description": "The face the clips animate: its morph targets (ARKit names) and how they "
+        "map to VRM expressions, driven by the phonemes, eyebrow raises and blinks of a script "
+        "(contract 1.1). README: section *The face (animator): lip-sync, eyebrows, blinks*.",
+    },
+    {
         "name": "lexicon",
         "description": "The animation lexicon (§4.1.3, Table VI): the lexemes the animator "
         "animates, with hand orientations, posture variants, after-stroke timing, progressive "

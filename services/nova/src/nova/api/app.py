@@ -75,6 +75,13 @@ TAGS: tuple[dict[str, str], ...] = (
         "surface*.",
     },
     {
+        "name": "speech",
+        "description": "Speech for the face: speak text with the local espeak-ng synthesis (the "
+        "WAV and the TaggedSpeech with phonemes that matches it), and the phoneme inventory of "
+        "contract 1.1 with the languages NOVA can turn into phonemes. README: sections *HTTP "
+        "surface* and *The face (animator): lip-sync, eyebrows, blinks*.",
+    },
+    {
         "name": "lexicon",
         "description": "The shared gesture lexicon (§3.1): every lexeme with its description, "
         "category, whether the animator models it, and the handshapes NOVA may give it "
