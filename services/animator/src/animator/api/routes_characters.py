@@ -10,9 +10,9 @@ are a 404 problem listing the valid ones.
 from __future__ import annotations
 
 import math
-from typing import Annotated, Literal
+from typing import Annotated, Final, Literal
 
-from fastapi import APIRouter, Query
+from fastapi import APIRouter, Path, Query
 from fastapi.concurrency import run_in_threadpool
 from pydantic import BaseModel, ConfigDict, Field
 from starlette.responses import Response
@@ -21,10 +21,22 @@ from animator.api.character_lookup import AvatarStoreDep, all_character_ids, fin
 from animator.api.routes_avatars import get_character_vrm
 from animator.character.character import Character
 from animator.character.skeleton import ROOT_DOF_COUNT
+from service_common.openapi import problem_doc
 
 router = APIRouter(prefix="/v1", tags=["characters"])
 
 FRAME = "Z up; the character faces +X; its left is +Y; metres"
+
+CHARACTER_ID: Final = Path(
+    description="Character id (GET /v1/characters).",
+    openapi_examples={"jl": {"summary": "The character of speaker JL", "value": "jl"}},
+)
+UNKNOWN_CHARACTER_DOC: Final = problem_doc(
+    404,
+    "Unknown character; `valid` lists the ids.",
+    "Unknown character 'robot'; valid values: 'default', 'jl', 'mr'.",
+    valid=["default", "jl", "mr"],
+)
 
 
 class _Out(BaseModel):
@@ -159,12 +171,12 @@ async def list_characters(store: AvatarStoreDep) -> CharacterList:
     summary="A character's skeleton, DOFs and parameters",
     response_model=CharacterDetail,
     responses={
-        200: {"content": {"model/gltf-binary": {}}},
-        404: {"description": "Unknown character; `valid` lists the ids."},
+        200: {"content": {"model/gltf-binary": {"schema": {"type": "string", "format": "binary"}}}},
+        404: UNKNOWN_CHARACTER_DOC,
     },
 )
 async def get_character(
-    character_id: str,
+    character_id: Annotated[str, CHARACTER_ID],
     store: AvatarStoreDep,
     format: Annotated[
         Literal["json", "vrm"] | None,

@@ -30,7 +30,7 @@ from animator.api.character_lookup import (
     UnknownCharacterIdError,
     find_character,
 )
-from animator.api.examples import CLIP_EXAMPLES
+from animator.api.examples import CLIP_EXAMPLES, CUP_TEXT_SCRIPT
 from animator.character.avatar_store import AvatarStore
 from animator.character.character import Character
 from animator.export.clip_formats import FILE_EXTENSIONS, encode_clip
@@ -57,6 +57,7 @@ from gesture_schemas import (
 )
 from gesture_schemas.text_form import parse_text_script
 from service_common.errors import BadRequestError, ServiceError, UnprocessableError
+from service_common.openapi_media import CONTENT_DISPOSITION_HEADER, clip_content
 from service_common.problems import field_errors
 
 router = APIRouter(prefix="/v1", tags=["clips"])
@@ -319,7 +320,8 @@ def _realize_and_encode(
 _CLIP_RESPONSES: dict[int | str, dict[str, Any]] = {
     200: {
         "description": "The clip, as a file to save (Content-Disposition: attachment).",
-        "content": {media: {} for media in CLIP_MEDIA_TYPES.values()},
+        "content": clip_content(),
+        "headers": {"Content-Disposition": CONTENT_DISPOSITION_HEADER},
     },
     400: {"description": "Malformed JSON, or query options with a JSON body."},
     415: {"description": f"A body other than {JSON_MEDIA_TYPE} or {TEXT_FORM_MEDIA_TYPE}."},
@@ -331,10 +333,7 @@ _REQUEST_BODY = {
         "required": True,
         "content": {
             JSON_MEDIA_TYPE: {
-                "schema": {
-                    "type": "object",
-                    "description": "A ClipRequest (api-schemas/json/clip-request.schema.json).",
-                },
+                "schema": ClipRequest.model_json_schema(),
                 "examples": CLIP_EXAMPLES,
             },
             TEXT_FORM_MEDIA_TYPE: {
@@ -342,7 +341,8 @@ _REQUEST_BODY = {
                     "type": "string",
                     "description": "A gesture script in the paper's text form (appendix); "
                     "options as query parameters.",
-                }
+                },
+                "example": CUP_TEXT_SCRIPT,
             },
         },
     }
