@@ -13,8 +13,15 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from typing import Protocol
 
-from gesture_tools.evaluation.style_model import ScriptFeatures, StyleModel
+from gesture_tools.evaluation.style_model import ScriptFeatures
+
+
+class StyleScorer(Protocol):
+    """Anything that scores a script's features for one speaker (profile model or observer)."""
+
+    def log_likelihood(self, features: ScriptFeatures, /) -> float: ...
 
 
 @dataclass(frozen=True)
@@ -38,13 +45,17 @@ class Recognizability:
     pair_count: int
     empty_scripts: int
     """Scripts without gestures (they can only be guessed)."""
+    single_scores: tuple[float, ...] = ()
+    """Each script's Test 1 score (1, 0 or a tie's share), for confidence intervals."""
+    pair_scores: tuple[float, ...] = ()
+    """Each pair's Test 2 score."""
 
 
 def _score(correct: bool, tie: bool) -> float:
     return 0.5 if tie else float(correct)
 
 
-def single_score(script: LabelledScript, models: Mapping[str, StyleModel]) -> float:
+def single_score(script: LabelledScript, models: Mapping[str, StyleScorer]) -> float:
     """1 if the most likely speaker is the true one, 0.5 for a tie involving it, else 0."""
     scores = {name: m.log_likelihood(script.features) for name, m in models.items()}
     best = max(scores.values())
@@ -55,7 +66,7 @@ def single_score(script: LabelledScript, models: Mapping[str, StyleModel]) -> fl
 
 
 def pair_score(
-    first: LabelledScript, second: LabelledScript, models: Mapping[str, StyleModel]
+    first: LabelledScript, second: LabelledScript, models: Mapping[str, StyleScorer]
 ) -> float:
     """1 if assigning the two speakers the right way round is the more likely assignment."""
     a, b = models[first.speaker], models[second.speaker]
@@ -65,7 +76,7 @@ def pair_score(
 
 
 def recognizability(
-    scripts: Sequence[LabelledScript], models: Mapping[str, StyleModel]
+    scripts: Sequence[LabelledScript], models: Mapping[str, StyleScorer]
 ) -> Recognizability:
     """Both tests over `scripts`; Test 2 pairs every two scripts of one trial (two speakers)."""
     if not scripts:
@@ -93,4 +104,6 @@ def recognizability(
         pair_accuracy=sum(pairs) / len(pairs) if pairs else float("nan"),
         pair_count=len(pairs),
         empty_scripts=sum(1 for s in scripts if s.features.gesture_count == 0),
+        single_scores=tuple(singles),
+        pair_scores=tuple(pairs),
     )

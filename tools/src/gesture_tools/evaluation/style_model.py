@@ -48,6 +48,8 @@ class ScriptFeatures:
     lexemes: tuple[str, ...]
     hands: tuple[str, ...]
     unit_sizes: tuple[int, ...]
+    duration_s: float = 0.0
+    """The script's duration (the observer's gesture rate; the profile model ignores it)."""
 
     @classmethod
     def of(cls, script: GestureScript) -> ScriptFeatures:
@@ -56,6 +58,7 @@ class ScriptFeatures:
             lexemes=tuple(g.lexeme for g in gestures),
             hands=tuple(g.handedness.value for g in gestures),
             unit_sizes=tuple(len(u.gestures) for u in script.units),
+            duration_s=script.duration,
         )
 
     @property

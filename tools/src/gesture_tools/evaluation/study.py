@@ -1,0 +1,97 @@
+"""§7.1's study with an automatic observer: learn from held-out material, judge novel text.
+
+For every demo speaker the annotated corpus is split (`corpus_split`): the evaluation builds a
+profile from the build part only (the shipped builder, `gesture_tools.demo.build`; the shipped
+profiles are not touched), and the observer (`script_observer`) learns the speaker only from the
+re-creations (`nova.recreation.recreate`) of the held-out part. It then names the speaker of
+scripts that the build-part profiles generate for the novel evaluation texts: Test 1 (one script)
+and Test 2 (the two speakers' scripts of one text and seed, side by side), with bootstrap 95 %
+intervals.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from importlib import resources
+
+from gesture_schemas.corpus import AnnotatedCorpus
+from gesture_schemas.profile import GestureProfile
+from gesture_schemas.script import GestureScript
+from gesture_tools.demo.build import build_speaker_profile
+from gesture_tools.demo.data_files import load_demo_spec
+from gesture_tools.evaluation.bootstrap import bootstrap_interval
+from gesture_tools.evaluation.corpus_split import CorpusSplit, split_corpus
+from gesture_tools.evaluation.recognizability import (
+    LabelledScript,
+    Recognizability,
+    recognizability,
+)
+from gesture_tools.evaluation.script_observer import ScriptObserver
+from gesture_tools.evaluation.style_model import ScriptFeatures
+from nova.recreation import recreate
+from nova.speech import SpeechAnalyzer
+
+
+@dataclass(frozen=True)
+class SpeakerSplit:
+    """One speaker's split, its build-part profile and its held-out re-creations."""
+
+    speaker: str
+    corpus: AnnotatedCorpus
+    split: CorpusSplit
+    profile: GestureProfile
+    held_out: tuple[GestureScript, ...]
+
+
+@dataclass(frozen=True)
+class StudyFigures:
+    """Test 1 / Test 2 of one observer, with intervals and counts."""
+
+    observer: str
+    recognition: Recognizability
+    single_interval: tuple[float, float]
+    pair_interval: tuple[float, float]
+    training_scripts: Mapping[str, int]
+
+
+def demo_corpus(corpus_id: str) -> AnnotatedCorpus:
+    """The committed demo corpus `nova/data/corpora/<corpus_id>.json`."""
+    path = resources.files("nova").joinpath("data", "corpora", f"{corpus_id}.json")
+    return AnnotatedCorpus.model_validate_json(path.read_text(encoding="utf-8"))
+
+
+def split_speakers(speakers: Sequence[str], analyzer: SpeechAnalyzer) -> tuple[SpeakerSplit, ...]:
+    """Per profile id (e.g. 'jl'): the split demo corpus, build-part profile, held-out scripts."""
+    spec = load_demo_spec()
+    by_profile = {s.profile_id: s for s in spec.speakers}
+    out = []
+    for speaker in speakers:
+        speaker_spec = by_profile[speaker]
+        corpus = demo_corpus(speaker_spec.corpus_id)
+        split = split_corpus(corpus)
+        profile = build_speaker_profile(speaker_spec, split.build, analyzer)
+        held_out = tuple(
+            recreate(corpus, start_s=start, end_s=end, speaker_profile=profile)
+            for start, end in split.held_out_windows_s
+        )
+        out.append(SpeakerSplit(speaker, corpus, split, profile, held_out))
+    return tuple(out)
+
+
+def script_study(
+    splits: Sequence[SpeakerSplit], tested: Sequence[LabelledScript]
+) -> StudyFigures:
+    """The script observer, trained on each speaker's held-out re-creations, judges `tested`."""
+    observers = {
+        s.speaker: ScriptObserver.learn([ScriptFeatures.of(x) for x in s.held_out])
+        for s in splits
+    }
+    result = recognizability(tested, observers)
+    return StudyFigures(
+        observer="scripts",
+        recognition=result,
+        single_interval=bootstrap_interval(result.single_scores),
+        pair_interval=bootstrap_interval(result.pair_scores),
+        training_scripts={s.speaker: len(s.held_out) for s in splits},
+    )
