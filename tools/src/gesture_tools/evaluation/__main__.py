@@ -22,7 +22,6 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from gesture_schemas.profile import GestureProfile
 from gesture_tools.evaluation.errors import EvaluationError
 from gesture_tools.evaluation.report import render
 from gesture_tools.evaluation.run import MODES, EvaluationConfig, EvaluationResult, run
@@ -69,10 +68,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         unknown = [m for m in modes if m not in MODES]
         if unknown:
             raise EvaluationError(f"unknown mode(s) {unknown}; modes: {', '.join(MODES)}")
-        profiles = _profiles(tuple(s for s in args.speakers.split(",") if s))
         config = EvaluationConfig(
             speech_dir=args.speech_dir,
-            speakers=tuple(profiles),
+            speakers=tuple(s for s in args.speakers.split(",") if s),
             seeds=args.seeds,
             selection=args.selection,
             timing_seeds=args.timing_seeds,
@@ -83,7 +81,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         )
         from nova.speech import SpeechAnalyzer
 
-        result = run(config, profiles, SpeechAnalyzer.load(), timing=not args.no_timing)
+        result = run(config, SpeechAnalyzer.load(), timing=not args.no_timing)
     except (EvaluationError, ServicesError) as error:
         print(f"gesture_tools.evaluation: error: {error}", file=sys.stderr)
         return 2
@@ -93,24 +91,20 @@ def main(argv: Sequence[str] | None = None) -> int:
     return 0
 
 
-def _profiles(speakers: tuple[str, ...]) -> dict[str, GestureProfile]:
-    from nova.profile.shipped import shipped_profiles
-
-    shipped = shipped_profiles()
-    missing = [s for s in speakers if s not in shipped]
-    if missing:
-        raise EvaluationError(
-            f"no shipped profile for {', '.join(missing)} (nova/data/profiles); shipped: "
-            f"{', '.join(shipped) or 'none yet'}"
-        )
-    return {s: shipped[s] for s in speakers}
-
-
 def _jsonable(result: EvaluationResult) -> dict[str, Any]:
     return {
         "config": dataclasses.asdict(result.config),
         "texts": [t.name for t in result.texts],
-        "recognizability": dataclasses.asdict(result.recognizability),
+        "study": dataclasses.asdict(result.study),
+        "split": [
+            {
+                "speaker": s.speaker,
+                "boundary_s": s.split.boundary_s,
+                "held_out_windows_s": s.split.held_out_windows_s,
+            }
+            for s in result.splits
+        ],
+        "profile_likelihood_upper_bound": dataclasses.asdict(result.recognizability),
         "fidelity": [dataclasses.asdict(f) for f in result.fidelity],
         "timing": [dataclasses.asdict(t) for t in result.timing],
         "timing_unavailable": dict(result.timing_unavailable),

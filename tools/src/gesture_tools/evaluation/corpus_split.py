@@ -11,6 +11,7 @@ HELD_OUT_UNITS_PER_SCRIPT consecutive g-units, each one training script of the o
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 from typing import Final
 
@@ -42,14 +43,12 @@ def _boundary(corpus: AnnotatedCorpus, share: float) -> tuple[int, float]:
     Candidates are the midpoints of gaps between consecutive units that no phase and no word
     straddles; the word index is the number of words ending before the time.
     """
-    target_s = corpus.words[max(0, min(len(corpus.words) - 1, round(share * len(corpus.words))))].end
+    target_s = corpus.words[
+        max(0, min(len(corpus.words) - 1, round(share * len(corpus.words))))
+    ].end
     units = sorted(corpus.units, key=lambda u: u.start)
     candidates = sorted(
-        (
-            0.5 * (a.end + b.start)
-            for a, b in zip(units, units[1:], strict=False)
-            if b.start > a.end
-        ),
+        (0.5 * (a.end + b.start) for a, b in itertools.pairwise(units) if b.start > a.end),
         key=lambda t: abs(t - target_s),
     )
     for t in candidates:
@@ -91,8 +90,6 @@ def split_corpus(corpus: AnnotatedCorpus, share: float = BUILD_SHARE) -> CorpusS
         boundary_s=t,
         build_segments=len(build.monologue_segments),
         held_out_segments=sum(
-            1
-            for x in corpus.monologue_segments
-            if corpus.words[x.start_word].start >= t
+            1 for x in corpus.monologue_segments if corpus.words[x.start_word].start >= t
         ),
     )

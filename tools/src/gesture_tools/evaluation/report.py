@@ -20,7 +20,7 @@ def _ms(value: float) -> str:
 
 def render(result: EvaluationResult) -> str:
     """The three tables of the evaluation: recognizability, fidelity, timing."""
-    config, paper = result.config, paper_results()
+    config = result.config
     texts = result.texts
     words = [t.word_count for t in texts]
     seconds = [t.speech.duration for t in texts]
@@ -35,14 +35,12 @@ def render(result: EvaluationResult) -> str:
         f"{min(seconds):.0f}-{max(seconds):.0f} s), speakers {', '.join(speakers)}, "
         f"{config.seeds} seeds each, selection '{config.selection}'",
         "",
-        "Recognizability (§7.1), a likelihood classifier on the scripts alone    ours   paper",
-        f"  Test 1, one script: speaker named correctly ({r.single_count} scripts)".ljust(70)
-        + f"{_num(r.single_accuracy)}   {paper.single_recognition:.2f}",
-        "    by true speaker: "
+        *_study_rows(result),
+        "",
+        "Upper bound, not a study: each script scored with the profiles that generated it",
+        f"  Test 1 ({r.single_count} scripts) {_num(r.single_accuracy)}, by speaker "
         + ", ".join(f"{k} {_num(v)}" for k, v in r.single_by_speaker.items())
-        + (f"; {r.empty_scripts} scripts without gestures" if r.empty_scripts else ""),
-        f"  Test 2, side by side: pair assigned correctly ({r.pair_count} pairs)".ljust(70)
-        + f"{_num(r.pair_accuracy)}   {paper.side_by_side_recognition:.2f}",
+        + f"; Test 2 ({r.pair_count} pairs) {_num(r.pair_accuracy)}",
         "",
         "Fidelity: total-variation distance, generated vs profile (0 = same)  "
         + "  ".join(s.rjust(9) for s in speakers),
@@ -78,18 +76,59 @@ def render(result: EvaluationResult) -> str:
         f"Timing: stroke-end error, measured in the wrist motion − scripted (ms), "
         f"{config.timing_fps} fps, {config.timing_seeds} animatable seed(s) per text and speaker, "
         f"dynamic timing '{config.dynamic_timing}'",
-        "  mode        clips  stroke ends matched  median |e|  p90 |e|  median e  "
-        "markers median |e|",
+        "  mode        clips  stroke ends matched  median |e|  p90 |e|  median e",
     ]
     for t in result.timing:
         lines.append(
             f"  {t.mode:<10}  {t.clips:>5}  {t.matched:>7} of {t.scripted:<9}  "
-            f"{_ms(t.median_abs_ms):>10}  {_ms(t.p90_abs_ms):>7}  {_ms(t.median_signed_ms):>8}  "
-            f"{_ms(t.marker_median_abs_ms):>18}"
+            f"{_ms(t.median_abs_ms):>10}  {_ms(t.p90_abs_ms):>7}  {_ms(t.median_signed_ms):>8}"
         )
     for mode, why in result.timing_unavailable.items():
         lines.append(f"  {mode:<10}  not measured: {why}")
     return "\n".join(lines)
+
+
+def _interval(low_high: tuple[float, float]) -> str:
+    return f"[{_num(low_high[0])}, {_num(low_high[1])}]"
+
+
+def _study_rows(result: EvaluationResult) -> list[str]:
+    """§7.1's study: split, observer training, Test 1 / Test 2 with 95 % intervals."""
+    paper, study = paper_results(), result.study
+    r = study.recognition
+    lines = ["", "Split of each demo corpus (build part -> profile; held-out part -> observer)"]
+    for s in result.splits:
+        c = s.corpus
+        whole = (
+            f"{s.split.build_segments} monologue segments whole"
+            if c.monologue_segments
+            else "the corpus has no monologue segments"
+        )
+        lines.append(
+            f"  {s.speaker}: build 0-{s.split.boundary_s:.1f} s of {c.media_duration:.0f} s "
+            f"({s.profile.gesture_count} gestures, {s.profile.unit_count} g-units, "
+            f"{whole}); held out "
+            f"{s.split.boundary_s:.1f}-{c.media_duration:.0f} s ({s.split.held_out_segments} "
+            f"segments whole) re-created as {len(s.held_out)} scripts with "
+            f"{sum(len(x.gestures()) for x in s.held_out)} gestures"
+        )
+    lines += [
+        "",
+        "Study (§7.1): an observer that learned each speaker from held-out re-created scripts",
+        "names the speaker of novel-text scripts; bootstrap 95 % interval      ours  [95 % CI]"
+        "      paper",
+        f"  Test 1, one script ({r.single_count} scripts)".ljust(70)
+        + f"{_num(r.single_accuracy)}  {_interval(study.single_interval)}   "
+        + f"{paper.single_recognition:.2f}",
+        "    by true speaker: "
+        + ", ".join(f"{k} {_num(v)}" for k, v in r.single_by_speaker.items())
+        + (f"; {r.empty_scripts} scripts without gestures" if r.empty_scripts else ""),
+        f"  Test 2, side by side ({r.pair_count} pairs)".ljust(70)
+        + f"{_num(r.pair_accuracy)}  {_interval(study.pair_interval)}   "
+        + f"{paper.side_by_side_recognition:.2f}",
+        "  motion observer (joint positions of animated clips): not built yet",
+    ]
+    return lines
 
 
 DISTRIBUTION_TOP_LEXEMES = 8

@@ -1,7 +1,10 @@
 """One evaluation run: scripts for every text, speaker and seed; style, fidelity and timing.
 
-Scripts are generated in this process with NOVA's planner (`generate_script`, the function
-`POST /v1/scripts` calls), with `selection="sample"` so that seeds give different gesture
+The profiles are built from the build part of each demo corpus (`study`), never the shipped
+ones, and the study's observer learns each speaker from the held-out part. The profile-likelihood
+classifier (`style_model`) scores the same scripts with the profiles that generated them: an
+upper bound, printed apart from the study. Scripts are generated in this process with NOVA's
+planner (`generate_script`, the function `POST /v1/scripts` calls), with `selection="sample"` so that seeds give different gesture
 sequences. The timing part posts a subset of them to the animator's `POST /v1/clips` as JSON
 clips (kinematic and dynamic) and measures the stroke ends in the wrist motion
 (`stroke_timing`): per text and speaker, the first `timing_seeds` seeds whose scripts use only
@@ -32,11 +35,8 @@ from gesture_tools.evaluation.recognizability import (
     Recognizability,
     recognizability,
 )
-from gesture_tools.evaluation.stroke_timing import (
-    StrokeTimingErrors,
-    marker_errors,
-    stroke_end_errors,
-)
+from gesture_tools.evaluation.stroke_timing import StrokeTimingErrors, stroke_end_errors
+from gesture_tools.evaluation.study import SpeakerSplit, StudyFigures, script_study, split_speakers
 from gesture_tools.evaluation.style_model import ScriptFeatures, StyleModel
 from gesture_tools.evaluation.texts import EvaluationText, load_texts
 from gesture_tools.evaluation.timing_summary import TimingSummary, summarize
@@ -44,6 +44,7 @@ from gesture_tools.launch.launched import launched_services
 from nova.planner.analysis import Analyzer
 from nova.planner.generate import generate_script
 from nova.planner.options import GenerationOptions
+from nova.speech import SpeechAnalyzer
 
 MODES = ("kinematic", "dynamic")
 CLIP_TIMEOUT_S = 600.0
@@ -84,7 +85,11 @@ class GeneratedScript:
 class EvaluationResult:
     config: EvaluationConfig
     texts: tuple[EvaluationText, ...]
+    study: StudyFigures
+    """§7.1's tests by the observer that learned from held-out re-creations."""
+    splits: tuple[SpeakerSplit, ...]
     recognizability: Recognizability
+    """The profile-likelihood classifier's figures: an upper bound (module docstring)."""
     fidelity: tuple[Fidelity, ...]
     timing: tuple[TimingSummary, ...]
     timing_unavailable: Mapping[str, str] = field(default_factory=dict)
@@ -114,11 +119,14 @@ def generate_all(
     ]
 
 
+def labelled(generated: Sequence[GeneratedScript]) -> list[LabelledScript]:
+    return [LabelledScript(g.speaker, g.trial, ScriptFeatures.of(g.script)) for g in generated]
+
+
 def style_figures(
     generated: Sequence[GeneratedScript], profiles: Mapping[str, GestureProfile]
 ) -> tuple[Recognizability, tuple[Fidelity, ...]]:
     models = {speaker: StyleModel.of(profile) for speaker, profile in profiles.items()}
-    labelled = [LabelledScript(g.speaker, g.trial, ScriptFeatures.of(g.script)) for g in generated]
     figures = []
     for speaker, profile in profiles.items():
         own = [g for g in generated if g.speaker == speaker]
@@ -131,7 +139,7 @@ def style_figures(
                 others,
             )
         )
-    return recognizability(labelled, models), tuple(figures)
+    return recognizability(labelled(generated), models), tuple(figures)
 
 
 class ClipUnavailableError(EvaluationError):
@@ -168,20 +176,14 @@ def fetch_clip(
     return document
 
 
-def clip_timing(
-    script: GestureScript, document: Mapping[str, object]
-) -> tuple[StrokeTimingErrors, list[float]]:
+def clip_timing(script: GestureScript, document: Mapping[str, object]) -> StrokeTimingErrors:
+    """Stroke-end errors measured in the clip's wrist motion (the markers are not used: the
+    animator copies them from the script, so comparing them with it could not fail)."""
     positions = np.asarray(document["world_positions_m"], dtype=np.float64)
     skeleton = document["skeleton"]
     assert isinstance(skeleton, dict)
     fps = float(document["fps"])  # type: ignore[arg-type]
-    markers = [
-        float(m["time_s"])
-        for m in document.get("markers", [])  # type: ignore[attr-defined]
-        if m.get("kind") == "stroke-end"
-    ]
-    errors = stroke_end_errors(script, positions, skeleton["joint_names"], fps)
-    return errors, [float(x) for x in marker_errors(script, markers)]
+    return stroke_end_errors(script, positions, skeleton["joint_names"], fps)
 
 
 def timing_figures(
@@ -191,19 +193,17 @@ def timing_figures(
     summaries, unavailable = [], {}
     with httpx.Client(base_url=animator_url, timeout=CLIP_TIMEOUT_S, trust_env=False) as client:
         for mode in config.modes:
-            clips, markers = [], []
+            clips = []
             try:
                 for g in chosen:
                     document = fetch_clip(
                         client, g.script, mode, config.timing_fps, config.dynamic_timing
                     )
-                    errors, marker_errs = clip_timing(g.script, document)
-                    clips.append(errors)
-                    markers += marker_errs
+                    clips.append(clip_timing(g.script, document))
             except ClipUnavailableError as error:
                 unavailable[mode] = str(error)
                 continue
-            summaries.append(summarize(mode, clips, markers))
+            summaries.append(summarize(mode, clips))
     return tuple(summaries), unavailable
 
 
@@ -232,15 +232,17 @@ def _animator(config: EvaluationConfig) -> Iterator[str]:
 
 def run(
     config: EvaluationConfig,
-    profiles: Mapping[str, GestureProfile],
-    analyzer: Analyzer,
+    analyzer: SpeechAnalyzer,
     *,
     timing: bool = True,
 ) -> EvaluationResult:
     """The whole evaluation (module docstring)."""
     texts = load_texts(config.speech_dir)
+    splits = split_speakers(config.speakers, analyzer)
+    profiles = {s.speaker: s.profile for s in splits}
     options = GenerationOptions(selection=config.selection)
     generated = generate_all(texts, profiles, analyzer, config.seeds, options)
+    study = script_study(splits, labelled(generated))
     recognition, figures = style_figures(generated, profiles)
     summaries: tuple[TimingSummary, ...] = ()
     unavailable: dict[str, str] = {}
@@ -254,5 +256,13 @@ def run(
         for speaker in profiles
     }
     return EvaluationResult(
-        config, texts, recognition, figures, summaries, unavailable, not_animatable
+        config,
+        texts,
+        study,
+        splits,
+        recognition,
+        figures,
+        summaries,
+        unavailable,
+        not_animatable,
     )

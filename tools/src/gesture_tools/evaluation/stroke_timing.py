@@ -177,14 +177,3 @@ def stroke_end_errors(
         errors.append(nearest_within(movement_ends_s(speed, fps), targets, MATCH_WINDOW_S))
     found = np.concatenate(errors) if errors else np.zeros(0)
     return StrokeTimingErrors(errors_s=found[np.isfinite(found)], scripted=len(ends))
-
-
-def marker_errors(script: GestureScript, marker_times_s: Sequence[float]) -> FloatArray:
-    """For each scripted main stroke end, the nearest clip marker minus it (NaN: none near).
-
-    The animator's clips mark the stroke ends it planned (`markers` of the JSON clip); this
-    says how far its own timing adjustment moved them from the script.
-    """
-    targets = np.array([g.stroke.end for g in script.gestures() if g.stroke is not None])
-    candidates = np.sort(np.asarray(marker_times_s, dtype=np.float64))
-    return nearest_within(candidates, targets, MATCH_WINDOW_S)

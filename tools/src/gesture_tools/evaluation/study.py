@@ -22,6 +22,7 @@ from gesture_tools.demo.build import build_speaker_profile
 from gesture_tools.demo.data_files import load_demo_spec
 from gesture_tools.evaluation.bootstrap import bootstrap_interval
 from gesture_tools.evaluation.corpus_split import CorpusSplit, split_corpus
+from gesture_tools.evaluation.errors import EvaluationError
 from gesture_tools.evaluation.recognizability import (
     LabelledScript,
     Recognizability,
@@ -65,6 +66,11 @@ def split_speakers(speakers: Sequence[str], analyzer: SpeechAnalyzer) -> tuple[S
     """Per profile id (e.g. 'jl'): the split demo corpus, build-part profile, held-out scripts."""
     spec = load_demo_spec()
     by_profile = {s.profile_id: s for s in spec.speakers}
+    missing = [s for s in speakers if s not in by_profile]
+    if missing:
+        raise EvaluationError(
+            f"no demo corpus for {', '.join(missing)}; demo speakers: {', '.join(by_profile)}"
+        )
     out = []
     for speaker in speakers:
         speaker_spec = by_profile[speaker]
@@ -79,13 +85,10 @@ def split_speakers(speakers: Sequence[str], analyzer: SpeechAnalyzer) -> tuple[S
     return tuple(out)
 
 
-def script_study(
-    splits: Sequence[SpeakerSplit], tested: Sequence[LabelledScript]
-) -> StudyFigures:
+def script_study(splits: Sequence[SpeakerSplit], tested: Sequence[LabelledScript]) -> StudyFigures:
     """The script observer, trained on each speaker's held-out re-creations, judges `tested`."""
     observers = {
-        s.speaker: ScriptObserver.learn([ScriptFeatures.of(x) for x in s.held_out])
-        for s in splits
+        s.speaker: ScriptObserver.learn([ScriptFeatures.of(x) for x in s.held_out]) for s in splits
     }
     result = recognizability(tested, observers)
     return StudyFigures(

@@ -23,17 +23,11 @@ class TimingSummary:
     p90_abs_ms: float
     median_signed_ms: float
     """Positive: the motion's stroke ends come later than the script's."""
-    marker_median_abs_ms: float
-    """The animator's own stroke-end markers against the script (its timing adjustment)."""
 
 
-def summarize(
-    mode: str, clips: Sequence[StrokeTimingErrors], marker_errors_s: Sequence[float]
-) -> TimingSummary:
+def summarize(mode: str, clips: Sequence[StrokeTimingErrors]) -> TimingSummary:
     """Pool `clips`; NaN figures where nothing matched."""
     errors_s = np.concatenate([c.errors_s for c in clips]) if clips else np.zeros(0)
-    markers = np.asarray(marker_errors_s, dtype=np.float64)
-    markers = markers[np.isfinite(markers)]
 
     def ms(values: np.ndarray, q: float) -> float:
         return float(np.percentile(values, q) * 1000.0) if len(values) else math.nan
@@ -46,5 +40,4 @@ def summarize(
         median_abs_ms=ms(np.abs(errors_s), 50),
         p90_abs_ms=ms(np.abs(errors_s), 90),
         median_signed_ms=ms(errors_s, 50),
-        marker_median_abs_ms=ms(np.abs(markers), 50),
     )
