@@ -1,16 +1,16 @@
 """One evaluation run: scripts for every text, speaker and seed; style, fidelity and timing.
 
 The profiles are built from the build part of each demo corpus (`study`), never the shipped
-ones, and the study's observer learns each speaker from the held-out part. The profile-likelihood
-classifier (`style_model`) scores the same scripts with the profiles that generated them: an
-upper bound, printed apart from the study. Scripts are generated in this process with NOVA's
-planner (`generate_script`, the function `POST /v1/scripts` calls), with `selection="sample"` so that seeds give different gesture
-sequences. The timing part posts a subset of them to the animator's `POST /v1/clips` as JSON
-clips (kinematic and dynamic) and measures the stroke ends in the wrist motion
-(`stroke_timing`): per text and speaker, the first `timing_seeds` seeds whose scripts use only
-animated lexemes (`animatable`; the others the animator refuses, and they are counted). The
-animator runs as a real service: at `animator_url`, or started for the run with the launcher
-(`launched`).
+ones, and the study's observer learns each speaker from the held-out part. The
+profile-likelihood classifier (`style_model`) scores the same scripts with the profiles that
+generated them: an upper bound, printed apart from the study. Scripts are generated in this
+process with NOVA's planner (`generate_script`, the function `POST /v1/scripts` calls), with
+`selection="sample"` so that seeds give different gesture sequences. The timing part posts a
+subset of them to the animator's `POST /v1/clips` as JSON clips (kinematic and dynamic) and
+measures the stroke ends in the wrist motion (`stroke_timing`): per text and speaker, the first
+`timing_seeds` seeds whose scripts use only animated lexemes (`animatable`; the others the
+animator refuses, and they are counted). The animator runs as a real service: at
+`animator_url`, or started for the run with the launcher (`launched`).
 """
 
 from __future__ import annotations
