@@ -5,8 +5,12 @@
 Modules, one idea each:
 
     texts            the novel texts (tests/data/evaluation) as TaggedSpeech
-    style_model      log L(script | profile): lexeme and handedness bigrams, unit sizes
-    recognizability  §7.1's Test 1 (one script) and Test 2 (side by side) by that classifier
+    corpus_split     a demo corpus split into a build part and a held-out part
+    study            §7.1's study: build-part profiles, observer learned from held-out scripts
+    script_observer  a speaker learned from scripts: lexemes, handedness, unit sizes, rate
+    bootstrap        seeded percentile bootstrap interval of an accuracy
+    style_model      log L(script | profile): the upper-bound classifier
+    recognizability  §7.1's Test 1 (one script) and Test 2 (side by side) by either scorer
     fidelity         total variation of generated vs profile (and Table I) distributions
     stroke_timing    stroke ends measured in the wrist motion of a clip vs the script
     timing_summary   pooled stroke-end errors
