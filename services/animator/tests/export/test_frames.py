@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from animator import quaternion as quat
-from animator.export import frames
+from animator import frames
 
 
 def test_body_directions_map_to_gltf_axes() -> None:
