@@ -9,6 +9,10 @@
 #   PIP_INDEX_URL        a private package index for the build stage (where pip finds uv)
 #   BUILD_NETWORK        the build containers' network (`host` to resolve names as the host does)
 #   NOVA_PUBLISH_PORT, ANIMATOR_PUBLISH_PORT   host ports (default 8001, 8002)
+#   NOVA_BROKER_URL, NOVA_JOB_STORE_URL   the batch jobs' broker and store (default: SQLite files
+#                        on the nova-data volume); with `--profile scale`, Redis and PostgreSQL
+#                        run here too: NOVA_BROKER_URL=redis://redis:6379/0
+#                        NOVA_JOB_STORE_URL=postgresql+psycopg://gesture:gesture@postgres/gesture
 # The project name is the folder's; set COMPOSE_PROJECT_NAME (or -p) for another.
 
 x-build-args: &build-args
@@ -67,6 +71,8 @@ services:
       NOVA_PORT: "8001"
       NOVA_LOG_LEVEL: INFO
       NOVA_DATA_DIR: /data
+      NOVA_BROKER_URL: "${NOVA_BROKER_URL:-}"
+      NOVA_JOB_STORE_URL: "${NOVA_JOB_STORE_URL:-}"
       ANIMATOR_URL: http://animator:8002
     ports:
       - "127.0.0.1:${NOVA_PUBLISH_PORT:-8001}:8001"
@@ -90,5 +96,59 @@ services:
       start_period: 30s
     restart: unless-stopped
 
+  # The batch worker: NOVA's image, the Celery worker of nova.jobs. It shares NOVA's volume
+  # (the embedded broker, job store and results are files there) and asks NOVA for each item.
+  worker:
+    image: gesture/nova:dev
+    command: ["python", "-m", "nova.jobs.worker"]
+    environment:
+      NOVA_DATA_DIR: /data
+      NOVA_URL: http://nova:8001
+      NOVA_WORKER_HEALTH_PORT: "8003"
+      NOVA_BROKER_URL: "${NOVA_BROKER_URL:-}"
+      NOVA_JOB_STORE_URL: "${NOVA_JOB_STORE_URL:-}"
+    volumes:
+      - nova-data:/data
+    read_only: true
+    tmpfs:
+      - /tmp
+    depends_on:
+      nova:
+        condition: service_healthy
+    healthcheck:
+      test:
+        - CMD
+        - python
+        - -c
+        - import urllib.request; urllib.request.urlopen('http://127.0.0.1:8003/readyz', timeout=2)
+      interval: 5s
+      timeout: 3s
+      retries: 6
+      start_period: 20s
+    restart: unless-stopped
+
+  # The scale-out set (`docker compose --profile scale up`): Redis as broker, PostgreSQL as
+  # job store; point NOVA_BROKER_URL and NOVA_JOB_STORE_URL at them (header).
+  redis:
+    image: redis:7-bookworm
+    profiles: ["scale"]
+    command: ["redis-server", "--appendonly", "yes"]
+    volumes:
+      - redis-data:/data
+    restart: unless-stopped
+
+  postgres:
+    image: postgres:16-bookworm
+    profiles: ["scale"]
+    environment:
+      POSTGRES_USER: gesture
+      POSTGRES_PASSWORD: gesture
+      POSTGRES_DB: gesture
+    volumes:
+      - postgres-data:/var/lib/postgresql/data
+    restart: unless-stopped
+
 volumes:
   nova-data:
+  redis-data:
+  postgres-data:

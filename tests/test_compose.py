@@ -21,8 +21,10 @@ import pytest
 import yaml
 from fastapi import FastAPI
 from pydantic import AliasChoices
+from pydantic_settings import BaseSettings
 
 from animator.settings import AnimatorSettings
+from nova.jobs.settings import JobSettings
 from nova.settings import NovaSettings
 from service_common import launcher
 from service_common.settings import ServiceSettings
@@ -68,7 +70,7 @@ def anyio_backend() -> str:
     return "asyncio"
 
 
-def env_names(settings: type[ServiceSettings]) -> set[str]:
+def env_names(settings: type[BaseSettings]) -> set[str]:
     """Every environment variable the settings class reads."""
     prefix = str(settings.model_config.get("env_prefix", ""))
     names: set[str] = set()
@@ -118,8 +120,34 @@ def dockerfile_instructions(path: Path) -> list[tuple[str, str]]:
     return pairs
 
 
-def test_compose_runs_exactly_the_two_services(compose: dict[str, Any]) -> None:
-    assert set(compose["services"]) == set(BY_NAME)
+def test_compose_runs_the_two_services_and_the_worker_and_the_scale_set_on_demand(
+    compose: dict[str, Any],
+) -> None:
+    services = compose["services"]
+    default = {name for name, spec in services.items() if "profiles" not in spec}
+    assert default == {*BY_NAME, "worker"}
+    assert {name for name, spec in services.items() if "scale" in spec.get("profiles", ())} == {
+        "redis",
+        "postgres",
+    }
+
+
+def test_the_worker_runs_novas_image_on_novas_volume_and_asks_nova(
+    compose: dict[str, Any], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    worker, nova = compose["services"]["worker"], compose["services"]["nova"]
+    assert worker["image"] == nova["image"] and "build" not in worker
+    assert worker["command"] == ["python", "-m", "nova.jobs.worker"]
+    assert importlib.util.find_spec("nova.jobs.worker") is not None
+    assert worker["volumes"] == nova["volumes"]
+    environment = {str(k): str(v) for k, v in worker["environment"].items()}
+    assert set(environment) <= env_names(JobSettings)
+    for name, value in environment.items():
+        monkeypatch.setenv(name, value)
+    settings = JobSettings()
+    assert settings.url == f"http://nova:{container_port(nova['ports'])}"
+    assert str(settings.data_dir) == nova["environment"]["NOVA_DATA_DIR"]
+    assert str(settings.worker_health_port) in " ".join(worker["healthcheck"]["test"])
 
 
 @pytest.mark.parametrize("service", SERVICES, ids=lambda s: s.name)
@@ -160,7 +188,7 @@ def test_environment_names_are_settings_and_bind_the_published_port(
 ) -> None:
     spec = compose["services"][service.name]
     environment = {str(k): str(v) for k, v in spec["environment"].items()}
-    assert set(environment) <= env_names(service.settings)
+    assert set(environment) <= env_names(service.settings) | env_names(JobSettings)
     settings = settings_from(service, environment, monkeypatch)
     assert settings.host == "0.0.0.0"
     assert settings.port == container_port(spec["ports"])

@@ -20,10 +20,11 @@ import kubernetes_validate
 import pytest
 import yaml
 from pydantic import AliasChoices
+from pydantic_settings import BaseSettings
 
 from animator.settings import AnimatorSettings
+from nova.jobs.settings import JobSettings
 from nova.settings import NovaSettings
-from service_common.settings import ServiceSettings
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 K8S = REPO_ROOT / "deploy" / "k8s"
@@ -138,7 +139,7 @@ def test_services_route_to_the_ports_the_containers_serve(rendered: list[dict[st
             assert port["targetPort"] in named_ports, (name, port)
 
 
-def env_names(settings: type[ServiceSettings]) -> set[str]:
+def env_names(settings: type[BaseSettings]) -> set[str]:
     prefix = str(settings.model_config.get("env_prefix", ""))
     names: set[str] = set()
     for name, field in settings.model_fields.items():
@@ -154,7 +155,7 @@ def env_names(settings: type[ServiceSettings]) -> set[str]:
 
 def test_every_setting_named_is_one_the_services_read(rendered: list[dict[str, Any]]) -> None:
     """A misspelt variable would be ignored silently by pydantic-settings; here it fails."""
-    known = env_names(NovaSettings) | env_names(AnimatorSettings)
+    known = env_names(NovaSettings) | env_names(AnimatorSettings) | env_names(JobSettings)
     named: set[str] = set()
     for configmap in by_kind(rendered, "ConfigMap").values():
         named |= set(configmap.get("data", {}))

@@ -35,6 +35,22 @@ spec:
           envFrom:
             - configMapRef:
                 name: gesture-settings
+          env:
+            - name: NOVA_WEBHOOK_SECRET
+              valueFrom:
+                secretKeyRef:
+                  name: gesture-secrets
+                  key: webhook-secret
+            - name: NOVA_BROKER_URL
+              valueFrom:
+                secretKeyRef:
+                  name: gesture-secrets
+                  key: broker-url
+            - name: NOVA_JOB_STORE_URL
+              valueFrom:
+                secretKeyRef:
+                  name: gesture-secrets
+                  key: job-store-url
           readinessProbe:
             httpGet:
               path: /readyz

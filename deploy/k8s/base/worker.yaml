@@ -1,9 +1,10 @@
 # The batch worker: Celery tasks (one per job item) that plan with NOVA's core and ask the
-# animator for each clip over HTTP. It runs from the NOVA image. The broker and the job store
-# come from the Secret `gesture-secrets`, the results bucket from the ConfigMap and the
-# Secret; its health endpoints (/healthz alive, /readyz connected to broker and store) are on
-# NOVA_WORKER_HEALTH_PORT. Scaled on CPU; items are acknowledged late, so a pod that is
-# drained or killed loses no item.
+# animator for each clip through NOVA's API (NOVA_URL). It runs from the NOVA image. The
+# broker and the job store come from the Secret `gesture-secrets`; results go to the shared
+# volume `nova-data` (NOVA_RESULTS_URL), where NOVA serves them from. Its health endpoints
+# (/healthz alive, /readyz connected to broker and store) are on NOVA_WORKER_HEALTH_PORT. Scaled
+# on CPU; items are leased and acknowledged late, so a pod that is drained or killed loses no
+# item.
 apiVersion: apps/v1
 kind: Deployment
 metadata:
@@ -43,6 +44,16 @@ spec:
           env:
             - name: NOVA_WORKER_HEALTH_PORT
               value: "8003"
+            - name: NOVA_WORKER_API_KEY
+              valueFrom:
+                secretKeyRef:
+                  name: gesture-secrets
+                  key: worker-api-key
+            - name: NOVA_WEBHOOK_SECRET
+              valueFrom:
+                secretKeyRef:
+                  name: gesture-secrets
+                  key: webhook-secret
             - name: NOVA_BROKER_URL
               valueFrom:
                 secretKeyRef:
@@ -84,6 +95,8 @@ spec:
             - name: secrets
               mountPath: /run/secrets/gesture
               readOnly: true
+            - name: data
+              mountPath: /data
       volumes:
         - name: tmp
           emptyDir:
@@ -94,6 +107,9 @@ spec:
             items:
               - key: api-keys
                 path: api-keys
+        - name: data
+          persistentVolumeClaim:
+            claimName: nova-data
 ---
 apiVersion: autoscaling/v2
 kind: HorizontalPodAutoscaler

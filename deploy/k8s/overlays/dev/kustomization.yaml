@@ -1,5 +1,5 @@
 # Development on one small cluster (kind, minikube): everything in the namespace `gesture-dev`,
-# one replica each, Redis and PostgreSQL run here, results as files on the shared volume, and a
+# one replica each, Redis and PostgreSQL run here, and a
 # generated Secret with development values (never use them elsewhere).
 apiVersion: kustomize.config.k8s.io/v1beta1
 kind: Kustomization
@@ -15,6 +15,7 @@ secretGenerator:
   - name: gesture-secrets
     literals:
       - api-keys=dev-key-change-me
+      - worker-api-key=dev-key-change-me
       - broker-url=redis://redis:6379/0
       - job-store-url=postgresql://gesture:gesture@postgres:5432/gesture
       - webhook-secret=dev-webhook-secret

@@ -3,6 +3,5 @@ kind: ConfigMap
 metadata:
   name: gesture-settings
 data:
-  NOVA_RESULTS_URL: file:///data/results
   NOVA_ALLOWED_HOSTS: nova,nova.gesture-dev.svc,nova.gesture-dev.svc.cluster.local,localhost
   ANIMATOR_ALLOWED_HOSTS: animator,animator.gesture-dev.svc,animator.gesture-dev.svc.cluster.local,localhost

@@ -20,21 +20,3 @@ metadata:
 spec:
   minReplicas: 1
   maxReplicas: 2
----
-# The worker writes results next to NOVA's profiles, on the shared volume.
-apiVersion: apps/v1
-kind: Deployment
-metadata:
-  name: worker
-spec:
-  template:
-    spec:
-      containers:
-        - name: worker
-          volumeMounts:
-            - name: data
-              mountPath: /data
-      volumes:
-        - name: data
-          persistentVolumeClaim:
-            claimName: nova-data

@@ -16,11 +16,16 @@ from fastapi import APIRouter, FastAPI
 from nova.animator_client import open_animator_client
 from nova.api import (
     routes_animate,
+    routes_jobs,
     routes_lexicon,
     routes_recreations,
     routes_scripts,
     routes_speakers,
 )
+from nova.jobs.queue import make_celery
+from nova.jobs.service import JobService
+from nova.jobs.settings import JobSettings
+from nova.jobs.store import JobStore
 from nova.settings import NovaSettings
 from service_common.app_factory import build_app
 
@@ -30,6 +35,7 @@ ROUTERS: tuple[APIRouter, ...] = (
     routes_scripts.router,
     routes_recreations.router,
     routes_animate.router,
+    routes_jobs.router,
 )
 """Every router NOVA serves, in the order they appear in /docs."""
 
@@ -41,10 +47,17 @@ DESCRIPTION = (
 
 @asynccontextmanager
 async def lifespan(app: FastAPI) -> AsyncIterator[None]:
-    """Load NOVA's data onto `app.state` before the first request (nothing yet)."""
-    async with open_animator_client(app.state.settings.animator_url) as animator_client:
-        app.state.animator_client = animator_client
-        yield
+    """Open the animator client and the job service (store and queue) onto `app.state`."""
+    settings: NovaSettings = app.state.settings
+    job_settings = JobSettings(data_dir=settings.data_dir)
+    store = JobStore(job_settings.effective_job_store_url)
+    app.state.job_service = JobService(job_settings, store, make_celery(job_settings))
+    try:
+        async with open_animator_client(settings.animator_url) as animator_client:
+            app.state.animator_client = animator_client
+            yield
+    finally:
+        store.engine.dispose()
 
 
 def not_ready(app: FastAPI) -> Iterable[str]:

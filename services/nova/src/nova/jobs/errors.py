@@ -1,0 +1,46 @@
+"""What the job core refuses, with no HTTP status: the API layer maps each to its problem.
+
+JobError
+├── JobLimitError          a job over a limit (items, speech seconds, jobs in flight)
+├── JobNotFoundError       no such job for this owner
+├── ItemNotFoundError      no such item in the job
+├── ItemNotFinishedError   the item's result is not there yet
+├── CallbackRefusedError   (nova.jobs.webhook) a callback URL that may not be called
+├── IdempotencyConflictError / IdempotencyInProgressError   (nova.jobs.store)
+└── QueueUnavailableError  the broker did not take the job's messages
+"""
+
+from __future__ import annotations
+
+
+class JobError(Exception):
+    """Root of the job core's errors; `detail` is for people."""
+
+    def __init__(self, detail: str) -> None:
+        super().__init__(detail)
+        self.detail = detail
+
+
+class JobLimitError(JobError):
+    def __init__(self, detail: str, *, limit_name: str, limit: float) -> None:
+        super().__init__(detail)
+        self.limit_name = limit_name
+        self.limit = limit
+
+
+class JobNotFoundError(JobError):
+    pass
+
+
+class ItemNotFoundError(JobError):
+    pass
+
+
+class ItemNotFinishedError(JobError):
+    def __init__(self, detail: str, *, state: str) -> None:
+        super().__init__(detail)
+        self.state = state
+
+
+class QueueUnavailableError(JobError):
+    pass

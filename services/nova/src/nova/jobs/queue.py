@@ -1,0 +1,56 @@
+"""The Celery app the API publishes with and the worker consumes from.
+
+Delivery settings, as the issue asks: `acks_late` with `reject_on_worker_lost` (a message is
+acknowledged after its item ran, and a killed pool process puts it back), prefetch 1 (a worker
+holds no message it is not running), a visibility timeout above the longest item (Redis), and
+JSON only. Results are not Celery's: they go to the job store and the result files.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from typing import Final
+
+from celery import Celery
+
+from nova.jobs.settings import JobSettings
+
+RUN_ITEM_TASK: Final = "nova.jobs.run_item"
+DELIVER_WEBHOOK_TASK: Final = "nova.jobs.deliver_webhook"
+QUEUE_NAME: Final = "nova-jobs"
+
+
+def make_celery(settings: JobSettings) -> Celery:
+    settings.data_dir.mkdir(parents=True, exist_ok=True)
+    app = Celery("nova.jobs", broker=settings.effective_broker_url, set_as_current=False)
+    app.conf.update(
+        task_acks_late=True,
+        task_reject_on_worker_lost=True,
+        worker_prefetch_multiplier=1,
+        task_default_queue=QUEUE_NAME,
+        task_serializer="json",
+        accept_content=["json"],
+        task_ignore_result=True,
+        result_backend=None,
+        broker_connection_retry_on_startup=True,
+        worker_hijack_root_logger=False,
+        worker_send_task_events=False,
+        enable_utc=True,
+    )
+    if settings.effective_broker_url.startswith(("redis://", "rediss://")):
+        # Redis redelivers an unacknowledged message after this; above the longest item. (The
+        # SQLAlchemy transport has no such timeout: the store's leases cover it.)
+        app.conf.broker_transport_options = {
+            "visibility_timeout": int(settings.item_timeout_s * 2) + 60
+        }
+    return app
+
+
+def publish_items(app: Celery, job_id: str, ns: Iterable[int]) -> list[int]:
+    """One `run_item` message per item, over one producer connection; the items published."""
+    published = []
+    with app.producer_or_acquire() as producer:
+        for n in ns:
+            app.send_task(RUN_ITEM_TASK, args=[job_id, n], producer=producer)
+            published.append(n)
+    return published

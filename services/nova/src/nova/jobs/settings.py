@@ -1,0 +1,120 @@
+"""Settings of the batch jobs, read from `NOVA_*` environment variables (NOVA and the worker).
+
+Embedded defaults (nothing to install): the broker is kombu's SQLAlchemy transport on a SQLite
+file, the job store another SQLite file, the results files, all in `NOVA_DATA_DIR`. At scale, set
+`NOVA_BROKER_URL` (e.g. `redis://host:6379/0`), `NOVA_JOB_STORE_URL` (e.g.
+`postgresql://user:pass@host/db`) and `NOVA_RESULTS_URL` (`file:///shared/path`); nothing else
+changes.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+from pydantic import Field, field_validator
+from pydantic_settings import BaseSettings, NoDecode, SettingsConfigDict
+
+from nova.settings import default_data_dir
+
+
+class JobSettings(BaseSettings):
+    """Where jobs live and how far they may go; `NOVA_` + the field name, upper case."""
+
+    model_config = SettingsConfigDict(env_prefix="NOVA_", extra="ignore", frozen=True)
+
+    data_dir: Path = Field(default_factory=default_data_dir, description="NOVA's state folder.")
+    broker_url: str | None = Field(
+        default=None,
+        description="Celery broker; default `sqla+sqlite:///<data_dir>/jobs-broker.sqlite`.",
+    )
+    job_store_url: str | None = Field(
+        default=None,
+        description="SQLAlchemy URL of the job store; default `sqlite:///<data_dir>/jobs.sqlite` "
+        "(`postgresql://...` at scale).",
+    )
+    results_url: str | None = Field(
+        default=None,
+        description="Where result bytes go: `file:///path`; default `<data_dir>/job-results`.",
+    )
+    url: str = Field(
+        default="http://127.0.0.1:8001",
+        description="NOVA's base URL, which the worker asks for each item.",
+    )
+    worker_api_key: str | None = Field(
+        default=None, description="The API key the worker presents to NOVA (when keys are set)."
+    )
+    worker_health_port: int = Field(
+        default=8003, ge=0, le=65535, description="The worker's /healthz and /readyz port."
+    )
+    worker_concurrency: int = Field(
+        default=1, ge=1, le=64, description="Items one worker process runs at once (threads)."
+    )
+    lease_s: float = Field(
+        default=30.0,
+        gt=0,
+        le=3600,
+        allow_inf_nan=False,
+        description="How long a claimed item stays a worker's without a heartbeat; then it is "
+        "queued again (its worker died). Heartbeats come every lease_s / 4.",
+    )
+    item_timeout_s: float = Field(
+        default=600.0,
+        gt=0,
+        le=86_400,
+        allow_inf_nan=False,
+        description="The longest one item may take; the broker's visibility timeout is above it.",
+    )
+    max_attempts: int = Field(
+        default=5, ge=1, le=50, description="Tries of an item on transient errors (503, 504, ...)."
+    )
+    max_items: int = Field(default=1000, ge=1, le=100_000, description="Items in one job.")
+    max_speech_s: float = Field(
+        default=4 * 3600.0,
+        gt=0,
+        allow_inf_nan=False,
+        description="Total speech seconds in one job.",
+    )
+    max_jobs_in_flight: int = Field(
+        default=4, ge=1, le=10_000, description="Unfinished jobs one API key may have."
+    )
+    webhook_allowed_hosts: Annotated[tuple[str, ...], NoDecode] = Field(
+        default=(),
+        description="Host names a job's callback_url may name (comma-separated); empty: none. "
+        "Nothing else is ever called, so no callback reaches an internal address.",
+    )
+    webhook_secret: str | None = Field(
+        default=None,
+        description="Server secret from which each key's webhook signing secret is derived.",
+    )
+    webhook_attempts: int = Field(default=5, ge=1, le=20, description="Deliveries tried.")
+    webhook_backoff_s: float = Field(
+        default=2.0, gt=0, le=600, allow_inf_nan=False, description="First retry delay, doubled."
+    )
+
+    @field_validator("webhook_allowed_hosts", mode="before")
+    @classmethod
+    def _comma_separated(cls, value: object) -> object:
+        if isinstance(value, str):
+            return tuple(part.strip().lower() for part in value.split(",") if part.strip())
+        return value
+
+    @property
+    def effective_broker_url(self) -> str:
+        return self.broker_url or f"sqla+sqlite:///{self.data_dir / 'jobs-broker.sqlite'}"
+
+    @property
+    def effective_job_store_url(self) -> str:
+        return self.job_store_url or f"sqlite:///{self.data_dir / 'jobs.sqlite'}"
+
+    @property
+    def results_dir(self) -> Path:
+        """The folder of result files (`results_url` must be a file: URL)."""
+        if self.results_url is None:
+            return self.data_dir / "job-results"
+        if not self.results_url.startswith("file://"):
+            raise ValueError(
+                f"NOVA_RESULTS_URL {self.results_url!r} is not a file:// URL; only files are "
+                "supported as result storage."
+            )
+        return Path(self.results_url.removeprefix("file://"))
