@@ -17,6 +17,7 @@ from pathlib import Path
 from bench.figures import Figure, Missing, Row, render_table
 from bench.http_latency import latency_figures
 from bench.in_process import dynamic_figures, kinematic_figures, planning_figures
+from bench.jobs import job_figures
 from bench.machine import Machine, pinned_to_one_core
 
 
@@ -63,6 +64,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         ]
     if not args.no_http:
         rows += _http_rows(1 if smoke else 20)
+        rows += _guarded("batch jobs", job_figures, 2 if smoke else 200)
     title = (
         f"{machine.header()}\n"
         f"in-process figures marked (1 core) ran pinned to CPU {core} (os.sched_setaffinity); "

@@ -14,6 +14,7 @@ import signal
 import socket
 import subprocess
 import sys
+import tempfile
 import time
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
@@ -126,7 +127,8 @@ def postgres_server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Postgr
     if not POSTGRES_BIN:
         _unavailable("PostgreSQL is not installed (Debian package postgresql)")
     bin_dir = POSTGRES_BIN[-1]
-    directory = tmp_path_factory.mktemp("postgres")
+    # Not under pytest's root-only temporary folder: the server's user must reach it.
+    directory = Path(tempfile.mkdtemp(prefix="nova-test-postgres-"))
     data = directory / "data"
     # PostgreSQL refuses to run as root: as root, run it as the package's `postgres` user.
     run_as: list[str] = []
@@ -134,7 +136,6 @@ def postgres_server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Postgr
     if os.getuid() == 0:
         user = "postgres"
         shutil.chown(directory, user)
-        os.chmod(directory.parent, 0o755)
         run_as = ["runuser", "-u", user, "--"]
     subprocess.run(
         [*run_as, str(bin_dir / "initdb"), "-D", str(data), "-A", "trust", "-U", user],
@@ -176,6 +177,7 @@ def postgres_server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Postgr
     finally:
         server.terminate()
         server.wait(timeout=30)
+        shutil.rmtree(directory, ignore_errors=True)
 
 
 @dataclass
