@@ -56,6 +56,22 @@ COPY services/${SERVICE} services/${SERVICE}
 RUN UV_PYTHON="$(command -v python3)" /opt/uv/bin/uv sync --frozen --no-dev \
       --package "${SERVICE}" --no-editable
 
+# The npm packages the services serve themselves (Swagger UI and ReDoc at /docs, /redoc): the
+# lock's production dependencies, from the npm registry, in a stage of their own.
+FROM ${BASE_IMAGE} AS docs-assets
+ARG EXTRA_CA_CERTS_B64=""
+RUN apt-get update -qq \
+    && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
+       nodejs npm ca-certificates >/dev/null \
+    && rm -rf /var/lib/apt/lists/*
+RUN if [ -n "${EXTRA_CA_CERTS_B64}" ]; then \
+      echo "${EXTRA_CA_CERTS_B64}" | base64 -d >> /etc/ssl/certs/ca-certificates.crt; \
+    fi
+ENV NODE_EXTRA_CA_CERTS=/etc/ssl/certs/ca-certificates.crt
+WORKDIR /assets
+COPY package.json package-lock.json ./
+RUN npm ci --omit=dev --ignore-scripts --no-audit --no-fund
+
 FROM ${BASE_IMAGE} AS runtime
 RUN groupadd --system --gid 10001 gesture \
     && useradd --system --uid 10001 --gid gesture --home-dir /app --shell /usr/sbin/nologin \
@@ -69,6 +85,9 @@ RUN test -n "${SERVICE_PORT}" && test -n "${APP_FACTORY}" \
     || { echo "build arguments SERVICE_PORT and APP_FACTORY are required" >&2; exit 1; }
 RUN bootstrap-system "${SERVICE}" && rm -rf /var/lib/apt/lists/* /var/cache/apt/*.bin
 COPY --from=build /app/.venv /app/.venv
+COPY --from=docs-assets /assets/node_modules/swagger-ui-dist /app/node_modules/swagger-ui-dist
+COPY --from=docs-assets /assets/node_modules/redoc/bundles/redoc.standalone.js \
+     /app/node_modules/redoc/bundles/redoc.standalone.js
 # Both services' host and port are set; each reads only its own prefix.
 ENV PATH="/app/.venv/bin:${PATH}" \
     PYTHONUNBUFFERED=1 \
@@ -79,6 +98,8 @@ ENV PATH="/app/.venv/bin:${PATH}" \
     NOVA_HOST=0.0.0.0 \
     NOVA_PORT=8001 \
     NOVA_DATA_DIR=/data \
+    NOVA_DOCS_ASSETS_DIR=/app/node_modules \
+    ANIMATOR_DOCS_ASSETS_DIR=/app/node_modules \
     ANIMATOR_HOST=0.0.0.0 \
     ANIMATOR_PORT=8002
 WORKDIR /app

@@ -270,7 +270,8 @@ def test_dockerfile_serves_what_compose_runs(
     assert "--frozen --no-dev --all-packages --no-install-workspace" in syncs[0]
     assert f"--frozen --no-dev --package {service.name} --no-install-workspace" in syncs[1]
     assert syncs[2].endswith(f"--frozen --no-dev --package {service.name} --no-editable")
-    assert len([instruction for instruction, _ in instructions if instruction == "FROM"]) == 2
+    # build (the venv), docs-assets (the npm packages /docs serves), runtime
+    assert len([instruction for instruction, _ in instructions if instruction == "FROM"]) == 3
 
 
 def substitute(text: str, build_args: dict[str, str]) -> str:

@@ -199,6 +199,10 @@ def test_images_build_the_stack_starts_and_a_clip_comes_back(
         )
         assert status == 200, body[:2000]
         assert content_type == "model/gltf-binary"
+        with _NO_PROXY.open(f"{nova}/docs", timeout=30) as docs:
+            assert docs.status == 200, "the image serves Swagger UI from its own assets"
+        with _NO_PROXY.open(f"{nova}/docs/assets/swagger-ui-bundle.js", timeout=30) as bundle:
+            assert bundle.status == 200 and len(bundle.read()) > 100_000
         report = gltf_validator(body)
         assert report["issues"]["numErrors"] == 0, report["issues"]["messages"][:5]
         sizes = {

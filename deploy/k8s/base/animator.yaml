@@ -78,19 +78,10 @@ spec:
           volumeMounts:
             - name: tmp
               mountPath: /tmp
-            - name: secrets
-              mountPath: /run/secrets/gesture
-              readOnly: true
       volumes:
         - name: tmp
           emptyDir:
             sizeLimit: 512Mi
-        - name: secrets
-          secret:
-            secretName: gesture-secrets
-            items:
-              - key: api-keys
-                path: api-keys
 ---
 apiVersion: v1
 kind: Service

@@ -94,21 +94,12 @@ spec:
           volumeMounts:
             - name: tmp
               mountPath: /tmp
-            - name: secrets
-              mountPath: /run/secrets/gesture
-              readOnly: true
             - name: data
               mountPath: /data
       volumes:
         - name: tmp
           emptyDir:
             sizeLimit: 512Mi
-        - name: secrets
-          secret:
-            secretName: gesture-secrets
-            items:
-              - key: api-keys
-                path: api-keys
         - name: data
           persistentVolumeClaim:
             claimName: nova-data

@@ -9,12 +9,10 @@ resources:
   - redis.yaml
   - postgres.yaml
 patches:
-  - path: settings.yaml
   - path: small.yaml
 secretGenerator:
   - name: gesture-secrets
     literals:
-      - api-keys=dev-key-change-me
       - worker-api-key=dev-key-change-me
       - broker-url=redis://redis:6379/0
       - job-store-url=postgresql://gesture:gesture@postgres:5432/gesture
