@@ -139,10 +139,13 @@ def test_serves_both_then_stops_both_on_sigterm(launch, get) -> None:
         assert get(url.removesuffix("/docs") + "/readyz") == (200, b'{"status":"ok"}')
 
     pids = launched.child_pids()
-    assert pids.keys() == {"NOVA", "Animator"}
+    assert pids.keys() == {"NOVA", "Animator", "Worker"}
     nova_environment = Path(f"/proc/{pids['NOVA']}/environ").read_bytes().split(b"\0")
     animator_url = urls["Animator"].removesuffix("/docs")
     assert f"ANIMATOR_URL={animator_url}".encode() in nova_environment
+    worker_environment = Path(f"/proc/{pids['Worker']}/environ").read_bytes().split(b"\0")
+    nova_url = urls["NOVA"].removesuffix("/docs")
+    assert f"NOVA_URL={nova_url}".encode() in worker_environment
 
     launched.process.send_signal(signal.SIGTERM)
     assert launched.process.wait(timeout=EXIT_TIMEOUT_S) == 0
@@ -156,7 +159,7 @@ def test_a_child_that_dies_stops_the_other_and_fails(launch) -> None:
     pids = launched.child_pids()
     os.kill(pids["Animator"], signal.SIGKILL)
     assert launched.process.wait(timeout=EXIT_TIMEOUT_S) == 1
-    assert not alive(pids["NOVA"])
+    assert not alive(pids["NOVA"]) and not alive(pids["Worker"])
     assert any("Animator exited" in line["msg"] for line in launched.log())
 
 

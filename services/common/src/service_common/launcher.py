@@ -4,7 +4,11 @@ Each service runs as a uvicorn child process (`--factory`) on 127.0.0.1. Ports c
 `NOVA_PORT` / `ANIMATOR_PORT` (default 8001 / 8002) or `--nova-port` / `--animator-port`; `0` or
 `free` picks a free port. NOVA is told the animator's URL through `ANIMATOR_URL`.
 
-The launcher waits until both `/readyz` answer 200, prints the two Swagger URLs on stdout and
+Beside them runs NOVA's batch-job worker (`python -m nova.jobs.worker`: Celery on the embedded
+SQLite broker in NOVA's data dir unless `NOVA_BROKER_URL` says otherwise), told NOVA's URL
+through `NOVA_URL`, its health endpoints on a free port; `--no-worker` leaves it out.
+
+The launcher waits until every `/readyz` answers 200, prints the two Swagger URLs on stdout and
 then runs until Ctrl-C or SIGTERM, when it stops both children (SIGTERM, a grace period, then
 SIGKILL) and exits 0. If a child exits on its own, or a service is not ready in time, the other
 is stopped and the launcher exits 1; a port that is not a port or is in use exits 2 before
@@ -57,6 +61,8 @@ class ServiceSpec:
     factory: str
     env_prefix: str
     default_port: int
+    module: str | None = None
+    """Run as `python -m module` instead of uvicorn serving `factory` (the worker)."""
 
     @property
     def port_env(self) -> str:
@@ -65,6 +71,8 @@ class ServiceSpec:
 
 ANIMATOR = ServiceSpec("Animator", "animator.api.app:create_app", "ANIMATOR_", 8002)
 NOVA = ServiceSpec("NOVA", "nova.api.app:create_app", "NOVA_", 8001)
+WORKER = ServiceSpec("Worker", "", "NOVA_WORKER_HEALTH_", 0, module="nova.jobs.worker")
+"""The batch-job worker; its port is the one of its /healthz and /readyz."""
 
 
 @dataclass
@@ -125,6 +133,8 @@ def _check_port_available(port: int, spec: ServiceSpec) -> None:
 
 
 def child_command(spec: ServiceSpec, port: int) -> list[str]:
+    if spec.module is not None:
+        return [sys.executable, "-m", spec.module]
     return [
         sys.executable,
         "-m",
@@ -257,6 +267,11 @@ def parse_args(argv: Sequence[str] | None) -> argparse.Namespace:
             "0 or 'free' picks a free port",
         )
     parser.add_argument(
+        "--no-worker",
+        action="store_true",
+        help="do not start the batch-job worker (jobs then wait in the queue)",
+    )
+    parser.add_argument(
         "--ready-timeout",
         type=float,
         default=DEFAULT_READY_TIMEOUT_S,
@@ -288,12 +303,17 @@ def main(argv: Sequence[str] | None = None) -> int:
         nova_port = resolve_port(args.nova_port, NOVA, {animator_port})
         animator = start_child(ANIMATOR, animator_port, {})
         children.append(animator)
-        children.append(start_child(NOVA, nova_port, {"ANIMATOR_URL": animator.base_url}))
+        nova = start_child(NOVA, nova_port, {"ANIMATOR_URL": animator.base_url})
+        children.append(nova)
+        if not args.no_worker:
+            worker_port = resolve_port("free", WORKER, {animator_port, nova_port})
+            children.append(start_child(WORKER, worker_port, {"NOVA_URL": nova.base_url}))
         wait_until_ready(children, args.ready_timeout, stop)
         if stop.is_set():
             return EXIT_OK
         for child in sorted(children, key=lambda c: c.spec is not NOVA):
-            print(f"{child.spec.label:<9} Swagger UI: {child.base_url}/docs", flush=True)
+            if child.spec is not WORKER:
+                print(f"{child.spec.label:<9} Swagger UI: {child.base_url}/docs", flush=True)
         print("Both services are ready. Press Ctrl-C to stop.", flush=True)
         return supervise(children, stop)
     except LaunchError as error:
