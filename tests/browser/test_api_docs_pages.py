@@ -19,8 +19,25 @@ import pytest
 from gesture_tools.launch.launched import LaunchedServices
 
 METHODS = ("get", "put", "post", "delete", "patch")
-DESTRUCTIVE = frozenset({("post", "/v1/speakers")})
+DESTRUCTIVE = frozenset(
+    {
+        ("post", "/v1/speakers"),
+        ("post", "/v1/characters"),
+        ("post", "/v1/jobs"),
+        ("delete", "/v1/jobs/{job_id}"),
+    }
+)
 """Operations that change stored state: not executed from the page."""
+NEEDS_A_JOB = frozenset(
+    {
+        ("get", "/v1/jobs/{job_id}"),
+        ("get", "/v1/jobs/{job_id}/items/{n}"),
+        ("get", "/v1/jobs/{job_id}/results"),
+        ("get", "/v1/jobs/webhook-secret"),
+    }
+)
+"""Job operations that answer 404 without a job (or a webhook secret) that exists; tests/jobs
+runs them against real workers."""
 RENDER_TIMEOUT_MS = 60_000
 EXECUTE_TIMEOUT_MS = 120_000
 
@@ -78,7 +95,7 @@ def test_swagger_ui_renders_and_executes_every_example_offline(
 
     executed = []
     for operation in operations:
-        if (operation.method, operation.path) in DESTRUCTIVE:
+        if (operation.method, operation.path) in DESTRUCTIVE | NEEDS_A_JOB:
             continue
         block = page.locator(f"#operations-{operation.tag}-{operation.operation_id}")
         block.locator(".opblock-summary").first.click()
@@ -94,7 +111,7 @@ def test_swagger_ui_renders_and_executes_every_example_offline(
         executed.append(operation.name)
         block.locator(".opblock-summary").first.click()  # fold it again
     assert len(executed) == len(operations) - len(
-        [op for op in operations if (op.method, op.path) in DESTRUCTIVE]
+        [op for op in operations if (op.method, op.path) in DESTRUCTIVE | NEEDS_A_JOB]
     )
     assert not offline_page.page_errors, offline_page.page_errors
     assert not offline_page.blocked_by_policy, offline_page.blocked_by_policy

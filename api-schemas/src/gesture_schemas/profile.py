@@ -11,9 +11,9 @@ provenance: {source, citation, raise_count, blink_count}}`.
 
 from __future__ import annotations
 
-from typing import Any, Final, Literal
+from typing import Final, Literal
 
-from pydantic import Field, SerializerFunctionWrapHandler, model_serializer
+from pydantic import Field
 
 from gesture_schemas.base import ContractModel, DurationSeconds, Seconds
 from gesture_schemas.corpus import SPEAKER_ID_PATTERN
@@ -27,6 +27,10 @@ SEQUENCE_START = "^"
 
 Probability = float
 ConditionalTable = dict[str, dict[str, Probability]]
+
+
+def _is_none(value: object) -> bool:
+    return value is None
 
 
 class MeanStd(ContractModel):
@@ -156,17 +160,11 @@ class GestureProfile(ContractModel):
     gesture_db: tuple[GestureSample, ...] = Field(description="Every annotated gesture.")
     face: FaceStyle | None = Field(
         default=None,
+        # Absent, not null: a document without it serializes exactly as in 1.0.
+        exclude_if=_is_none,
         description=(
             "Contract 1.1: eyebrow raise frequency and amplitude and blink rate (paper §6), "
             "learned from a corpus face track or a demo constant; absent: the planner's neutral "
             "defaults."
         ),
     )
-
-    @model_serializer(mode="wrap")
-    def _omit_absent_face(self, handler: SerializerFunctionWrapHandler) -> dict[str, Any]:
-        # A profile without a face serializes exactly as in 1.0 (no null field).
-        data: dict[str, Any] = handler(self)
-        if self.face is None:
-            data.pop("face", None)
-        return data

@@ -13,13 +13,11 @@ blinks: [{start, duration_s, reason}]}`.
 
 from __future__ import annotations
 
-from typing import Any, Literal, Self
+from typing import Literal, Self
 
 from pydantic import (
     Field,
-    SerializerFunctionWrapHandler,
     field_validator,
-    model_serializer,
     model_validator,
 )
 
@@ -40,6 +38,10 @@ from gesture_schemas.speech import Word, check_words_ordered
 
 GESTURE_SCRIPT_VERSION = "1.1"
 _EPS = TIME_TOLERANCE_S
+
+
+def _is_none(value: object) -> bool:
+    return value is None
 
 
 class Generator(ContractModel):
@@ -322,19 +324,13 @@ class GestureScript(ContractModel):
     units: tuple[GestureUnit, ...] = Field(default=(), description="G-units in time order.")
     face: FacePlan | None = Field(
         default=None,
+        # Absent, not null: a document without it serializes exactly as in 1.0.
+        exclude_if=_is_none,
         description=(
             "Contract 1.1: eyebrow raises and blinks planned by NOVA (the animator adds the "
             "lip-sync from the words' phonemes). Absent: no face plan."
         ),
     )
-
-    @model_serializer(mode="wrap")
-    def _omit_absent_face(self, handler: SerializerFunctionWrapHandler) -> dict[str, Any]:
-        # A script without a face serializes exactly as in 1.0 (no null field).
-        data: dict[str, Any] = handler(self)
-        if self.face is None:
-            data.pop("face", None)
-        return data
 
     @model_validator(mode="after")
     def _consistent(self) -> Self:

@@ -11,15 +11,19 @@ Contract 1.1 (additive) lets a word carry its phonemes: `Word.phonemes` (a list 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any, Final, Literal, Self
+from typing import Final, Literal, Self
 
-from pydantic import Field, SerializerFunctionWrapHandler, model_serializer, model_validator
+from pydantic import Field, model_validator
 
 from gesture_schemas.base import TIME_TOLERANCE_S, ContractModel, Seconds, WordIndex
 from gesture_schemas.enums import InformationKind, MonologueLabel
 from gesture_schemas.phonemes import Phoneme, PhonemeSource, check_phonemes_in_word
 
 TAGGED_SPEECH_VERSION: Final = "1.1"
+
+
+def _is_none(value: object) -> bool:
+    return value is None
 
 
 class Word(ContractModel):
@@ -35,6 +39,8 @@ class Word(ContractModel):
     end: Seconds = Field(description="Word end time in seconds; end >= start.")
     phonemes: tuple[Phoneme, ...] | None = Field(
         default=None,
+        # Absent, not null: a document without it serializes exactly as in 1.0.
+        exclude_if=_is_none,
         min_length=1,
         max_length=64,
         description=(
@@ -44,6 +50,8 @@ class Word(ContractModel):
     )
     phoneme_source: PhonemeSource | None = Field(
         default=None,
+        # Absent, not null: a document without it serializes exactly as in 1.0.
+        exclude_if=_is_none,
         description=(
             "Contract 1.1: where the phonemes came from: 'vendor' (the TTS's own viseme or "
             "phoneme marks), 'espeak' (a local espeak-ng synthesis, its own events), 'g2p' "
@@ -51,15 +59,6 @@ class Word(ContractModel):
             "when phonemes are."
         ),
     )
-
-    @model_serializer(mode="wrap")
-    def _omit_absent_phonemes(self, handler: SerializerFunctionWrapHandler) -> dict[str, Any]:
-        # A word without phonemes serializes exactly as in 1.0 (no null fields).
-        data: dict[str, Any] = handler(self)
-        if self.phonemes is None:
-            data.pop("phonemes", None)
-            data.pop("phoneme_source", None)
-        return data
 
     @model_validator(mode="after")
     def _end_after_start(self) -> Self:

@@ -54,6 +54,10 @@ export async function dofCount(id: string): Promise<number> {
   if (error !== undefined) {
     throw new Error(error.detail);
   }
+  if (typeof data === "string") {
+    // The same route gives the character as a .vrm with ?format=vrm.
+    throw new Error("expected the JSON description, got a .vrm");
+  }
   const joints: string[] = data.skeleton.joints.map((joint) => joint.name);
   return data.skeleton.dof_count + joints.length * 0;
 }

@@ -15,8 +15,9 @@ from __future__ import annotations
 import hashlib
 import re
 from importlib.metadata import version
+from typing import Annotated
 
-from fastapi import APIRouter, Request
+from fastapi import APIRouter, Path, Request
 from fastapi.concurrency import run_in_threadpool
 from pydantic import BaseModel, ConfigDict, Field
 from starlette.datastructures import UploadFile
@@ -135,10 +136,16 @@ def _choose_id(store: AvatarStore, data: bytes, given: str | None) -> tuple[str,
                         "type": "object",
                         "required": ["avatar"],
                         "properties": {
-                            "avatar": {"type": "string", "format": "binary"},
+                            "avatar": {
+                                "type": "string",
+                                "format": "binary",
+                                "description": "A VRM 1.0 avatar (.vrm, a binary glTF with "
+                                "VRMC_vrm); GET /v1/characters/jl/vrm gives one to try.",
+                            },
                             "id": {"type": "string", "pattern": AVATAR_ID_PATTERN},
                         },
-                    }
+                    },
+                    "example": {"avatar": "jl.vrm", "id": "my-avatar"},
                 }
             },
         }
@@ -182,11 +189,19 @@ def character_vrm(store: AvatarStore, character_id: str) -> bytes:
     summary="The character as a VRM 1.0 avatar",
     response_class=Response,
     responses={
-        200: {"content": {VRM_MEDIA_TYPE: {}}, "description": "A .vrm (binary glTF)."},
+        200: {
+            "content": {VRM_MEDIA_TYPE: {"schema": {"type": "string", "format": "binary"}}},
+            "description": "A .vrm (binary glTF).",
+        },
         404: {"description": "Unknown character; `valid` lists the ids."},
     },
 )
-async def get_character_vrm(character_id: str, store: AvatarStoreDep) -> Response:
+async def get_character_vrm(
+    character_id: Annotated[
+        str, Path(description="A shipped character or an uploaded avatar.", examples=["jl"])
+    ],
+    store: AvatarStoreDep,
+) -> Response:
     data = await run_in_threadpool(character_vrm, store, character_id)
     return Response(
         content=data,

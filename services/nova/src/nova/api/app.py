@@ -94,6 +94,13 @@ TAGS: tuple[dict[str, str], ...] = (
         "category, whether the animator models it, and the handshapes NOVA may give it "
         "(§5.2.2). README: section *HTTP surface*.",
     },
+    {
+        "name": "jobs",
+        "description": "Batch jobs for many lines at once: submit /v1/animate (or /v1/scripts) "
+        "bodies as one job that Celery workers run, watch its progress, fetch one result or a "
+        "zip of all, cancel what has not run; Idempotency-Key and signed webhooks. README: "
+        "section *Batch jobs*.",
+    },
 )
 """NOVA's OpenAPI tags, in the order /docs shows them."""
 

@@ -11,9 +11,10 @@ job (200), the same key with another body 422, a key whose first request is stil
 from __future__ import annotations
 
 import hashlib
+import json
 from typing import Annotated, Any, Final
 
-from fastapi import APIRouter, Body, Header, Query, Request
+from fastapi import APIRouter, Body, Header, Path, Query, Request
 from fastapi.concurrency import run_in_threadpool
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 from starlette.responses import JSONResponse, Response, StreamingResponse
@@ -44,6 +45,36 @@ from service_common.errors import (
 )
 
 MAX_IDEMPOTENCY_KEY_CHARS: Final = 255
+JOB_ID: Final = Path(
+    description="The job's id, from the Location of POST /v1/jobs.",
+    examples=["9c8ea3b257765bb3c6cdea6e1fd2125c"],
+)
+ITEM_N: Final = Path(ge=0, description="The item's index in the job's items.", examples=[0])
+JOB_EXAMPLES: Final = {
+    "two-lines": {
+        "summary": "A clip and a script",
+        "value": {
+            "items": [
+                {
+                    "speaker": "jl",
+                    "seed": 1,
+                    "speech": {
+                        "format": "text",
+                        "language": "en",
+                        "document": "Good evening, everybody.",
+                    },
+                    "animation": {"mode": "kinematic", "format": "glb"},
+                },
+                {
+                    "output": "script",
+                    "speaker": "mr",
+                    "seed": 2,
+                    "speech": {"format": "text", "language": "de", "document": "Guten Abend."},
+                },
+            ]
+        },
+    }
+}
 ZIP_MEDIA_TYPE: Final = "application/zip"
 
 
@@ -119,7 +150,9 @@ def _item(n: int, raw: dict[str, Any]) -> SubmittedItem:
     speech, _ = tagged_speech_for(parsed.speech, prefix=f"/items/{n}/speech")
     return SubmittedItem(
         kind=output,
-        body_json=parsed.model_dump_json(exclude_unset=True),
+        # The body as the client sent it (checked above): the worker sends it to NOVA's route,
+        # which reads it exactly as a direct request.
+        body_json=json.dumps(body, ensure_ascii=False, separators=(",", ":")),
         speech_s=speech.duration,
     )
 
@@ -171,7 +204,7 @@ _PROBLEMS: dict[int | str, dict[str, Any]] = {
 )
 async def create_job(
     request: Request,
-    body: Annotated[JobRequest, Body()],
+    body: Annotated[JobRequest, Body(openapi_examples=JOB_EXAMPLES)],
     idempotency_key: Annotated[
         str | None, Header(alias="Idempotency-Key", max_length=MAX_IDEMPOTENCY_KEY_CHARS)
     ] = None,
@@ -250,7 +283,7 @@ async def webhook_secret(request: Request) -> WebhookSecret:
     responses=_PROBLEMS,
     summary="A job's state, counts, progress and items",
 )
-async def get_job(request: Request, job_id: str) -> JobResource:
+async def get_job(request: Request, job_id: Annotated[str, JOB_ID]) -> JobResource:
     try:
         view = await run_in_threadpool(_service(request).job, _owner(request), job_id)
     except JobError as error:
@@ -264,7 +297,7 @@ async def get_job(request: Request, job_id: str) -> JobResource:
     responses=_PROBLEMS,
     summary="Cancel what has not run (running items finish)",
 )
-async def cancel_job(request: Request, job_id: str) -> JobResource:
+async def cancel_job(request: Request, job_id: Annotated[str, JOB_ID]) -> JobResource:
     try:
         view = await run_in_threadpool(_service(request).cancel, _owner(request), job_id)
     except JobError as error:
@@ -283,7 +316,9 @@ async def cancel_job(request: Request, job_id: str) -> JobResource:
     },
     summary="One item's result, or its problem",
 )
-async def get_item(request: Request, job_id: str, n: int) -> Response:
+async def get_item(
+    request: Request, job_id: Annotated[str, JOB_ID], n: Annotated[int, ITEM_N]
+) -> Response:
     service = _service(request)
     try:
         item = await run_in_threadpool(service.item, _owner(request), job_id, n)
@@ -307,13 +342,13 @@ async def get_item(request: Request, job_id: str, n: int) -> Response:
     responses={
         200: {
             "description": "A zip of every succeeded item and manifest.json.",
-            "content": {ZIP_MEDIA_TYPE: {}},
+            "content": {ZIP_MEDIA_TYPE: {"schema": {"type": "string", "format": "binary"}}},
         },
         **_PROBLEMS,
     },
     summary="All results as a zip, with a manifest",
 )
-async def get_results(request: Request, job_id: str) -> StreamingResponse:
+async def get_results(request: Request, job_id: Annotated[str, JOB_ID]) -> StreamingResponse:
     try:
         archive = await run_in_threadpool(_service(request).results_zip, _owner(request), job_id)
     except JobError as error:
