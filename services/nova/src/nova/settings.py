@@ -9,6 +9,7 @@ from typing import Self
 from pydantic import AliasChoices, Field, field_validator, model_validator
 from pydantic_settings import SettingsConfigDict
 
+from nova.viewer.assets import default_three_dir
 from service_common.settings import ServiceSettings
 
 DEFAULT_ANIMATOR_URL = "http://127.0.0.1:8002"
@@ -27,8 +28,8 @@ def default_data_dir() -> Path:
 
 class NovaSettings(ServiceSettings):
     """`NOVA_HOST`, `NOVA_PORT`, `NOVA_MAX_BODY_BYTES`, `NOVA_MAX_UPLOAD_BYTES`, `NOVA_LOG_LEVEL`,
-    `NOVA_DATA_DIR`, `NOVA_PROFILE_DIR`, `NOVA_MAX_WORDS`, `NOVA_MAX_DURATION_S`; the animator's
-    URL is `ANIMATOR_URL` (or `NOVA_ANIMATOR_URL`)."""
+    `NOVA_DATA_DIR`, `NOVA_PROFILE_DIR`, `NOVA_MAX_WORDS`, `NOVA_MAX_DURATION_S`,
+    `NOVA_VIEWER_ASSETS_DIR`; the animator's URL is `ANIMATOR_URL` (or `NOVA_ANIMATOR_URL`)."""
 
     model_config = SettingsConfigDict(env_prefix="NOVA_", validate_by_name=True)
 
@@ -52,6 +53,11 @@ class NovaSettings(ServiceSettings):
         description="Largest corpus file that POST /v1/speakers and /v1/recreations import. "
         "At most `max_body_bytes`, which bounds the whole request and is checked first; default "
         "the smaller of `max_body_bytes` and the importer's own limit (20 MB).",
+    )
+    viewer_assets_dir: Path = Field(
+        default_factory=default_three_dir,
+        description="The npm package three (holding build/three.module.js and examples/jsm) "
+        "that the viewer at / serves; default the repository's node_modules/three.",
     )
     max_words: int = Field(default=5000, gt=0, description="Most words in one TaggedSpeech.")
     max_duration_s: float = Field(

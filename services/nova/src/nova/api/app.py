@@ -22,6 +22,7 @@ from nova.api import (
     routes_scripts,
     routes_speakers,
     routes_speech,
+    routes_viewer,
 )
 from nova.settings import NovaSettings
 from service_common.app_factory import build_app
@@ -34,12 +35,14 @@ ROUTERS: tuple[APIRouter, ...] = (
     routes_phonemes.router,
     routes_recreations.router,
     routes_animate.router,
+    routes_viewer.router,
 )
 """Every router NOVA serves, in the order they appear in /docs."""
 
 DESCRIPTION = (
     "NOVA plans gestures in a speaker's style from tagged speech (Neff, Kipp, Albrecht & Seidel, "
-    "ACM TOG 27(1), 2008, §4–§5). Every error is an RFC 9457 `application/problem+json`."
+    "ACM TOG 27(1), 2008, §4–§5). Every error is an RFC 9457 `application/problem+json`. "
+    "The [viewer](/) animates a line in the browser."
 )
 
 

@@ -1,0 +1,1 @@
+"""The browser viewer's static files (`static/`) and where three.js is found on disk."""
