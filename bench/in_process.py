@@ -25,7 +25,7 @@ PLANNING_TARGET_MS = 20.0
 FACE_OVERHEAD_TARGET_PERCENT = 10.0
 KINEMATIC_TARGET_MS = 50.0
 DYNAMIC_TARGET_S = 1.0
-DYNAMIC_RATIO_TARGET = 1.3
+DYNAMIC_RATIO_TARGET = 1.2
 KINEMATIC_FPS = 30
 KINEMATIC_CHARACTER = "jl"
 
@@ -83,7 +83,7 @@ def _bench_script() -> tuple[Any, str]:
     from gesture_tools.bench_support.planning import bench_analyzer, bench_profile
     from gesture_tools.evaluation.animatable import first_animatable_seeds
     from gesture_tools.synthetic.speech import bench_speech
-    from nova.planner.generate import generate_script
+    from nova.pipeline import generate_script
     from nova.planner.options import GenerationOptions
 
     profile, profile_name = bench_profile()

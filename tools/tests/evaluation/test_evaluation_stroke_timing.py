@@ -14,7 +14,7 @@ from gesture_tools.evaluation.stroke_timing import (
 )
 from gesture_tools.synthetic.profile import synthetic_profile
 from gesture_tools.synthetic.speech import bench_speech
-from nova.planner.generate import generate_script
+from nova.pipeline import generate_script
 from nova.speech import SpeechAnalyzer
 
 JOINTS = ("hips", "leftHand", "rightHand")

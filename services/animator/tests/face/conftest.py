@@ -8,8 +8,7 @@ from collections.abc import Callable
 import numpy as np
 import pytest
 
-from animator.character.mesh import body_mesh
-from animator.face.face_mesh import face_morph_targets
+from animator.character.mesh import body_mesh, face_morph_targets
 from animator.face.segments import PhonemeSegment
 from animator.quaternion import FloatArray
 

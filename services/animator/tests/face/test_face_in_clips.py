@@ -20,9 +20,9 @@ from animator.export.gltf import encode_glb
 from animator.export.json_clip import encode_json_clip
 from animator.face.coarticulation_data import coarticulation_tables
 from animator.face.face_shapes import face_shapes
-from animator.face.script_face import face_script
 from animator.motion.sampled import SampledMotion
 from animator.planning import realize_kinematic
+from animator.planning.script_face import face_script
 from animator.settings import AnimatorSettings
 from gesture_schemas import GestureScript
 from gesture_schemas.phonemes import phoneme_inventory

@@ -17,7 +17,7 @@ from gesture_schemas.script import GestureScript
 from gesture_schemas.speech import TaggedSpeech
 from nova.face import face_rules
 from nova.face.blinks import large_head_turns_s, phrase_boundaries_s
-from nova.planner.generate import generate_script
+from nova.pipeline import generate_script
 from nova.planner.options import GenerationOptions
 from nova.profile.shipped import shipped_profiles
 from nova.speech import SpeechAnalyzer

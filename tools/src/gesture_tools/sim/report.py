@@ -12,7 +12,9 @@ Measures, all on `SampledMotion`s so that kinematic and dynamic clips are measur
 * pendular overshoot of a wrist that comes to rest (how far it passes its final position).
 
 `python -m gesture_tools.sim.report [--character jl] [--script FILE]`, run from the repository root,
-prints the table for the contract's appendix script (or FILE).
+prints the table for the contract's appendix script (or FILE). `python -m
+gesture_tools.sim.effects_report [--tension T]` prints the effects and the stroke timing on NOVA's
+scripts for the evaluation texts, both speakers.
 """
 
 from __future__ import annotations
@@ -169,9 +171,10 @@ def movement_end_errors_s(motion: SampledMotion, script: GestureScript) -> Float
     speed = {
         side: np.linalg.norm(
             np.diff(positions[:, motion.skeleton.joint_index(f"{side}Hand")], axis=0), axis=-1
-        ) * motion.fps
+        )
+        * motion.fps
         for side in ("left", "right")
-    }  # fmt: skip
+    }
     by_hand = {
         Handedness.LH: speed["left"],
         Handedness.RH: speed["right"],
@@ -264,8 +267,9 @@ class QualityReport:
 
 
 def _errors(ends: Sequence[tuple[float, float | None]]) -> tuple[float, ...]:
-    return tuple((measured - scripted) if measured is not None else np.inf
-                 for scripted, measured in ends)  # fmt: skip
+    return tuple(
+        (measured - scripted) if measured is not None else np.inf for scripted, measured in ends
+    )
 
 
 def quality_report(
@@ -294,13 +298,17 @@ DEFAULT_SCRIPT: Final = Path("api-schemas/examples/gesture-script.appendix.json"
 
 def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m gesture_tools.sim.report")
-    parser.add_argument("--character", default="jl")
-    parser.add_argument("--script", type=Path, default=DEFAULT_SCRIPT,
-                        help=f"GestureScript JSON (default: {DEFAULT_SCRIPT})")  # fmt: skip
+    parser.add_argument("--character", default=None, help="jl for --script, default otherwise")
+    parser.add_argument(
+        "--script",
+        type=Path,
+        default=DEFAULT_SCRIPT,
+        help=f"GestureScript JSON (default: {DEFAULT_SCRIPT})",
+    )
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args(argv)
     script = GestureScript.model_validate_json(args.script.read_text("utf-8"))
-    print(quality_report(script, args.character, seed=args.seed).table())
+    print(quality_report(script, args.character or "jl", seed=args.seed).table())
     return 0
 
 

@@ -32,11 +32,10 @@ from typing import Any
 import numpy as np
 import pygltflib
 
-from animator.character.mesh import BodyMesh, body_mesh
+from animator.character.mesh import BodyMesh, body_mesh, face_morph_targets
 from animator.character.skeleton import Skeleton, load_skeleton
 from animator.export.frames import quaternions_to_gltf_xyzw, vectors_to_y_up
 from animator.export.gltf_morph import add_morph_targets, weights_channel
-from animator.face.face_mesh import face_morph_targets
 from animator.motion.sampled import SampledMotion
 from animator.quaternion import FloatArray
 

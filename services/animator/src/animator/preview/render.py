@@ -18,9 +18,8 @@ from typing import Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from animator.character.mesh import body_mesh
+from animator.character.mesh import body_mesh, face_morph_targets
 from animator.character.skinning import skin_vertices
-from animator.face.face_mesh import face_morph_targets
 from animator.motion.sampled import SampledMotion
 from animator.preview.osmesa import offscreen_renderer
 from animator.quaternion import FloatArray

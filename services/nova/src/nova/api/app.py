@@ -24,6 +24,7 @@ from nova.api import (
     routes_speech,
     routes_viewer,
 )
+from nova.api.problem_map import NOVA_PROBLEMS
 from nova.settings import NovaSettings
 from service_common.app_factory import build_app
 
@@ -69,4 +70,5 @@ def create_app(settings: NovaSettings | None = None) -> FastAPI:
         ready=not_ready,
         routers=ROUTERS,
         lifespan=lifespan,
+        problem_map=NOVA_PROBLEMS,
     )

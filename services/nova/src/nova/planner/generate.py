@@ -1,4 +1,4 @@
-"""NOVA generation (§5): TaggedSpeech + GestureProfile -> GestureScript.
+"""NOVA generation (§5): TaggedSpeech + GestureProfile -> a GenerationTrace (the plan).
 
 The four stages of §5 on the generation graph of §5.1, then head and body rotations (§5.3):
 
@@ -15,7 +15,8 @@ With `options.face == "plan"` the words first get their phonemes (`nova.phonetic
 the speech input, else G2P); the face plan (eyebrow raises, blinks) follows the rotations.
 
 Every random choice draws from one `numpy.random.Generator` seeded with `seed`, in this
-order: selection and handedness (only when sampling), unit planning, rotations, face.
+order: selection and handedness (only when sampling), unit planning, rotations, face. Writing
+the plan out as a GestureScript is `nova.script`'s; `nova.pipeline.generate_script` does both.
 """
 
 from __future__ import annotations
@@ -27,7 +28,7 @@ import numpy as np
 from gesture_schemas.face import FacePlan
 from gesture_schemas.lexemes import lexeme_registry
 from gesture_schemas.profile import GestureProfile
-from gesture_schemas.script import GestureScript, RotationEvent
+from gesture_schemas.script import RotationEvent
 from gesture_schemas.speech import TaggedSpeech
 from nova.face import face_rules, face_style, plan_face
 from nova.phonetics import with_phonemes
@@ -163,18 +164,3 @@ def plan(
         head_rotations=head,
         face=face,
     )
-
-
-def generate_script(
-    speech: TaggedSpeech,
-    profile: GestureProfile,
-    analyzer: Analyzer,
-    *,
-    seed: int,
-    options: GenerationOptions = DEFAULT_OPTIONS,
-) -> GestureScript:
-    """The GestureScript of `speech` in the style of `profile` (see `plan` for errors)."""
-    from nova.script.assemble import assemble_script
-
-    trace = plan(speech, profile, analyzer, seed=seed, options=options)
-    return assemble_script(trace, speaker=profile.speaker)
