@@ -151,3 +151,14 @@ def test_side_by_side_plays_jl_and_mr(run: tuple[dict[str, Any], httpx.Client]) 
     assert side["labels"] == [["jl", "jl"], ["mr", "mr"]]
     assert all(d > 5 for d in side["clips"])
     assert all(n > 0 for n in side["gestures"])
+
+
+def test_the_download_buttons_save_each_format(run: tuple[dict[str, Any], httpx.Client]) -> None:
+    downloads = run[0]["downloads"]
+    assert downloads["glb"]["name"] == "clip.glb"
+    assert downloads["glb"]["head"].startswith("glTF")
+    assert downloads["bvh"]["name"] == "clip.bvh"
+    assert downloads["bvh"]["head"].startswith("HIERARCHY")
+    assert downloads["json"]["head"].lstrip().startswith("{")
+    assert downloads["script"]["name"] == "script.json"
+    assert downloads["script"]["head"].lstrip().startswith("{")

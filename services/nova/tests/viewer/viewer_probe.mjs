@@ -2,7 +2,7 @@
 // what the page did, as JSON on stdout. The Python tests (test_viewer_in_chromium.py) assert.
 //   node viewer_probe.mjs NOVA_URL SCREENSHOT_PNG TEXT
 // Only NOVA_URL is contacted; a fresh user-data-dir per run; nothing is downloaded.
-import { mkdtempSync, rmSync } from "node:fs";
+import { mkdtempSync, readFileSync, rmSync } from "node:fs";
 import { tmpdir } from "node:os";
 import path from "node:path";
 import { createRequire } from "node:module";
@@ -97,6 +97,16 @@ try {
     await page.click("[data-testid=animate]");
     await waitState(["playing", "error"]);
     out.firstFrameWarmMs = await page.evaluate(() => window.viewer.firstFrameMs);
+    // Downloads: the first bytes of each saved file.
+    out.downloads = {};
+    for (const format of ["glb", "bvh", "json", "script"]) {
+      const [download] = await Promise.all([
+        page.waitForEvent("download", { timeout: STATE_TIMEOUT_MS }),
+        page.click(`#downloads [data-format=${format}]`),
+      ]);
+      const file = await download.path();
+      out.downloads[format] = { name: download.suggestedFilename(), head: readFileSync(file).subarray(0, 16).toString("latin1") };
+    }
   }
 
   // A bad request: an unknown speaker, crafted into the select.

@@ -225,7 +225,7 @@ function renderScript(scripts, duration_s) {
       }
       bar.addEventListener("click", () => viewer.seek(g.stroke ? g.stroke.end : g.start));
       lane.append(bar);
-      entries.push({ li, bar, start: g.start, end: g.end });
+      entries.push({ li, bar, start: g.start, end: g.end, trigger: p.trigger_words ?? "" });
     }
   }
   const cursor = document.createElement("div");
@@ -283,7 +283,7 @@ const viewer = {
     }
     // Markup has no word timings on the page: show the trigger words of the current gesture.
     const row = this.panel?.entries.find((e) => e.start <= t_s && t_s < e.end);
-    return row ? row.li.querySelector(".prov").textContent.match(/“([^”]*)”/)?.[1] ?? "" : "";
+    return row ? row.trigger : "";
   },
 
   play() {
