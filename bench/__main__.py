@@ -14,9 +14,11 @@ from collections.abc import Callable, Sequence
 from dataclasses import asdict
 from pathlib import Path
 
+from bench.avatars import avatar_figures
 from bench.figures import Figure, Missing, Row, render_table
 from bench.http_latency import latency_figures
 from bench.in_process import dynamic_figures, kinematic_figures, planning_figures
+from bench.jobs import job_figures
 from bench.machine import Machine, pinned_to_one_core
 
 
@@ -60,9 +62,11 @@ def main(argv: Sequence[str] | None = None) -> int:
             *_guarded("planning", planning_figures, 1 if smoke else 50),
             *_guarded("kinematic → .glb", kinematic_figures, 1 if smoke else 20),
             *_guarded("dynamic simulation", dynamic_figures, 1 if smoke else 3),
+            *_guarded("avatars", avatar_figures, 1 if smoke else 10),
         ]
     if not args.no_http:
         rows += _http_rows(1 if smoke else 20)
+        rows += _guarded("batch jobs", job_figures, 2 if smoke else 200)
     title = (
         f"{machine.header()}\n"
         f"in-process figures marked (1 core) ran pinned to CPU {core} (os.sched_setaffinity); "

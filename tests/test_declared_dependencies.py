@@ -17,8 +17,12 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 
-USED_WITHOUT_IMPORT = {"nova": {"python-multipart"}}
-"""Declared on purpose although never imported: FastAPI parses the corpus upload form with it."""
+USED_WITHOUT_IMPORT = {
+    # FastAPI's form parser; the batch jobs' Redis broker and PostgreSQL store drivers, which
+    # Celery and SQLAlchemy load by URL scheme.
+    "nova": {"python-multipart", "redis", "psycopg"},
+}
+"""Declared on purpose although never imported."""
 
 
 def _members() -> list[Path]:

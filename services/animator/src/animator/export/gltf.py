@@ -1,6 +1,6 @@
 """A `SampledMotion` as a binary glTF 2.0 file (.glb): the skinned body and one animation.
 
-Layout of the document (glTF is Y up, the asset faces +Z; `animator.export.frames`):
+Layout of the document (glTF is Y up, the asset faces +Z; `animator.frames`):
 
 * nodes 0..J-1 are the skeleton's joints, named with their VRM 1.0 humanoid bone names, in
   skeleton order, each child of its parent joint, with the rest offset (converted) as its
@@ -34,8 +34,8 @@ import pygltflib
 
 from animator.character.mesh import BodyMesh, body_mesh, face_morph_targets
 from animator.character.skeleton import Skeleton, load_skeleton
-from animator.export.frames import quaternions_to_gltf_xyzw, vectors_to_y_up
 from animator.export.gltf_morph import add_morph_targets, weights_channel
+from animator.frames import quaternions_to_gltf_xyzw, vectors_to_y_up
 from animator.motion.sampled import SampledMotion
 from animator.quaternion import FloatArray
 
@@ -339,3 +339,10 @@ def encode_glb(motion: SampledMotion) -> bytes:
             binary,
         )
     )
+
+
+def static_document() -> tuple[dict[str, Any], bytes]:
+    """The clip-independent document (skinned body, T-pose) and its binary buffer, for writers
+    that extend it (`animator.export.vrm`). The dict is shared: copy before changing it."""
+    static = _static_document()
+    return static.gltf, static.binary
