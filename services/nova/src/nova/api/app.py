@@ -23,6 +23,7 @@ from nova.api import (
     routes_scripts,
     routes_speakers,
     routes_speech,
+    routes_viewer,
 )
 from nova.api.problem_map import NOVA_PROBLEMS
 from nova.jobs.queue import make_celery
@@ -41,6 +42,7 @@ ROUTERS: tuple[APIRouter, ...] = (
     routes_recreations.router,
     routes_animate.router,
     routes_jobs.router,
+    routes_viewer.router,
 )
 """Every router NOVA serves, in the order they appear in /docs."""
 
@@ -48,7 +50,8 @@ DESCRIPTION = (
     "NOVA plans gestures in a speaker's style from tagged speech (Neff, Kipp, Albrecht & Seidel, "
     "ACM TOG 27(1), 2008, §4–§5). Every error is an RFC 9457 `application/problem+json`. "
     "Every operation below has a ready example: *Try it out*, then *Execute*. The same document "
-    "as ReDoc: [/redoc](/redoc); as JSON: [/openapi.json](/openapi.json)."
+    "as ReDoc: [/redoc](/redoc); as JSON: [/openapi.json](/openapi.json). The [viewer](/) "
+    "animates a line in the browser."
 )
 
 TAGS: tuple[dict[str, str], ...] = (
