@@ -180,20 +180,10 @@ def postgres_server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Postgr
         shutil.rmtree(directory, ignore_errors=True)
 
 
-@dataclass
-class Worker:
-    env: dict[str, str]
-    process: subprocess.Popen[bytes] | None = None
-    log: list[bytes] = field(default_factory=list)
+class ChildProcess:
+    """A child process the test may SIGKILL (a crash) or stop (SIGTERM, then SIGKILL)."""
 
-    def start(self) -> None:
-        self.process = subprocess.Popen(
-            [sys.executable, "-m", "nova.jobs.worker", "--loglevel", "WARNING"],
-            env=self.env,
-            cwd=REPO_ROOT,
-            stdout=subprocess.DEVNULL,
-            stderr=subprocess.DEVNULL,
-        )
+    process: subprocess.Popen[bytes] | None
 
     def kill(self) -> None:
         assert self.process is not None
@@ -213,7 +203,23 @@ class Worker:
 
 
 @dataclass
-class Service:
+class Worker(ChildProcess):
+    env: dict[str, str]
+    process: subprocess.Popen[bytes] | None = None
+    log: list[bytes] = field(default_factory=list)
+
+    def start(self) -> None:
+        self.process = subprocess.Popen(
+            [sys.executable, "-m", "nova.jobs.worker", "--loglevel", "WARNING"],
+            env=self.env,
+            cwd=REPO_ROOT,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
+
+
+@dataclass
+class Service(ChildProcess):
     """One service as `python -m service_common.serve FACTORY`, restartable on its port."""
 
     factory: str
@@ -243,22 +249,6 @@ class Service:
             return httpx.get(f"{self.url}/readyz", timeout=2, trust_env=False).status_code == 200
         except httpx.TransportError:
             return False
-
-    def kill(self) -> None:
-        assert self.process is not None
-        self.process.send_signal(signal.SIGKILL)
-        self.process.wait(timeout=10)
-        self.process = None
-
-    def stop(self) -> None:
-        if self.process is not None:
-            self.process.terminate()
-            try:
-                self.process.wait(timeout=20)
-            except subprocess.TimeoutExpired:
-                self.process.kill()
-                self.process.wait(timeout=10)
-            self.process = None
 
 
 @dataclass

@@ -198,7 +198,11 @@ def character_vrm(store: AvatarStore, character_id: str) -> bytes:
 )
 async def get_character_vrm(
     character_id: Annotated[
-        str, Path(description="A shipped character or an uploaded avatar.", examples=["jl"])
+        str,
+        Path(
+            description="A shipped character or an uploaded avatar.",
+            openapi_examples={"jl": {"summary": "The character of speaker JL", "value": "jl"}},
+        ),
     ],
     store: AvatarStoreDep,
 ) -> Response:

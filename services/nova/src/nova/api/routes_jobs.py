@@ -47,9 +47,15 @@ from service_common.errors import (
 MAX_IDEMPOTENCY_KEY_CHARS: Final = 255
 JOB_ID: Final = Path(
     description="The job's id, from the Location of POST /v1/jobs.",
-    examples=["9c8ea3b257765bb3c6cdea6e1fd2125c"],
+    openapi_examples={
+        "a-job": {"summary": "A job id", "value": "9c8ea3b257765bb3c6cdea6e1fd2125c"}
+    },
 )
-ITEM_N: Final = Path(ge=0, description="The item's index in the job's items.", examples=[0])
+ITEM_N: Final = Path(
+    ge=0,
+    description="The item's index in the job's items.",
+    openapi_examples={"first": {"summary": "The first item", "value": 0}},
+)
 JOB_EXAMPLES: Final = {
     "two-lines": {
         "summary": "A clip and a script",
