@@ -247,6 +247,7 @@ def test_the_webhook_is_signed_and_verifiable(
             secret = stack.client.get("/v1/jobs/webhook-secret").json()["secret"]
     finally:
         receiver.shutdown()
+        receiver.server_close()
     headers, body = _Receiver.received[0]
     assert secret == owner_secret("s3cret", "local")
     expected = signature(secret, int(headers[TIMESTAMP_HEADER]), body)
