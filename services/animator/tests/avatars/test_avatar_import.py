@@ -11,11 +11,13 @@ from typing import Any
 import numpy as np
 import pytest
 
+from animator.api.problem_map import ANIMATOR_PROBLEMS
 from animator.character.avatar import build_avatar
 from animator.character.character import load_character
 from animator.character.vrm_document import AvatarError, AvatarLimits
 from animator.export.vrm import encode_vrm
 from gesture_schemas.enums import Distance
+from service_common.problems import problem_kind
 
 LIMITS = AvatarLimits()
 
@@ -124,7 +126,7 @@ def test_missing_required_bones_are_named(make_vrm: Callable[..., bytes]) -> Non
     doc, _ = split(data)
     with pytest.raises(AvatarError) as caught:
         build_avatar(data, "armless", LIMITS)
-    assert caught.value.status == 422
+    assert problem_kind(caught.value, ANIMATOR_PROBLEMS).status == 422
     assert caught.value.extensions["missing_bones"] == ["spine", "leftLowerArm"]
     assert "spine, leftLowerArm" in caught.value.detail
     assert doc  # the file itself was a fine glTF

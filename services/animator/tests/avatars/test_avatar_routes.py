@@ -101,7 +101,10 @@ async def test_upload_builds_a_character_that_every_mode_and_format_animates(
             strict=True,
         )
     ]
-    assert max(gap) < 0.05  # MuJoCo tracks the avatar's own kinematic clip
+    # MuJoCo tracks the avatar's own kinematic clip: close on average, and never far. Not to
+    # the millimetre: the relaxed arms of the dynamic mode (§6.6) swing and lag by design.
+    assert float(np.mean(gap)) < 0.05
+    assert max(gap) < 0.15
 
 
 async def test_the_same_file_without_id_names_the_same_avatar(
