@@ -82,12 +82,15 @@ def docker_engine() -> Iterator[None]:
         dockerd = shutil.which("dockerd")
         if dockerd is None or os.geteuid() != 0:
             _skip_or_fail("no Docker engine answers and dockerd cannot be started (not root?)")
-        log = open(REPO_ROOT / ".dockerd-test.log", "wb")  # noqa: SIM115 - lives as long as dockerd
-        started = subprocess.Popen([str(dockerd)], stdout=log, stderr=subprocess.STDOUT)
+        # The child keeps its own descriptor for the log; ours is closed at once, so no
+        # unclosed file is left for the garbage collector (pytest makes that an error).
+        with open(REPO_ROOT / ".dockerd-test.log", "wb") as log:
+            started = subprocess.Popen([str(dockerd)], stdout=log, stderr=subprocess.STDOUT)
         deadline = time.monotonic() + 60
         while not _engine_answers():
             if started.poll() is not None or time.monotonic() > deadline:
                 started.kill()
+                started.wait(timeout=60)
                 _skip_or_fail("dockerd did not start: see .dockerd-test.log")
             time.sleep(1)
     try:
