@@ -140,10 +140,13 @@ def test_serves_both_then_stops_both_on_sigterm(launch, get) -> None:
         assert get(url.removesuffix("/docs") + "/readyz") == (200, b'{"status":"ok"}')
 
     pids = launched.child_pids()
-    assert pids.keys() == {"NOVA", "Animator"}
+    assert pids.keys() == {"NOVA", "Animator", "Worker"}
     nova_environment = Path(f"/proc/{pids['NOVA']}/environ").read_bytes().split(b"\0")
     animator_url = urls["Animator"].removesuffix("/docs")
     assert f"ANIMATOR_URL={animator_url}".encode() in nova_environment
+    worker_environment = Path(f"/proc/{pids['Worker']}/environ").read_bytes().split(b"\0")
+    nova_url = urls["NOVA"].removesuffix("/docs")
+    assert f"NOVA_URL={nova_url}".encode() in worker_environment
 
     launched.process.send_signal(signal.SIGTERM)
     assert launched.process.wait(timeout=EXIT_TIMEOUT_S) == 0
@@ -163,10 +166,19 @@ def test_a_service_that_dies_is_restarted_and_the_other_keeps_serving(launch, ge
         assert get(urls["NOVA"] + "/healthz")[0] == 200  # NOVA goes on serving
         time.sleep(0.2)
     assert alive(pids["NOVA"]) and launched.child_pids()["NOVA"] == pids["NOVA"]
+    assert alive(pids["Worker"]) and launched.child_pids()["Worker"] == pids["Worker"]
     while get(urls["Animator"] + "/readyz")[0] != 200:
         assert time.monotonic() < deadline
         time.sleep(0.5)
     assert any("restarting it in" in line["msg"] for line in launched.log())
+
+    os.kill(pids["Worker"], signal.SIGKILL)  # the batch-job worker is supervised the same way
+    while launched.child_pids()["Worker"] == pids["Worker"]:
+        assert time.monotonic() < deadline and launched.process.poll() is None
+        time.sleep(0.2)
+    assert alive(launched.child_pids()["Worker"])
+    assert launched.child_pids()["NOVA"] == pids["NOVA"] and alive(pids["NOVA"])
+    assert any("Worker exited" in line["msg"] for line in launched.log())
 
 
 def test_a_port_in_use_is_refused_with_what_to_change(launch) -> None:

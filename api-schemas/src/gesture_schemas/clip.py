@@ -3,13 +3,15 @@
 from __future__ import annotations
 
 from enum import StrEnum
-from typing import Literal
+from typing import Annotated, Literal
 
 from pydantic import Field
 
 from gesture_schemas.base import ContractModel
 from gesture_schemas.script import GestureScript
 
+MIN_TENSION_FACTOR = 0.25
+MAX_TENSION_FACTOR = 4.0
 MIN_FPS = 1
 MAX_FPS = 120
 DEFAULT_FPS = 30
@@ -30,6 +32,8 @@ class ClipFormat(StrEnum):
     JSON = "json"
     PNG = "png"
     MP4 = "mp4"
+    VRMA = "vrma"
+    """VRM Animation (glTF binary with `VRMC_vrm_animation` 1.0): plays on any VRM 1.0 avatar."""
 
 
 CLIP_MEDIA_TYPES: dict[ClipFormat, str] = {
@@ -38,6 +42,7 @@ CLIP_MEDIA_TYPES: dict[ClipFormat, str] = {
     ClipFormat.JSON: "application/json",
     ClipFormat.PNG: "image/png",
     ClipFormat.MP4: "video/mp4",
+    ClipFormat.VRMA: "model/gltf-binary",
 }
 """The content type the animator answers for each format."""
 
@@ -58,6 +63,13 @@ class AnimationOptions(ContractModel):
     seed: int | None = Field(
         default=None, ge=0, description="Seed for the animator's own random choices."
     )
+    camera: Literal["body", "face"] = Field(
+        default="body",
+        description=(
+            "Previews (png, mp4) only: 'body' frames the whole character, 'face' is a close-up "
+            "of the head that follows it (lip-sync, brows, blinks). Ignored by glb, bvh, json."
+        ),
+    )
     dynamic_timing: Literal["lag", "paper"] = Field(
         default="lag",
         description=(
@@ -65,6 +77,21 @@ class AnimationOptions(ContractModel):
             "strokes and preparations shortened with pauses inserted, progressives widened "
             "x1.6. 'lag' (beyond the paper, default): poses earlier by the character's measured "
             "tracking lag, no shortening. Ignored in mode 'kinematic'."
+        ),
+    )
+    tension: (
+        Literal["low", "medium", "high"]
+        | Annotated[float, Field(ge=MIN_TENSION_FACTOR, le=MAX_TENSION_FACTOR)]
+        | None
+    ) = Field(
+        default=None,
+        description=(
+            "Working tension of mode 'dynamic' (§6.6): 'low', 'medium' or 'high', or a factor "
+            f"in [{MIN_TENSION_FACTOR:g}, {MAX_TENSION_FACTOR:g}] on the character's tuned "
+            "tension. Preparations and holds run at it, strokes at the animation lexicon's "
+            "level of it (Table VI 'tension changes'), retractions and rests relaxed. Absent: "
+            "the character's default (the animator's data/gains/working_tension.json: 'medium' "
+            "for the shipped characters). Ignored in mode 'kinematic'."
         ),
     )
 

@@ -12,7 +12,7 @@ from bvh import Bvh
 from animator import quaternion as quat
 from animator.character.skeleton import load_skeleton
 from animator.export.bvh import BvhExportError, encode_bvh, euler_zxy_deg
-from animator.export.frames import vectors_to_y_up
+from animator.frames import vectors_to_y_up
 from animator.motion.sampled import SampledMotion
 from gesture_tools.synthetic.motion import demo_motion
 

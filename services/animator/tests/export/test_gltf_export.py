@@ -17,8 +17,8 @@ from animator import quaternion as quat
 from animator.character.mesh import body_mesh
 from animator.character.skeleton import load_skeleton
 from animator.character.skinning import skin_vertices
-from animator.export.frames import vectors_to_y_up
 from animator.export.gltf import GltfExportError, encode_glb
+from animator.frames import vectors_to_y_up
 from animator.motion.sampled import SampledMotion
 from gesture_tools.synthetic.motion import demo_motion
 

@@ -5,14 +5,15 @@ when `cors_origins` lists origins), API keys (and the cross-origin write check),
 limit, body limits (size, JSON nesting, pace), unhandled errors. CPU-bound work runs in the
 app's work lanes (`app.state.work_lanes`, `service_common.work_lanes`).
 
-Routes: `/healthz`, `/readyz`, `/metrics`, Swagger UI at `/docs`, OpenAPI at `/openapi.json`,
-then the service's routers. Every error is `application/problem+json`, and the OpenAPI document
-says so (`service_common.openapi`).
+Routes: `/healthz`, `/readyz`, `/metrics`, Swagger UI at `/docs` and ReDoc at `/redoc`
+(self-hosted, `service_common.docs`), OpenAPI at `/openapi.json`, then the service's routers.
+Every error is `application/problem+json`, and the OpenAPI document says so
+(`service_common.openapi`).
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from contextlib import AbstractAsyncContextManager
 from typing import Any
 
@@ -24,17 +25,28 @@ from service_common.access_log import AccessLogMiddleware
 from service_common.admission import InFlightLimitMiddleware, RouteGates
 from service_common.api_keys import ApiKeyMiddleware
 from service_common.body_limit import BodyLimitMiddleware
+from service_common.docs import docs_router
+from service_common.docs_assets import DocsAssets
 from service_common.health import ReadinessCheck, always_ready, health_router
 from service_common.host_allow_list import HostAllowListMiddleware
 from service_common.logging import configure_logging
 from service_common.metrics import HttpMetrics, MetricsMiddleware, metrics_router
 from service_common.openapi import document_problems
-from service_common.problems import UnhandledErrorMiddleware, install_problem_handlers
+from service_common.problems import ProblemMap, UnhandledErrorMiddleware, install_problem_handlers
 from service_common.request_id import RequestIdMiddleware
 from service_common.settings import ServiceSettings
 from service_common.work_lanes import LaneSpec, WorkLanes
 
 Lifespan = Callable[[FastAPI], AbstractAsyncContextManager[None]]
+
+OPERATIONS_TAG: dict[str, str] = {
+    "name": "operations",
+    "description": "Liveness (`/healthz`), readiness (`/readyz`) and Prometheus metrics "
+    "(`/metrics`), the same on both services, for probes and monitoring. Every error of every "
+    "route is an RFC 9457 `application/problem+json` body with a `detail` and the `request_id`. "
+    'README: section *HTTP surface* ("Both services also have").',
+}
+"""The tag of the shared operational routes (`service_common.health`, `.metrics`)."""
 
 
 class ServiceApp(FastAPI):
@@ -59,10 +71,13 @@ def build_app(
     ready: ReadinessCheck = always_ready,
     routers: Sequence[APIRouter] = (),
     lifespan: Lifespan | None = None,
+    problem_map: ProblemMap | None = None,
     configure_logs: bool = True,
     lanes: Sequence[LaneSpec] = (),
     extra_health: ReadinessCheck | None = None,
     route_gates: RouteGates | None = None,
+    body_limits_by_path: Mapping[str, int] | None = None,
+    tags: Sequence[Mapping[str, str]] = (),
 ) -> FastAPI:
     """Build a service app. Settings are stored at `app.state.settings`, metrics at
     `app.state.metrics` (see `metrics_registry`), the work lanes `lanes` at
@@ -70,6 +85,11 @@ def build_app(
     their body is read, see `service_common.admission`); `ready(app)` backs `/readyz`, and
     `extra_health(app)` names dependencies that are down without making the service unready
     (`degraded`).
+
+    `problem_map` says which problem each of the core's `DomainError` classes becomes.
+    `body_limits_by_path` raises (or lowers) the body limit of single routes, e.g. an upload.
+    `tags` name and describe the service's OpenAPI tags, in the order /docs shows them (the
+    `operations` tag of the shared routes comes last).
 
     `configure_logs` installs the JSON log handler at `settings.log_level` (the default; an
     embedding program that configures logging itself passes False).
@@ -96,9 +116,11 @@ def build_app(
         version=version,
         description=description,
         lifespan=lifespan,
-        docs_url="/docs",
+        # Served by `docs_router` from local files, not FastAPI's pages that load a CDN.
+        docs_url=None,
         redoc_url=None,
         openapi_url="/openapi.json",
+        openapi_tags=[dict(tag) for tag in tags] + [OPERATIONS_TAG],
         middleware=[
             Middleware(RequestIdMiddleware),
             Middleware(AccessLogMiddleware),
@@ -121,6 +143,7 @@ def build_app(
                 max_body_bytes=settings.max_body_bytes,
                 max_json_depth=settings.max_json_depth,
                 body_timeout_s=settings.body_timeout_s,
+                path_limits=body_limits_by_path,
             ),
             Middleware(UnhandledErrorMiddleware),
         ],
@@ -128,9 +151,17 @@ def build_app(
     app.state.settings = settings
     app.state.metrics = metrics
     app.state.work_lanes = WorkLanes(tuple(lanes), metrics.registry)
-    install_problem_handlers(app)
+    install_problem_handlers(app, problem_map)
     app.include_router(health_router(ready, extra_health))
     app.include_router(metrics_router())
+    app.include_router(
+        docs_router(
+            title=title,
+            openapi_url="/openapi.json",
+            assets=DocsAssets(settings.docs_assets_dir),
+            env_var=f"{settings.model_config.get('env_prefix', '')}DOCS_ASSETS_DIR".upper(),
+        )
+    )
     for router in routers:
         app.include_router(router)
     return app

@@ -17,6 +17,7 @@ that sends its body slowly (or stops) does not hold the connection; once the bod
 from __future__ import annotations
 
 import asyncio
+from collections.abc import Mapping
 
 from starlette.exceptions import HTTPException
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
@@ -70,7 +71,10 @@ _BODY_ERRORS = (BodyTooLargeError, JsonNestingError, BodyTimeoutError)
 
 class BodyLimitMiddleware:
     """Pure ASGI middleware enforcing `max_body_bytes`, `max_json_depth` and
-    `body_timeout_s` on every HTTP request body."""
+    `body_timeout_s` on every HTTP request body.
+
+    `path_limits` gives single routes (exact paths, e.g. an upload) a size limit of their own.
+    """
 
     def __init__(
         self,
@@ -78,11 +82,15 @@ class BodyLimitMiddleware:
         max_body_bytes: int = DEFAULT_MAX_BODY_BYTES,
         max_json_depth: int = DEFAULT_MAX_JSON_DEPTH,
         body_timeout_s: float | None = None,
+        path_limits: Mapping[str, int] | None = None,
     ) -> None:
-        if max_body_bytes <= 0:
-            raise ValueError(f"max_body_bytes must be positive, got {max_body_bytes}")
+        limits = dict(path_limits or {})
+        for limit in (max_body_bytes, *limits.values()):
+            if limit <= 0:
+                raise ValueError(f"body limits must be positive, got {limit}")
         self.app = app
         self.max_body_bytes = max_body_bytes
+        self.path_limits = limits
         self.max_json_depth = max_json_depth
         self.body_timeout_s = body_timeout_s
 
@@ -91,6 +99,7 @@ class BodyLimitMiddleware:
             await self.app(scope, receive, send)
             return
         path = scope["path"]
+        limit = self.path_limits.get(path, self.max_body_bytes)
         try:
             declared = _declared_length(scope)
         except ValueError:
@@ -99,8 +108,8 @@ class BodyLimitMiddleware:
             )
             await response(scope, receive, send)
             return
-        if declared is not None and declared > self.max_body_bytes:
-            error = BodyTooLargeError(self.max_body_bytes, declared)
+        if declared is not None and declared > limit:
+            error = BodyTooLargeError(limit, declared)
             await problem_response(413, error.detail, instance=path)(scope, receive, send)
             return
 
@@ -121,8 +130,8 @@ class BodyLimitMiddleware:
             if message["type"] == "http.request" and not body_complete:
                 chunk = message.get("body", b"")
                 received += len(chunk)
-                if received > self.max_body_bytes:
-                    raise BodyTooLargeError(self.max_body_bytes)
+                if received > limit:
+                    raise BodyTooLargeError(limit)
                 if scanner is not None:
                     try:
                         scanner.feed(chunk)

@@ -5,8 +5,10 @@ read and rewritten atomically under an exclusive `flock`, so every worker proces
 directory agrees. A store calls `claim(id, owner, size_bytes)` around its write: the claim
 refuses a resource of another owner (`NotOwnerError`, 403: neither `If-Match: *` nor a current
 ETag lets one key replace another key's profile) and a write that would take the owner past its
-quota (`QuotaExceededError`, 403), then records the new size once the write succeeded. NOVA's
-profiles use it; uploaded avatars can use it the same way (one ledger file per kind).
+quota (`QuotaExceededError`, 403), then records the new size once the write succeeded;
+`release(id, owner)` around a delete refuses another owner's resource and drops the record once
+the delete succeeded. NOVA's profiles and the animator's uploaded avatars use it (one ledger file
+per kind); the problems they become are in `service_common.problems.SHARED_PROBLEMS`.
 
 A resource without a record (stored before ownership existed) belongs to `unowned_owner`. The
 owner ids are opaque strings (`service_common.api_keys.request_owner`). Standard library only,
@@ -24,25 +26,25 @@ from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
-from service_common.errors import ServiceError
+from service_common.domain_errors import DomainError
 
 
-class NotOwnerError(ServiceError):
-    status = 403
-    title = "Not the owner"
+class NotOwnerError(DomainError):
+    """The resource belongs to another owner (403, `service_common.problems`)."""
 
 
-class QuotaExceededError(ServiceError):
-    status = 403
-    title = "Quota exceeded"
+class QuotaExceededError(DomainError):
+    """The write would take its owner past the quota (403); `limit` names the setting."""
 
 
 @dataclass(frozen=True)
 class Quota:
-    """The most one owner may store of one kind of resource."""
+    """The most one owner may store of one kind of resource; the settings' names, for errors."""
 
     max_count: int
     max_bytes: int
+    count_setting: str = "max_count"
+    bytes_setting: str = "max_bytes"
 
 
 @dataclass(frozen=True)
@@ -92,16 +94,40 @@ class OwnershipLedger:
             others = [h for k, h in ledger.items() if h.owner == owner and k != resource_id]
             count, used = len(others) + 1, sum(h.size_bytes for h in others) + size_bytes
             if count > self.quota.max_count or used > self.quota.max_bytes:
+                limit = (
+                    self.quota.count_setting
+                    if count > self.quota.max_count
+                    else self.quota.bytes_setting
+                )
                 raise QuotaExceededError(
                     f"Storing this {self.kind} would take this key to {count} {self.kind}s and "
                     f"{used} bytes; the quota is {self.quota.max_count} {self.kind}s and "
-                    f"{self.quota.max_bytes} bytes per key. Delete or replace one of yours.",
+                    f"{self.quota.max_bytes} bytes per key ({limit} is exceeded). Delete or "
+                    f"replace one of yours.",
+                    limit=limit,
                     max_count=self.quota.max_count,
                     max_bytes=self.quota.max_bytes,
                 )
             yield
             ledger[resource_id] = Holding(owner, size_bytes)
             self._write(ledger)
+
+    @contextlib.contextmanager
+    def release(self, resource_id: str, owner: str) -> Iterator[None]:
+        """Check `owner` may delete `resource_id`, let the caller delete it, then drop it."""
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        with self._locked():
+            ledger = self._read()
+            current = ledger.get(resource_id)
+            holder = current.owner if current is not None else self.unowned_owner
+            if holder != owner:
+                raise NotOwnerError(
+                    f"The {self.kind} {resource_id!r} belongs to another API key; only the key "
+                    "that created it can delete it."
+                )
+            yield
+            if ledger.pop(resource_id, None) is not None:
+                self._write(ledger)
 
     def _read(self) -> dict[str, Holding]:
         try:

@@ -14,6 +14,8 @@ from typing import Annotated, Literal
 from pydantic import Field, field_validator
 from pydantic_settings import BaseSettings, NoDecode, SettingsConfigDict
 
+from service_common.docs_assets import default_docs_assets_dir
+
 DEFAULT_MAX_BODY_BYTES = 2_000_000
 """Largest request body accepted unless a service's settings say otherwise."""
 DEFAULT_MAX_JSON_DEPTH = 64
@@ -108,6 +110,11 @@ class ServiceSettings(BaseSettings):
         default=(),
         description="Origins whose pages may call the API from a browser (CORS); empty: none. "
         "A write whose Origin is not listed is refused (403).",
+    )
+    docs_assets_dir: Path = Field(
+        default_factory=default_docs_assets_dir,
+        description="Folder with the npm packages swagger-ui-dist/ and redoc/ that /docs and "
+        "/redoc serve (default: the checkout's node_modules; a container image copies them).",
     )
 
     @field_validator("log_level", mode="before")

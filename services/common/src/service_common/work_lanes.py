@@ -28,7 +28,6 @@ import os
 import threading
 from collections.abc import Callable, Mapping
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass
 from typing import Any, TypeVar
 
 from prometheus_client import CollectorRegistry, Counter, Gauge
@@ -36,29 +35,21 @@ from starlette.requests import Request
 
 from service_common.cancellation import CancelToken, WorkCancelledError, cancellable
 from service_common.errors import ServiceError, ServiceUnavailableError
+from service_common.lane_spec import LaneSpec
 
 logger = logging.getLogger(__name__)
 
 T = TypeVar("T")
 
-
-@dataclass(frozen=True)
-class LaneSpec:
-    """How much of one kind of work a worker process runs and queues."""
-
-    name: str
-    threads: int
-    max_queued: int
-    retry_after_s: float = 1.0
-    nice: int = 0
-    """Added to the threads' CPU niceness (Linux: per thread): 10 lets other lanes go first."""
-
-    def __post_init__(self) -> None:
-        if self.threads < 1 or self.max_queued < 0 or not 0 <= self.nice <= 19:
-            raise ValueError(
-                f"lane {self.name!r}: threads >= 1, max_queued >= 0 and nice 0..19 are needed, "
-                f"got {self.threads}, {self.max_queued}, {self.nice}"
-            )
+__all__ = [
+    "ClientGoneError",
+    "LaneFullError",
+    "LaneMetrics",
+    "LaneSpec",
+    "WorkLane",
+    "WorkLanes",
+    "work_lane",
+]
 
 
 class LaneFullError(ServiceUnavailableError):

@@ -9,10 +9,10 @@ from typing import Self
 from pydantic import AliasChoices, Field, field_validator, model_validator
 from pydantic_settings import SettingsConfigDict
 
-from service_common.admission import RequestGate
+from nova.viewer.assets import default_three_dir
+from service_common.lane_spec import LaneSpec
 from service_common.ownership import Quota
 from service_common.settings import ServiceSettings, cpu_count
-from service_common.work_lanes import LaneSpec
 
 DEFAULT_ANIMATOR_URL = "http://127.0.0.1:8002"
 
@@ -30,10 +30,11 @@ def default_data_dir() -> Path:
 
 class NovaSettings(ServiceSettings):
     """`NOVA_HOST`, `NOVA_PORT`, `NOVA_MAX_BODY_BYTES`, `NOVA_MAX_UPLOAD_BYTES`, `NOVA_LOG_LEVEL`,
-    `NOVA_DATA_DIR`, `NOVA_PROFILE_DIR`, `NOVA_MAX_WORDS`, `NOVA_MAX_DURATION_S`, the work lanes'
-    `NOVA_LANE_THREADS`, `NOVA_PLAN_QUEUE`, `NOVA_BUILD_QUEUE`, the quotas
-    `NOVA_MAX_PROFILES_PER_KEY`, `NOVA_MAX_PROFILE_BYTES_PER_KEY`, and those of every service
-    (`service_common.settings`); the animator's URL is `ANIMATOR_URL` (or `NOVA_ANIMATOR_URL`)."""
+    `NOVA_DATA_DIR`, `NOVA_PROFILE_DIR`, `NOVA_MAX_WORDS`, `NOVA_MAX_DURATION_S`,
+    `NOVA_VIEWER_ASSETS_DIR`, the work lanes' `NOVA_LANE_THREADS`, `NOVA_PLAN_QUEUE`,
+    `NOVA_BUILD_QUEUE`, the quotas `NOVA_MAX_PROFILES_PER_KEY`, `NOVA_MAX_PROFILE_BYTES_PER_KEY`,
+    and those of every service (`service_common.settings`); the animator's URL is `ANIMATOR_URL`
+    (or `NOVA_ANIMATOR_URL`)."""
 
     model_config = SettingsConfigDict(env_prefix="NOVA_", validate_by_name=True)
 
@@ -61,6 +62,11 @@ class NovaSettings(ServiceSettings):
         description="Largest corpus file that POST /v1/speakers and /v1/recreations import. "
         "At most `max_body_bytes`, which bounds the whole request and is checked first; default "
         "the smaller of `max_body_bytes` and the importer's own limit (20 MB).",
+    )
+    viewer_assets_dir: Path = Field(
+        default_factory=default_three_dir,
+        description="The npm package three (holding build/three.module.js and examples/jsm) "
+        "that the viewer at / serves; default the repository's node_modules/three.",
     )
     max_words: int = Field(default=5000, gt=0, description="Most words in one TaggedSpeech.")
     max_duration_s: float = Field(
@@ -102,9 +108,10 @@ class NovaSettings(ServiceSettings):
             LaneSpec("build", 1, self.build_queue, retry_after_s=5.0),
         )
 
-    def animate_gate(self) -> RequestGate:
+    def animate_limit(self) -> int:
+        """`POST /v1/animate` requests one worker serves at once (`animate_in_flight`)."""
         threads = self.lane_threads or max(1, cpu_count() // self.workers)
-        return RequestGate("animate", self.animate_in_flight or threads + self.plan_queue)
+        return self.animate_in_flight or threads + self.plan_queue
 
     def profile_quota(self) -> Quota:
         return Quota(self.max_profiles_per_key, self.max_profile_bytes_per_key)

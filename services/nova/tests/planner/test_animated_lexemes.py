@@ -6,7 +6,7 @@ import pytest
 
 from gesture_schemas.lexemes import lexeme_registry
 from gesture_tools.synthetic.speech import bench_speech
-from nova.planner.generate import generate_script
+from nova.pipeline import generate_script
 from nova.planner.options import GenerationOptions
 from nova.profile.shipped import shipped_profiles
 from nova.speech import SpeechAnalyzer

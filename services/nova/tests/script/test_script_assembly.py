@@ -11,10 +11,12 @@ import pytest
 
 from gesture_schemas.script import GestureScript
 from gesture_schemas.text_form import parse_text_script, render_text_script
+from gesture_tools.synthetic.lookup_analyzer import LookupAnalyzer
 from gesture_tools.synthetic.profile import synthetic_profile
 from gesture_tools.synthetic.speech import BENCH_PHRASES, bench_speech
-from nova.planner.generate import generate_script, plan
-from nova.planner.lookup_analyzer import LookupAnalyzer
+from nova.phonetics import with_phonemes
+from nova.pipeline import generate_script
+from nova.planner.generate import plan
 from nova.planner.options import GenerationOptions
 from nova.script.assemble import assemble_script
 from nova.script.seed import MAX_SEED, canonical_request_json, request_seed
@@ -28,13 +30,14 @@ def test_generator_names_nova_its_version_and_the_seed(small_profile) -> None:
     assert script.generator.version == version("nova")
     assert script.generator.seed == 42
     assert script.speaker == small_profile.speaker and script.language == "en"
-    assert script.words == bench_speech().words and script.timing_source == "estimated"
+    assert script.words == with_phonemes(bench_speech()).words
+    assert script.timing_source == "estimated"
 
 
 def test_every_gesture_says_why_it_exists(small_profile) -> None:
     speech = bench_speech()
     trace = plan(speech, small_profile, ANALYZER, seed=5)
-    script = assemble_script(trace, speech, speaker="fixture")
+    script = assemble_script(trace, speaker="fixture")
     planned = [g for unit in trace.units for g in unit.gestures]
     assert script.gestures()
     for gesture, p in zip(script.gestures(), planned, strict=True):

@@ -1,13 +1,16 @@
 """One evaluation run: scripts for every text, speaker and seed; style, fidelity and timing.
 
-Scripts are generated in this process with NOVA's planner (`generate_script`, the function
-`POST /v1/scripts` calls), with `selection="sample"` so that seeds give different gesture
-sequences. The timing part posts a subset of them to the animator's `POST /v1/clips` as JSON
-clips (kinematic and dynamic) and measures the stroke ends in the wrist motion
-(`stroke_timing`): per text and speaker, the first `timing_seeds` seeds whose scripts use only
-animated lexemes (`animatable`; the others the animator refuses, and they are counted). The
-animator runs as a real service: at `animator_url`, or started for the run with the launcher
-(`launched`).
+The profiles are built from the build part of each demo corpus (`study`), never the shipped
+ones, and the study's observer learns each speaker from the held-out part. The
+profile-likelihood classifier (`style_model`) scores the same scripts with the profiles that
+generated them: an upper bound, printed apart from the study. Scripts are generated in this
+process with NOVA's planner (`generate_script`, the function `POST /v1/scripts` calls), with
+`selection="sample"` so that seeds give different gesture sequences. The timing part posts a
+subset of them to the animator's `POST /v1/clips` as JSON clips (kinematic and dynamic) and
+measures the stroke ends in the wrist motion (`stroke_timing`): per text and speaker, the first
+`timing_seeds` seeds whose scripts use only animated lexemes (`animatable`; the others the
+animator refuses, and they are counted). The animator runs as a real service: at
+`animator_url`, or started for the run with the launcher (`launched`).
 """
 
 from __future__ import annotations
@@ -32,18 +35,16 @@ from gesture_tools.evaluation.recognizability import (
     Recognizability,
     recognizability,
 )
-from gesture_tools.evaluation.stroke_timing import (
-    StrokeTimingErrors,
-    marker_errors,
-    stroke_end_errors,
-)
+from gesture_tools.evaluation.stroke_timing import StrokeTimingErrors, stroke_end_errors
+from gesture_tools.evaluation.study import SpeakerSplit, StudyFigures, script_study, split_speakers
 from gesture_tools.evaluation.style_model import ScriptFeatures, StyleModel
 from gesture_tools.evaluation.texts import EvaluationText, load_texts
 from gesture_tools.evaluation.timing_summary import TimingSummary, summarize
 from gesture_tools.launch.launched import launched_services
+from nova.pipeline import generate_script
 from nova.planner.analysis import Analyzer
-from nova.planner.generate import generate_script
 from nova.planner.options import GenerationOptions
+from nova.speech import SpeechAnalyzer
 
 MODES = ("kinematic", "dynamic")
 CLIP_TIMEOUT_S = 600.0
@@ -62,6 +63,8 @@ class EvaluationConfig:
     timing_seeds: int = 1
     timing_fps: int = 60
     modes: tuple[str, ...] = MODES
+    dynamic_timing: Literal["lag", "paper"] = "lag"
+    """The dynamic clips' timing compensation (ClipRequest.dynamic_timing; "paper" is §6.6's)."""
     animator_url: str | None = None
     """A running animator; None starts both services with the launcher for the run."""
 
@@ -82,7 +85,11 @@ class GeneratedScript:
 class EvaluationResult:
     config: EvaluationConfig
     texts: tuple[EvaluationText, ...]
+    study: StudyFigures
+    """§7.1's tests by the observer that learned from held-out re-creations."""
+    splits: tuple[SpeakerSplit, ...]
     recognizability: Recognizability
+    """The profile-likelihood classifier's figures: an upper bound (module docstring)."""
     fidelity: tuple[Fidelity, ...]
     timing: tuple[TimingSummary, ...]
     timing_unavailable: Mapping[str, str] = field(default_factory=dict)
@@ -112,11 +119,14 @@ def generate_all(
     ]
 
 
+def labelled(generated: Sequence[GeneratedScript]) -> list[LabelledScript]:
+    return [LabelledScript(g.speaker, g.trial, ScriptFeatures.of(g.script)) for g in generated]
+
+
 def style_figures(
     generated: Sequence[GeneratedScript], profiles: Mapping[str, GestureProfile]
 ) -> tuple[Recognizability, tuple[Fidelity, ...]]:
     models = {speaker: StyleModel.of(profile) for speaker, profile in profiles.items()}
-    labelled = [LabelledScript(g.speaker, g.trial, ScriptFeatures.of(g.script)) for g in generated]
     figures = []
     for speaker, profile in profiles.items():
         own = [g for g in generated if g.speaker == speaker]
@@ -129,7 +139,7 @@ def style_figures(
                 others,
             )
         )
-    return recognizability(labelled, models), tuple(figures)
+    return recognizability(labelled(generated), models), tuple(figures)
 
 
 class ClipUnavailableError(EvaluationError):
@@ -137,7 +147,11 @@ class ClipUnavailableError(EvaluationError):
 
 
 def fetch_clip(
-    client: httpx.Client, script: GestureScript, mode: str, fps: int
+    client: httpx.Client,
+    script: GestureScript,
+    mode: str,
+    fps: int,
+    dynamic_timing: Literal["lag", "paper"] = "lag",
 ) -> dict[str, object]:
     """The animator's JSON clip document of `script` (`POST /v1/clips`, format json)."""
     request = {
@@ -147,6 +161,7 @@ def fetch_clip(
         "fps": fps,
         "character": TIMING_CHARACTER,
         "seed": 0,
+        "dynamic_timing": dynamic_timing,
     }
     response = client.post("/v1/clips", json=request)
     if response.status_code != 200:
@@ -161,20 +176,14 @@ def fetch_clip(
     return document
 
 
-def clip_timing(
-    script: GestureScript, document: Mapping[str, object]
-) -> tuple[StrokeTimingErrors, list[float]]:
+def clip_timing(script: GestureScript, document: Mapping[str, object]) -> StrokeTimingErrors:
+    """Stroke-end errors measured in the clip's wrist motion (the markers are not used: the
+    animator copies them from the script, so comparing them with it could not fail)."""
     positions = np.asarray(document["world_positions_m"], dtype=np.float64)
     skeleton = document["skeleton"]
     assert isinstance(skeleton, dict)
     fps = float(document["fps"])  # type: ignore[arg-type]
-    markers = [
-        float(m["time_s"])
-        for m in document.get("markers", [])  # type: ignore[attr-defined]
-        if m.get("kind") == "stroke-end"
-    ]
-    errors = stroke_end_errors(script, positions, skeleton["joint_names"], fps)
-    return errors, [float(x) for x in marker_errors(script, markers)]
+    return stroke_end_errors(script, positions, skeleton["joint_names"], fps)
 
 
 def timing_figures(
@@ -184,18 +193,17 @@ def timing_figures(
     summaries, unavailable = [], {}
     with httpx.Client(base_url=animator_url, timeout=CLIP_TIMEOUT_S, trust_env=False) as client:
         for mode in config.modes:
-            clips, markers = [], []
+            clips = []
             try:
                 for g in chosen:
-                    errors, marker_errs = clip_timing(
-                        g.script, fetch_clip(client, g.script, mode, config.timing_fps)
+                    document = fetch_clip(
+                        client, g.script, mode, config.timing_fps, config.dynamic_timing
                     )
-                    clips.append(errors)
-                    markers += marker_errs
+                    clips.append(clip_timing(g.script, document))
             except ClipUnavailableError as error:
                 unavailable[mode] = str(error)
                 continue
-            summaries.append(summarize(mode, clips, markers))
+            summaries.append(summarize(mode, clips))
     return tuple(summaries), unavailable
 
 
@@ -224,15 +232,17 @@ def _animator(config: EvaluationConfig) -> Iterator[str]:
 
 def run(
     config: EvaluationConfig,
-    profiles: Mapping[str, GestureProfile],
-    analyzer: Analyzer,
+    analyzer: SpeechAnalyzer,
     *,
     timing: bool = True,
 ) -> EvaluationResult:
     """The whole evaluation (module docstring)."""
     texts = load_texts(config.speech_dir)
+    splits = split_speakers(config.speakers, analyzer)
+    profiles = {s.speaker: s.profile for s in splits}
     options = GenerationOptions(selection=config.selection)
     generated = generate_all(texts, profiles, analyzer, config.seeds, options)
+    study = script_study(splits, labelled(generated))
     recognition, figures = style_figures(generated, profiles)
     summaries: tuple[TimingSummary, ...] = ()
     unavailable: dict[str, str] = {}
@@ -246,5 +256,13 @@ def run(
         for speaker in profiles
     }
     return EvaluationResult(
-        config, texts, recognition, figures, summaries, unavailable, not_animatable
+        config,
+        texts,
+        study,
+        splits,
+        recognition,
+        figures,
+        summaries,
+        unavailable,
+        not_animatable,
     )

@@ -29,13 +29,21 @@ from fastapi.concurrency import run_in_threadpool
 from pydantic import ValidationError
 from starlette.responses import Response
 
-from animator.api.examples import CLIP_EXAMPLES
-from animator.character.character import Character, UnknownCharacterError, load_character
+from animator.api.character_lookup import (
+    AvatarStoreDep,
+    FoundCharacter,
+    UnknownCharacterIdError,
+    find_character,
+)
+from animator.api.examples import CLIP_EXAMPLES, CUP_TEXT_SCRIPT
+from animator.character.avatar_store import AvatarStore
+from animator.character.character import Character
 from animator.export.clip_formats import FILE_EXTENSIONS, encode_clip
 from animator.motion.sampled import SampledMotion
 from animator.planning import realize_kinematic
 from animator.settings import AnimatorSettings
 from animator.sim import realize_dynamic
+from animator.sim.characters import register_avatar
 from gesture_schemas import (
     CLIP_MEDIA_TYPES,
     DEFAULT_FPS,
@@ -54,6 +62,7 @@ from gesture_schemas import (
 )
 from gesture_schemas.text_form import parse_text_script
 from service_common.errors import BadRequestError, ServiceError, UnprocessableError
+from service_common.openapi_media import CONTENT_DISPOSITION_HEADER, clip_content
 from service_common.problems import field_errors
 from service_common.work_lanes import work_lane
 
@@ -298,15 +307,18 @@ def _check_lexemes(parsed: _ParsedRequest) -> None:
         )
 
 
-def _character(parsed: _ParsedRequest) -> Character:
+def _character(parsed: _ParsedRequest, store: AvatarStore) -> FoundCharacter:
     try:
-        return load_character(parsed.options.character)
-    except UnknownCharacterError as error:
+        found = find_character(store, parsed.options.character)
+    except UnknownCharacterIdError as error:
         raise UnprocessableError(
             error.detail,
             errors=[FieldError(pointer=f"{parsed.option_pointer}/character", detail=error.detail)],
             valid=error.extensions.get("valid", []),
         ) from None
+    if found.avatar is not None and parsed.options.mode is RealizationMode.DYNAMIC:
+        register_avatar(found.character)  # its MuJoCo model, for the dynamic realizer
+    return found
 
 
 def _seed(parsed: _ParsedRequest) -> int:
@@ -316,6 +328,17 @@ def _seed(parsed: _ParsedRequest) -> int:
     return int.from_bytes(hashlib.sha256(parsed.identity).digest()[:8], "big") >> 1
 
 
+def _tension_query(value: str | None) -> str | float | None:
+    """A `tension` query value: a level as given, anything that reads as a number as a float
+    (ClipRequest validates both and names what is allowed)."""
+    if value is None:
+        return None
+    try:
+        return float(value)
+    except ValueError:
+        return value
+
+
 def _safe_filename_part(text: str) -> str:
     return re.sub(r"[^A-Za-z0-9_.-]+", "_", text).strip("._") or "clip"
 
@@ -323,21 +346,25 @@ def _safe_filename_part(text: str) -> str:
 def _realize_and_encode(
     realize: Realizer,
     script: GestureScript,
-    character: Character,
+    found: FoundCharacter,
     options: AnimationOptions,
     seed: int,
 ) -> bytes:
-    extra = (
-        {"compensation": options.dynamic_timing} if options.mode is RealizationMode.DYNAMIC else {}
+    character: Character = found.character
+    extra: dict[str, Any] = (
+        {"compensation": options.dynamic_timing, "tension": options.tension}
+        if options.mode is RealizationMode.DYNAMIC
+        else {}
     )
     motion = realize(script, character, fps=options.fps, seed=seed, **extra)
-    return encode_clip(motion, options.format)
+    return encode_clip(motion, options.format, options.camera, found.avatar)
 
 
 _CLIP_RESPONSES: dict[int | str, dict[str, Any]] = {
     200: {
         "description": "The clip, as a file to save (Content-Disposition: attachment).",
-        "content": {media: {} for media in CLIP_MEDIA_TYPES.values()},
+        "content": clip_content(),
+        "headers": {"Content-Disposition": CONTENT_DISPOSITION_HEADER},
     },
     400: {"description": "Malformed JSON (or nested too deep), or query options with JSON."},
     401: {"description": "An API key is required (setting api_keys) and none or a wrong one came."},
@@ -351,10 +378,7 @@ _REQUEST_BODY = {
         "required": True,
         "content": {
             JSON_MEDIA_TYPE: {
-                "schema": {
-                    "type": "object",
-                    "description": "A ClipRequest (api-schemas/json/clip-request.schema.json).",
-                },
+                "schema": ClipRequest.model_json_schema(),
                 "examples": CLIP_EXAMPLES,
             },
             TEXT_FORM_MEDIA_TYPE: {
@@ -362,7 +386,8 @@ _REQUEST_BODY = {
                     "type": "string",
                     "description": "A gesture script in the paper's text form (appendix); "
                     "options as query parameters.",
-                }
+                },
+                "example": CUP_TEXT_SCRIPT,
             },
         },
     }
@@ -379,6 +404,7 @@ _REQUEST_BODY = {
 async def create_clip(
     request: Request,
     realizers: Annotated[Realizers, Depends(get_realizers)],
+    store: AvatarStoreDep,
     mode: Annotated[RealizationMode | None, Query(description="Text form only.")] = None,
     format: Annotated[ClipFormat | None, Query(description="Text form only.")] = None,
     fps: Annotated[
@@ -391,6 +417,13 @@ async def create_clip(
     dynamic_timing: Annotated[
         Literal["lag", "paper"] | None, Query(description="Text form only; lag.")
     ] = None,
+    camera: Annotated[
+        Literal["body", "face"] | None, Query(description="Text form only; body.")
+    ] = None,
+    tension: Annotated[
+        str | None,
+        Query(description="Text form only: low, medium, high or a factor; the character's."),
+    ] = None,
 ) -> Response:
     media_type = request.headers.get("content-type", "").split(";", 1)[0].strip().lower()
     query_options = {
@@ -400,6 +433,8 @@ async def create_clip(
         "character": character,
         "seed": seed,
         "dynamic_timing": dynamic_timing,
+        "camera": camera,
+        "tension": _tension_query(tension),
     }
     body = await request.body()
     if media_type == JSON_MEDIA_TYPE or (
@@ -417,7 +452,7 @@ async def create_clip(
     realize = realizers.get(parsed.options.mode)
     _check_length(parsed, request.app.state.settings)
     _check_lexemes(parsed)
-    character_model = await run_in_threadpool(_character, parsed)
+    character_model = await run_in_threadpool(_character, parsed, store)
     lane = work_lane(request, lane_of(parsed.options))
     content = await lane.run(
         request,

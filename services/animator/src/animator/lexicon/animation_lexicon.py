@@ -27,7 +27,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_valida
 from animator.character.character import PostureFile
 from animator.character.posture import Posture
 from gesture_schemas.lexemes import lexeme_registry
-from service_common.errors import NotFoundError, ServiceError
+from service_common.domain_errors import DomainError
 
 
 class Tension(IntEnum):
@@ -38,14 +38,11 @@ class Tension(IntEnum):
     HIGH = 2
 
 
-class LexiconError(ServiceError):
+class LexiconError(DomainError):
     """Root of the animation lexicon errors."""
 
-    status = 500
-    title = "Animation Lexicon Error"
 
-
-class UnknownLexemeError(NotFoundError, LexiconError):
+class UnknownLexemeError(LexiconError):
     """The lexeme has no animation lexicon entry; `valid` lists the animated lexemes."""
 
     def __init__(self, name: str, valid: tuple[str, ...]) -> None:
@@ -100,9 +97,15 @@ class AfterStrokePose:
     @property
     def is_zero(self) -> bool:
         return not any(
-            (self.vertical_m, self.horizontal_m, self.forearm_rotation_rad,
-             self.wrist_flexion_rad, self.wrist_deviation_rad, self.elbow_bend_rad)
-        )  # fmt: skip
+            (
+                self.vertical_m,
+                self.horizontal_m,
+                self.forearm_rotation_rad,
+                self.wrist_flexion_rad,
+                self.wrist_deviation_rad,
+                self.elbow_bend_rad,
+            )
+        )
 
 
 @dataclass(frozen=True)
@@ -178,7 +181,13 @@ class AnimationLexicon:
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    """Authored data: strict types (no "false" for a bool), frozen, unknown keys refused.
+
+    Validated from JSON text (`model_validate_json`), where strict mode still reads an array
+    as a tuple and an integer as a float.
+    """
+
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True)
 
 
 def _unit3(v: tuple[float, float, float] | None, where: str) -> tuple[float, float, float] | None:
@@ -371,14 +380,14 @@ def load_animation_lexicon(layers: tuple[str, ...] = ("base",)) -> AnimationLexi
             f"{', '.join(missing)}"
         )
     try:
-        defaults = _DefaultsFile.model_validate(defaults_raw)
+        defaults = _DefaultsFile.model_validate_json(json.dumps(defaults_raw))
     except ValidationError as exc:
         raise LexiconDataError(f"lexicon defaults of {'+'.join(layers)}: {exc}") from exc
     entries: dict[str, LexemeAnimation] = {}
     for name in animated:
         try:
             entries[name] = _build_entry(
-                name, _EntryFile.model_validate(entries_raw[name]), defaults
+                name, _EntryFile.model_validate_json(json.dumps(entries_raw[name])), defaults
             )
         except (ValidationError, ValueError) as exc:
             raise LexiconDataError(f"lexicon {'+'.join(layers)} entry {name!r}: {exc}") from exc

@@ -164,10 +164,12 @@ class MotionTracks:
         chest = skeleton.joints[skeleton.joint_index("chest")]
         neck = skeleton.joints[skeleton.joint_index("neck")]
         slices = skeleton.dof_slices()
-        r_spine = root_rot @ hinge_chain(np.array([d.axis for d in spine.dofs]),
-                                         total[:, slices["spine"]])  # fmt: skip
-        r_chest = r_spine @ hinge_chain(np.array([d.axis for d in chest.dofs]),
-                                        total[:, slices["chest"]])  # fmt: skip
+        r_spine = root_rot @ hinge_chain(
+            np.array([d.axis for d in spine.dofs]), total[:, slices["spine"]]
+        )
+        r_chest = r_spine @ hinge_chain(
+            np.array([d.axis for d in chest.dofs]), total[:, slices["chest"]]
+        )
         neck_w = (
             root_pos
             + root_rot @ np.array(spine.offset_m)
@@ -228,13 +230,15 @@ class MotionTracks:
 
     def sample(self, fps: int) -> SampledMotion:
         """The motion at `fps` frames per second (all frames at once)."""
-        local, root = self.pose_at(self.frame_times(fps))
+        times = self.frame_times(fps)
+        local, root = self.pose_at(times)
         return SampledMotion(
             skeleton=self.character.skeleton,
             fps=fps,
             local_rotations=local,
             root_position_w=root,
             markers=self.markers,
+            gaze_target_w=np.ascontiguousarray(self.gaze.sample(times).T),
         )
 
     def desired_angles(self, fps: int) -> DesiredAngles:

@@ -7,6 +7,9 @@ else the packaged `SpeechAnalyzer` (the one profiles are built with, §4.2).
 Errors: contract validation 422 (with JSON pointers), more words or a longer speech than the
 settings allow 413, unknown speaker 404 (listing the known ones), unsupported language 422
 (listing the supported ones), an `Accept` that allows neither JSON nor the text form 406.
+
+Headers: the speech input's (`X-Speech-Format`, `X-Timing-Source`, ...) and `X-Phoneme-Source`
+(where the words' phonemes came from: vendor, espeak, g2p, 'mixed; …' with counts, or none).
 """
 
 from __future__ import annotations
@@ -21,16 +24,18 @@ from starlette.responses import Response
 from gesture_schemas.script import GestureScript
 from gesture_schemas.speech import TaggedSpeech
 from gesture_schemas.text_form import TEXT_SCRIPT_MEDIA_TYPE, render_text_script
-from nova.api.examples import SCRIPT_EXAMPLES
-from nova.api.routes_speakers import get_profile_store
+from nova.api.examples import SCRIPT_EXAMPLES, TEXT_SCRIPT_EXAMPLE
+from nova.api.routes_speakers import UNKNOWN_SPEAKER_DOC, get_profile_store
+from nova.api.speech_problems import tagged_speech_for
+from nova.phonetics import phoneme_source_summary
+from nova.phonetics.errors import PhoneticsError, UnsupportedPhoneticsLanguageError
+from nova.pipeline import generate_script
 from nova.planner.analysis import Analyzer
 from nova.planner.content_words import primary_language
 from nova.planner.errors import PlanningError
-from nova.planner.generate import generate_script
 from nova.planner.options import GenerationOptions
 from nova.script.seed import MAX_SEED, request_seed
 from nova.settings import NovaSettings
-from nova.speech_input.problems import tagged_speech_for
 from nova.speech_input.request import SpeechBody
 from service_common.errors import (
     ContentTooLargeError,
@@ -41,6 +46,7 @@ from service_common.work_lanes import work_lane
 
 JSON_MEDIA_TYPE: Final = "application/json"
 OFFERED_MEDIA_TYPES: Final = (JSON_MEDIA_TYPE, TEXT_SCRIPT_MEDIA_TYPE)
+PHONEME_SOURCE_HEADER: Final = "X-Phoneme-Source"
 
 
 class LanguageAnalyzer(Analyzer, Protocol):
@@ -137,7 +143,7 @@ def get_speech_analyzer(request: Request) -> LanguageAnalyzer:
     return analyzer
 
 
-def _check_limits(speech: TaggedSpeech, settings: NovaSettings) -> None:
+def check_limits(speech: TaggedSpeech, settings: NovaSettings) -> None:
     max_words = settings.max_words
     if len(speech.words) > max_words:
         raise ContentTooLargeError(
@@ -162,9 +168,11 @@ _RESPONSES: dict[int | str, dict[str, Any]] = {
     200: {
         "description": "The gesture script, as JSON or (Accept: text/x-gesture-script) in the "
         "text form of the paper's appendix.",
-        "content": {TEXT_SCRIPT_MEDIA_TYPE: {"schema": {"type": "string"}}},
+        "content": {
+            TEXT_SCRIPT_MEDIA_TYPE: {"schema": {"type": "string"}, "example": TEXT_SCRIPT_EXAMPLE}
+        },
     },
-    404: {"description": "Unknown speaker; `valid` lists the known ids."},
+    404: UNKNOWN_SPEAKER_DOC,
     406: {"description": "The Accept header allows neither JSON nor the text form."},
     413: {"description": "More words or a longer speech than the server accepts."},
     422: {"description": "Invalid speech or options, or an unsupported language."},
@@ -184,7 +192,13 @@ PLAN_LANE = "plan"
 async def create_script(
     body: Annotated[ScriptRequest, Body(openapi_examples=SCRIPT_EXAMPLES)],
     request: Request,
-    accept: Annotated[str | None, Header()] = None,
+    accept: Annotated[
+        str | None,
+        Header(
+            description=f"{JSON_MEDIA_TYPE} (default) or {TEXT_SCRIPT_MEDIA_TYPE} for the "
+            "paper's text form (in Swagger UI: the media type menu of the answer).",
+        ),
+    ] = None,
 ) -> Response:
     """Plan gestures, head and body rotations for `speech` in the style of `speaker`."""
     return await work_lane(request, PLAN_LANE).run(request, plan_script, body, request, accept)
@@ -197,7 +211,7 @@ def plan_script(body: ScriptRequest, request: Request, accept: str | None) -> Re
     """
     media_type = _accepted_media_type(accept)
     speech, speech_report = tagged_speech_for(body.speech)
-    _check_limits(speech, request.app.state.settings)
+    check_limits(speech, request.app.state.settings)
     profile = get_profile_store(request).get(body.speaker)
     analyzer = get_speech_analyzer(request)
     supported = tuple(analyzer.supported_languages)
@@ -216,14 +230,25 @@ def plan_script(body: ScriptRequest, request: Request, accept: str | None) -> Re
         raise GenerationFailedError(
             f"Speaker {body.speaker!r} cannot be used for generation: {error}"
         ) from error
+    except UnsupportedPhoneticsLanguageError as error:
+        raise UnprocessableError(
+            f"{error.detail} Send options.face = 'none' to plan without a face.",
+            supported=list(error.supported),
+        ) from error
+    except PhoneticsError as error:
+        raise GenerationFailedError(f"Phonemes for the face failed: {error.detail}") from error
+    headers = {
+        **speech_report.headers(),
+        PHONEME_SOURCE_HEADER: phoneme_source_summary(script.words),
+    }
     if media_type == TEXT_SCRIPT_MEDIA_TYPE:
         return Response(
             content=render_text_script(script),
             media_type=f"{TEXT_SCRIPT_MEDIA_TYPE}; charset=utf-8",
-            headers=speech_report.headers(),
+            headers=headers,
         )
     return Response(
         content=script.model_dump_json(),
         media_type=JSON_MEDIA_TYPE,
-        headers=speech_report.headers(),
+        headers=headers,
     )

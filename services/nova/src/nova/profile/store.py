@@ -124,7 +124,7 @@ class ProfileStore:
         return speaker in self._shipped
 
     def raw(self, speaker: str) -> bytes:
-        """The stored bytes of a profile; UnknownSpeakerError lists the known ids."""
+        """The stored bytes of a profile; UnknownSpeakerError (which lists no ids)."""
         if speaker in self._shipped_bytes:
             return self._shipped_bytes[speaker]
         path = self._path_or_none(speaker)
@@ -134,7 +134,7 @@ class ProfileStore:
         raise UnknownSpeakerError.of(speaker)
 
     def get(self, speaker: str) -> GestureProfile:
-        """The profile of `speaker`; UnknownSpeakerError lists the known ids."""
+        """The profile of `speaker`; UnknownSpeakerError (which lists no ids)."""
         if speaker in self._shipped:
             return self._shipped[speaker]
         data = self.raw(speaker)
