@@ -29,7 +29,7 @@ async def _client(assets_dir: Path) -> AsyncIterator[httpx.AsyncClient]:
         title="probe",
         version="0.0.0",
         description="Test app.",
-        settings=ProbeSettings(docs_assets_dir=assets_dir),
+        settings=ProbeSettings(docs_assets_dir=assets_dir, allowed_hosts=("svc",)),
         configure_logs=False,
     )
     async with httpx.AsyncClient(

@@ -28,7 +28,7 @@ from starlette.types import ASGIApp, Receive, Scope, Send
 from service_common.problems import problem_response
 
 READ_METHODS = frozenset({"GET", "HEAD", "OPTIONS"})
-OPEN_PATHS = frozenset({"/healthz", "/readyz", "/metrics", "/docs", "/openapi.json"})
+OPEN_PATHS = frozenset({"/healthz", "/readyz", "/metrics", "/docs", "/redoc", "/openapi.json"})
 LOCAL_OWNER = "local"
 OWNER_STATE_KEY = "owner"
 

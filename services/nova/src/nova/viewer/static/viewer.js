@@ -41,14 +41,28 @@ async function problemText(response) {
   return detail ?? `${response.status} ${response.statusText}`;
 }
 
+// A busy server answers 503 with Retry-After (admission control): wait as it says and ask
+// again, a few times, before showing the error.
+const BUSY_RETRIES = 4;
+const MAX_RETRY_WAIT_S = 5;
+
 async function postJson(path, body, accept) {
-  const response = await fetch(path, {
-    method: "POST",
-    headers: { "Content-Type": "application/json", Accept: accept },
-    body: JSON.stringify(body),
-  });
-  if (!response.ok) throw new Error(await problemText(response));
-  return response;
+  for (let attempt = 0; ; attempt++) {
+    const response = await fetch(path, {
+      method: "POST",
+      headers: { "Content-Type": "application/json", Accept: accept },
+      body: JSON.stringify(body),
+    });
+    const header = response.headers.get("Retry-After");
+    const retryAfter = header === null ? NaN : Number(header);
+    if (response.status === 503 && attempt < BUSY_RETRIES && Number.isFinite(retryAfter)) {
+      const wait_s = Math.min(Math.max(retryAfter, 0.2), MAX_RETRY_WAIT_S);
+      await new Promise((resolve) => setTimeout(resolve, wait_s * 1000));
+      continue;
+    }
+    if (!response.ok) throw new Error(await problemText(response));
+    return response;
+  }
 }
 
 // One character on one canvas: scene, camera, orbit controls, the clip's mixer.
