@@ -255,3 +255,49 @@ def test_the_webhook_is_signed_and_verifiable(
     assert json.loads(body)["id"] == job["id"] and json.loads(body)["state"] == "succeeded"
     forged = signature(secret, int(headers[TIMESTAMP_HEADER]), body + b" ")
     assert forged != headers[SIGNATURE_HEADER]
+
+
+def test_jobs_are_per_api_key(
+    tmp_path: Path, make_stack: Callable[..., Any], until: Callable[..., None]
+) -> None:
+    """With API keys set: the jobs in flight, the listing and every lookup are per key, and the
+    worker runs the items through NOVA's API with a key of its own (NOVA_WORKER_API_KEY), while
+    NOVA presents its key to the animator (NOVA_ANIMATOR_API_KEY)."""
+    alice, bob = {"Authorization": "Bearer alice"}, {"X-API-Key": "bob"}
+    settings = {
+        "NOVA_API_KEYS": "alice,bob,worker-key",
+        "NOVA_WORKER_API_KEY": "worker-key",
+        "ANIMATOR_API_KEYS": "nova-key",
+        "NOVA_ANIMATOR_API_KEY": "nova-key",
+        "NOVA_MAX_JOBS_IN_FLIGHT": "1",
+    }
+    with make_stack(tmp_path, settings, workers=0) as stack:
+        body = {"items": [animate_body(LINES[0], 1)]}
+        assert stack.submit(body).status_code == 401
+        first = stack.client.post("/v1/jobs", json=body, headers=alice)
+        assert first.status_code == 202, first.text
+        job_id = first.json()["id"]
+        over = stack.client.post("/v1/jobs", json=body, headers=alice)
+        assert over.status_code == 429 and over.json()["limit_name"] == "max_jobs_in_flight"
+        assert "NOVA_MAX_JOBS_IN_FLIGHT" in over.json()["detail"]
+        assert stack.client.post("/v1/jobs", json=body, headers=bob).status_code == 202
+
+        assert stack.client.get(f"/v1/jobs/{job_id}", headers=bob).status_code == 404
+        assert stack.client.delete(f"/v1/jobs/{job_id}", headers=bob).status_code == 404
+        bobs = stack.client.get("/v1/jobs", headers=bob).json()["jobs"]
+        assert job_id not in [job["id"] for job in bobs] and len(bobs) == 1
+        alices = stack.client.get("/v1/jobs", headers=alice).json()["jobs"]
+        assert [job["id"] for job in alices] == [job_id]
+
+        stack.worker()
+
+        def finished() -> bool:
+            state = stack.client.get(f"/v1/jobs/{job_id}", headers=alice).json()["state"]
+            return state in ("succeeded", "failed", "cancelled")
+
+        until(finished, 180, "alice's job to finish")
+        done = stack.client.get(f"/v1/jobs/{job_id}", headers=alice).json()
+        assert done["state"] == "succeeded", done
+        item = stack.client.get(f"/v1/jobs/{job_id}/items/0", headers=alice)
+        assert item.status_code == 200 and item.content[:4] == b"glTF"
+        assert stack.client.get(f"/v1/jobs/{job_id}/items/0", headers=bob).status_code == 404

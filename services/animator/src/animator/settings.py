@@ -9,6 +9,7 @@ from pydantic import Field
 from pydantic_settings import SettingsConfigDict
 
 from service_common.lane_spec import LaneSpec
+from service_common.ownership import Quota
 from service_common.settings import ServiceSettings, cpu_count
 
 
@@ -28,6 +29,7 @@ class AnimatorSettings(ServiceSettings):
     `ANIMATOR_MAX_CLIP_S`, `ANIMATOR_MAX_DYNAMIC_CLIP_S`, `ANIMATOR_MAX_VIDEO_S`,
     `ANIMATOR_MAX_VIDEO_FRAMES`, `ANIMATOR_DATA_DIR`, `ANIMATOR_MAX_AVATAR_BYTES`,
     `ANIMATOR_MAX_AVATAR_VERTICES`, `ANIMATOR_MAX_AVATAR_JOINTS`, `ANIMATOR_MAX_AVATAR_ACCESSORS`,
+    the quotas `ANIMATOR_MAX_AVATARS_PER_KEY`, `ANIMATOR_MAX_AVATAR_BYTES_PER_KEY`,
     the work lanes' `ANIMATOR_LANE_THREADS`, `ANIMATOR_KINEMATIC_QUEUE`,
     `ANIMATOR_DYNAMIC_QUEUE`, `ANIMATOR_RENDER_QUEUE`, and those of every service
     (`service_common.settings`)."""
@@ -116,6 +118,21 @@ class AnimatorSettings(ServiceSettings):
     max_avatar_accessors: int = Field(
         default=8192, gt=0, description="Most glTF accessors in an uploaded avatar."
     )
+
+    max_avatars_per_key: int = Field(
+        default=20, ge=1, description="Uploaded avatars one API key may store."
+    )
+    max_avatar_bytes_per_key: int = Field(
+        default=300_000_000, ge=1, description="Bytes of uploaded avatars one API key may store."
+    )
+
+    def avatar_quota(self) -> Quota:
+        return Quota(
+            self.max_avatars_per_key,
+            self.max_avatar_bytes_per_key,
+            count_setting="ANIMATOR_MAX_AVATARS_PER_KEY",
+            bytes_setting="ANIMATOR_MAX_AVATAR_BYTES_PER_KEY",
+        )
 
     @property
     def avatar_dir(self) -> Path:

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from animator.character.avatar_store import AvatarExistsError, AvatarStore
+from animator.character.avatar_store import OWNERS_FILE, AvatarExistsError, AvatarStore
 from animator.character.vrm_document import AvatarError, AvatarLimits
 
 
@@ -20,7 +20,8 @@ def test_a_second_save_under_an_id_is_refused_and_the_first_file_stays(
     with pytest.raises(AvatarExistsError):
         store.save("kim", second)
     assert store.path("kim").read_bytes() == first
-    assert sorted(p.name for p in store.root.iterdir()) == ["kim.vrm"]  # no .part left
+    stored = sorted(p.name for p in store.root.iterdir() if not p.name.startswith(OWNERS_FILE))
+    assert stored == ["kim.vrm"]  # no .part left (the owners' ledger aside)
     assert store.ids() == ("kim",)
     loaded = store.load("kim")
     assert loaded is not None and loaded.character.id == "kim"

@@ -167,7 +167,7 @@ def test_bvh_stays_skeletal(motion: SampledMotion) -> None:
 async def client() -> AsyncIterator[httpx.AsyncClient]:
     app = create_app(AnimatorSettings())
     transport = httpx.ASGITransport(app=app)
-    async with httpx.AsyncClient(transport=transport, base_url="http://a", timeout=300) as c:
+    async with httpx.AsyncClient(transport=transport, base_url="http://animator", timeout=300) as c:
         yield c
 
 

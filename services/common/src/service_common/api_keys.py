@@ -25,11 +25,11 @@ from urllib.parse import urlsplit
 from starlette.requests import Request
 from starlette.types import ASGIApp, Receive, Scope, Send
 
+from service_common.ownership import LOCAL_OWNER
 from service_common.problems import problem_response
 
 READ_METHODS = frozenset({"GET", "HEAD", "OPTIONS"})
 OPEN_PATHS = frozenset({"/healthz", "/readyz", "/metrics", "/docs", "/redoc", "/openapi.json"})
-LOCAL_OWNER = "local"
 OWNER_STATE_KEY = "owner"
 
 

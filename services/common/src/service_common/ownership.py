@@ -37,6 +37,10 @@ class QuotaExceededError(DomainError):
     """The write would take its owner past the quota (403); `limit` names the setting."""
 
 
+LOCAL_OWNER = "local"
+"""The owner of everything when no API keys are set (`service_common.api_keys`)."""
+
+
 @dataclass(frozen=True)
 class Quota:
     """The most one owner may store of one kind of resource; the settings' names, for errors."""
@@ -57,7 +61,7 @@ class OwnershipLedger:
     """Owners and sizes of the resources of one `kind`, kept in the file `path`."""
 
     def __init__(
-        self, path: Path, quota: Quota, *, kind: str, unowned_owner: str = "local"
+        self, path: Path, quota: Quota, *, kind: str, unowned_owner: str = LOCAL_OWNER
     ) -> None:
         self.path = Path(path)
         self.quota = quota

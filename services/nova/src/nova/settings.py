@@ -114,7 +114,12 @@ class NovaSettings(ServiceSettings):
         return self.animate_in_flight or threads + self.plan_queue
 
     def profile_quota(self) -> Quota:
-        return Quota(self.max_profiles_per_key, self.max_profile_bytes_per_key)
+        return Quota(
+            self.max_profiles_per_key,
+            self.max_profile_bytes_per_key,
+            count_setting="NOVA_MAX_PROFILES_PER_KEY",
+            bytes_setting="NOVA_MAX_PROFILE_BYTES_PER_KEY",
+        )
 
     @model_validator(mode="after")
     def _upload_fits_the_body(self) -> Self:

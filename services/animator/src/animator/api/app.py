@@ -143,5 +143,6 @@ def create_app(settings: AnimatorSettings | None = None) -> FastAPI:
             max_joints=settings.max_avatar_joints,
             max_accessors=settings.max_avatar_accessors,
         ),
+        settings.avatar_quota(),
     )
     return app

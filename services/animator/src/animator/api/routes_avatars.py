@@ -2,12 +2,18 @@
 
     POST /v1/characters                 multipart: `avatar` = a .vrm file, optional `id`
                                         -> 201, Location: /v1/characters/{id}
+    DELETE /v1/characters/{id}          delete an uploaded avatar (only its owner) -> 204
     GET  /v1/characters/{id}/vrm        the character as .vrm (also `?format=vrm` on the detail)
 
 An upload is read and built before anything is stored (`animator.character.avatar`), so a bad
 file changes nothing; the stored file is written atomically. Without an `id` the avatar's id is
 derived from its bytes (`vrm-` + 12 hex digits of SHA-256), so uploading the same file twice
 names the same avatar. A given id that exists already is 409; shipped ids are never replaced.
+
+An avatar belongs to the API key that uploaded it (`service_common.ownership`): each key may
+store `ANIMATOR_MAX_AVATARS_PER_KEY` avatars of `ANIMATOR_MAX_AVATAR_BYTES_PER_KEY` bytes in all
+(403 naming the limit beyond), only that key may delete it (403 for another), and
+`GET /v1/characters` lists the caller's own avatars besides the shipped characters.
 """
 
 from __future__ import annotations
@@ -23,7 +29,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from starlette.datastructures import UploadFile
 from starlette.responses import JSONResponse, Response
 
-from animator.api.character_lookup import AvatarStoreDep, find_character
+from animator.api.character_lookup import AvatarStoreDep, OwnerDep, find_character
 from animator.character.avatar_store import AVATAR_ID_PATTERN, AvatarExistsError, AvatarStore
 from animator.character.character import character_ids
 from animator.export.vrm import encode_vrm
@@ -32,6 +38,7 @@ from service_common.errors import (
     BadRequestError,
     ConflictError,
     ContentTooLargeError,
+    NotFoundError,
     ServiceError,
     UnprocessableError,
 )
@@ -122,6 +129,7 @@ def _choose_id(store: AvatarStore, data: bytes, given: str | None) -> tuple[str,
     summary="Upload a VRM 1.0 avatar and build a character from it",
     responses={
         201: {"description": "Built and stored; `Location` names the new character."},
+        403: {"description": "This key's avatar quota (count or bytes) is full; `limit` names it."},
         409: {"description": "The id exists already or is a shipped character."},
         413: {"description": "The file is larger than ANIMATOR_MAX_AVATAR_BYTES."},
         415: {"description": "Not multipart/form-data."},
@@ -151,14 +159,14 @@ def _choose_id(store: AvatarStore, data: bytes, given: str | None) -> tuple[str,
         }
     },
 )
-async def upload_avatar(request: Request, store: AvatarStoreDep) -> Response:
+async def upload_avatar(request: Request, store: AvatarStoreDep, owner: OwnerDep) -> Response:
     settings: AnimatorSettings = request.app.state.settings
     data, given = await _read_upload(request, settings.max_avatar_bytes)
     avatar_id, stored = _choose_id(store, data, given)
     avatar = (
         await run_in_threadpool(store.load, avatar_id)
         if stored
-        else await run_in_threadpool(store.save, avatar_id, data)
+        else await run_in_threadpool(store.save, avatar_id, data, owner)
     )
     assert avatar is not None
     created = AvatarCreated(
@@ -174,6 +182,41 @@ async def upload_avatar(request: Request, store: AvatarStoreDep) -> Response:
         status_code=201,
         headers={"Location": f"/v1/characters/{avatar_id}", "ETag": f'"{avatar.sha256}"'},
     )
+
+
+_AVATAR_ID = Path(
+    description="The id of an avatar this key uploaded.",
+    openapi_examples={"mine": {"summary": "An uploaded avatar", "value": "my-avatar"}},
+)
+
+
+@router.delete(
+    "/characters/{character_id}",
+    status_code=204,
+    response_class=Response,
+    summary="Delete an avatar this API key uploaded",
+    responses={
+        204: {"description": "Deleted; the id is free again and the key's quota has room."},
+        403: {"description": "The avatar belongs to another API key."},
+        404: {"description": "No uploaded avatar has this id."},
+        409: {"description": "A shipped character, which cannot be deleted."},
+    },
+)
+async def delete_avatar(
+    character_id: Annotated[str, _AVATAR_ID], store: AvatarStoreDep, owner: OwnerDep
+) -> Response:
+    if character_id in character_ids():
+        raise ConflictError(
+            f"{character_id!r} is a shipped character and cannot be deleted.",
+            shipped=list(character_ids()),
+        )
+    if not _ID.match(character_id) or not await run_in_threadpool(
+        store.delete, character_id, owner
+    ):
+        raise NotFoundError(
+            f"No uploaded avatar has the id {character_id!r}; GET /v1/characters lists yours."
+        )
+    return Response(status_code=204)
 
 
 def character_vrm(store: AvatarStore, character_id: str) -> bytes:

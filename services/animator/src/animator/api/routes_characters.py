@@ -17,7 +17,12 @@ from fastapi.concurrency import run_in_threadpool
 from pydantic import BaseModel, ConfigDict, Field
 from starlette.responses import Response
 
-from animator.api.character_lookup import AvatarStoreDep, all_character_ids, find_character
+from animator.api.character_lookup import (
+    AvatarStoreDep,
+    OwnerDep,
+    all_character_ids,
+    find_character,
+)
 from animator.api.routes_avatars import get_character_vrm
 from animator.character.character import Character
 from animator.character.skeleton import ROOT_DOF_COUNT
@@ -33,7 +38,7 @@ CHARACTER_ID: Final = Path(
 )
 UNKNOWN_CHARACTER_DOC: Final = problem_doc(
     404,
-    "Unknown character; `valid` lists the ids.",
+    "Unknown character; `valid` lists the shipped ids and the caller's own avatars.",
     "Unknown character 'robot'; valid values: 'default', 'jl', 'mr'.",
     valid=["default", "jl", "mr"],
 )
@@ -158,10 +163,11 @@ def _detail(character: Character) -> CharacterDetail:
 
 
 @router.get("/characters", summary="The characters clips can be animated on")
-async def list_characters(store: AvatarStoreDep) -> CharacterList:
+async def list_characters(store: AvatarStoreDep, owner: OwnerDep) -> CharacterList:
+    """The shipped characters and the avatars the caller's API key uploaded."""
     characters = [
-        (await run_in_threadpool(find_character, store, cid)).character
-        for cid in all_character_ids(store)
+        (await run_in_threadpool(find_character, store, cid, owner)).character
+        for cid in all_character_ids(store, owner)
     ]
     return CharacterList(characters=tuple(_summary(c) for c in characters))
 
@@ -178,6 +184,7 @@ async def list_characters(store: AvatarStoreDep) -> CharacterList:
 async def get_character(
     character_id: Annotated[str, CHARACTER_ID],
     store: AvatarStoreDep,
+    owner: OwnerDep,
     format: Annotated[
         Literal["json", "vrm"] | None,
         Query(description="`vrm`: the character as a VRM 1.0 avatar (as `/vrm`)."),
@@ -185,5 +192,5 @@ async def get_character(
 ) -> CharacterDetail | Response:
     if format == "vrm":
         return await get_character_vrm(character_id, store)
-    found = await run_in_threadpool(find_character, store, character_id)
+    found = await run_in_threadpool(find_character, store, character_id, owner)
     return _detail(found.character)

@@ -61,6 +61,7 @@ from gesture_schemas import (
     lexeme_registry,
 )
 from gesture_schemas.text_form import parse_text_script
+from service_common.api_keys import request_owner
 from service_common.errors import BadRequestError, ServiceError, UnprocessableError
 from service_common.openapi_media import CONTENT_DISPOSITION_HEADER, clip_content
 from service_common.problems import field_errors
@@ -307,9 +308,9 @@ def _check_lexemes(parsed: _ParsedRequest) -> None:
         )
 
 
-def _character(parsed: _ParsedRequest, store: AvatarStore) -> FoundCharacter:
+def _character(parsed: _ParsedRequest, store: AvatarStore, owner: str) -> FoundCharacter:
     try:
-        found = find_character(store, parsed.options.character)
+        found = find_character(store, parsed.options.character, owner)
     except UnknownCharacterIdError as error:
         raise UnprocessableError(
             error.detail,
@@ -452,7 +453,7 @@ async def create_clip(
     realize = realizers.get(parsed.options.mode)
     _check_length(parsed, request.app.state.settings)
     _check_lexemes(parsed)
-    character_model = await run_in_threadpool(_character, parsed, store)
+    character_model = await run_in_threadpool(_character, parsed, store, request_owner(request))
     lane = work_lane(request, lane_of(parsed.options))
     content = await lane.run(
         request,

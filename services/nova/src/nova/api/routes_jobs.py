@@ -35,6 +35,7 @@ from nova.jobs.resource import JobResource, job_resource
 from nova.jobs.service import JobService, SubmittedItem
 from nova.jobs.store import IdempotencyConflictError, IdempotencyInProgressError
 from nova.jobs.webhook import CallbackRefusedError
+from service_common.api_keys import request_owner
 from service_common.errors import (
     ConflictError,
     ContentTooLargeError,
@@ -112,9 +113,9 @@ class WebhookSecret(BaseModel):
 
 
 def _owner(request: Request) -> str:
-    """Whom the request acts for: the API key's owner, or `local` without keys."""
-    owner = request.scope.get("state", {}).get("owner")
-    return owner if isinstance(owner, str) else "local"
+    """Whom the request acts for: its API key's owner id, or `local` without keys
+    (`service_common.api_keys`): jobs in flight, listings and lookups are per key."""
+    return request_owner(request)
 
 
 def _service(request: Request) -> JobService:
