@@ -9,6 +9,11 @@
 #   PIP_INDEX_URL        a private package index for the build stage (where pip finds uv)
 #   BUILD_NETWORK        the build containers' network (`host` to resolve names as the host does)
 #   NOVA_PUBLISH_PORT, ANIMATOR_PUBLISH_PORT   host ports (default 8001, 8002)
+#   NOVA_API_KEYS        the clients' API keys for NOVA (comma-separated); every write needs one
+#   NOVA_WORKER_API_KEY  the key the batch worker presents to NOVA (NOVA accepts it too)
+#   ANIMATOR_API_KEY     the key NOVA presents to the animator, the only one the animator takes
+#                        The defaults of these three are placeholders: set your own.
+#   NOVA_WORKERS, ANIMATOR_WORKERS   worker processes per container (default 2)
 #   NOVA_BROKER_URL, NOVA_JOB_STORE_URL   the batch jobs' broker and store (default: SQLite files
 #                        on the nova-data volume); with `--profile scale`, Redis and PostgreSQL
 #                        run here too: NOVA_BROKER_URL=redis://redis:6379/0
@@ -37,6 +42,10 @@ services:
       ANIMATOR_HOST: 0.0.0.0
       ANIMATOR_PORT: "8002"
       ANIMATOR_LOG_LEVEL: INFO
+      ANIMATOR_WORKERS: "${ANIMATOR_WORKERS:-2}"
+      # Every write needs a key: NOVA's (and the clients' of the published port, if any).
+      ANIMATOR_API_KEYS: "${ANIMATOR_API_KEY:-compose-animator-key-change-me}"
+      # NOVA calls it as http://animator:8002; the health check and the host use 127.0.0.1.
       ANIMATOR_ALLOWED_HOSTS: animator,127.0.0.1,localhost
     ports:
       - "127.0.0.1:${ANIMATOR_PUBLISH_PORT:-8002}:8002"
@@ -75,6 +84,13 @@ services:
       NOVA_BROKER_URL: "${NOVA_BROKER_URL:-}"
       NOVA_JOB_STORE_URL: "${NOVA_JOB_STORE_URL:-}"
       ANIMATOR_URL: http://animator:8002
+      NOVA_ANIMATOR_API_KEY: "${ANIMATOR_API_KEY:-compose-animator-key-change-me}"
+      NOVA_WORKERS: "${NOVA_WORKERS:-2}"
+      # Every write (building a profile, planning, animating, jobs) needs one of these keys;
+      # the worker's is one of them, since it asks NOVA's public API for each item.
+      NOVA_API_KEYS: "${NOVA_API_KEYS:-compose-client-key-change-me},${NOVA_WORKER_API_KEY:-compose-worker-key-change-me}"
+      # The worker calls it as http://nova:8001; browsers and the health check use 127.0.0.1.
+      NOVA_ALLOWED_HOSTS: nova,127.0.0.1,localhost
     ports:
       - "127.0.0.1:${NOVA_PUBLISH_PORT:-8001}:8001"
     volumes:
@@ -105,6 +121,7 @@ services:
     environment:
       NOVA_DATA_DIR: /data
       NOVA_URL: http://nova:8001
+      NOVA_WORKER_API_KEY: "${NOVA_WORKER_API_KEY:-compose-worker-key-change-me}"
       NOVA_WORKER_HEALTH_PORT: "8003"
       NOVA_BROKER_URL: "${NOVA_BROKER_URL:-}"
       NOVA_JOB_STORE_URL: "${NOVA_JOB_STORE_URL:-}"

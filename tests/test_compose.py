@@ -15,6 +15,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
+from urllib.parse import urlsplit
 
 import httpx
 import pytest
@@ -307,3 +308,59 @@ def test_every_workspace_member_is_in_the_dependency_layer() -> None:
         if instruction == "COPY" and args.endswith("/") and "pyproject.toml" in args
     }
     assert {f"{member}/pyproject.toml" for member in members} <= copied
+
+
+def test_keys_hosts_and_workers_are_set_and_hand_over(
+    compose: dict[str, Any], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Every write needs a key: the key NOVA presents is one the animator accepts, the
+    worker's is one NOVA accepts; each service answers the name its caller uses; both run
+    several worker processes."""
+    services = compose["services"]
+    nova = settings_from(BY_NAME["nova"], dict(services["nova"]["environment"]), monkeypatch)
+    animator = settings_from(
+        BY_NAME["animator"], dict(services["animator"]["environment"]), monkeypatch
+    )
+    assert isinstance(nova, NovaSettings) and isinstance(animator, AnimatorSettings)
+    for name, value in services["worker"]["environment"].items():
+        monkeypatch.setenv(str(name), str(value))
+    worker = JobSettings()
+    assert nova.all_api_keys() and animator.all_api_keys()
+    assert nova.animator_api_key in animator.all_api_keys()
+    assert worker.worker_api_key in nova.all_api_keys()
+    assert set(nova.all_api_keys()).isdisjoint(animator.all_api_keys())
+    assert urlsplit(nova.animator_url).hostname in animator.allowed_hosts
+    assert urlsplit(worker.url).hostname in nova.allowed_hosts
+    assert "*" not in (*nova.allowed_hosts, *animator.allowed_hosts)
+    assert nova.workers >= 2 and animator.workers >= 2
+
+
+@pytest.mark.anyio
+async def test_the_animator_takes_novas_key_and_refuses_others(
+    compose: dict[str, Any], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The hand-over in process: the animator built from its compose settings answers a clip
+    request carrying NOVA's key as NOVA sends it (Host `animator`), and 401 without it."""
+    services = compose["services"]
+    animator_settings = settings_from(
+        BY_NAME["animator"], dict(services["animator"]["environment"]), monkeypatch
+    )
+    nova = settings_from(BY_NAME["nova"], dict(services["nova"]["environment"]), monkeypatch)
+    assert isinstance(nova, NovaSettings) and nova.animator_api_key
+    app = resolve_factory(BY_NAME["animator"].factory)(animator_settings)
+    transport = httpx.ASGITransport(app=app)
+    async with (
+        app.router.lifespan_context(app),
+        httpx.AsyncClient(transport=transport, base_url=nova.animator_url) as client,
+    ):
+        body = {"script": {"speaker": "x", "generator": {"name": "t", "version": "1", "seed": 0},
+                           "duration": 1.0}, "format": "json"}  # fmt: skip
+        refused = await client.post("/v1/clips", json=body)
+        assert refused.status_code == 401
+        bearer = {"Authorization": f"Bearer {nova.animator_api_key}"}
+        taken = await client.post("/v1/clips", json=body, headers=bearer)
+        assert taken.status_code == 200, taken.text
+        foreign = await client.post(
+            "/v1/clips", json=body, headers={**bearer, "Host": "evil.example"}
+        )
+        assert foreign.status_code == 421

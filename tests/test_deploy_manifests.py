@@ -15,6 +15,7 @@ import subprocess
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
+from urllib.parse import urlsplit
 
 import kubernetes_validate
 import pytest
@@ -174,3 +175,67 @@ def test_the_images_are_the_ones_compose_builds() -> None:
     for deployment in by_kind(render("base"), "Deployment").values():
         used |= {c["image"] for c in deployment["spec"]["template"]["spec"]["containers"]}
     assert used == built
+
+
+def _settings(rendered: list[dict[str, Any]]) -> dict[str, str]:
+    """Every ConfigMap's data, merged (all pods read `gesture-settings` whole)."""
+    merged: dict[str, str] = {}
+    for configmap in by_kind(rendered, "ConfigMap").values():
+        merged.update(configmap.get("data", {}))
+    return merged
+
+
+def _secret_refs(container: dict[str, Any]) -> dict[str, str]:
+    """Variable name -> the key of the Secret `gesture-secrets` it is read from."""
+    refs = {}
+    for variable in container.get("env", []):
+        ref = variable.get("valueFrom", {}).get("secretKeyRef")
+        if ref is not None:
+            assert ref["name"].startswith("gesture-secrets"), variable
+            refs[variable["name"]] = ref["key"]
+    return refs
+
+
+def _container(rendered: list[dict[str, Any]], name: str) -> dict[str, Any]:
+    [container] = by_kind(rendered, "Deployment")[name]["spec"]["template"]["spec"]["containers"]
+    return container
+
+
+def test_every_write_needs_an_api_key_from_the_secret(rendered: list[dict[str, Any]]) -> None:
+    """NOVA's keys, the key NOVA presents to the animator and the one the animator accepts,
+    and the worker's key to NOVA: all from the Secret, none in a ConfigMap."""
+    settings = _settings(rendered)
+    assert not {name for name in settings if "API_KEY" in name}
+    nova = _secret_refs(_container(rendered, "nova"))
+    animator = _secret_refs(_container(rendered, "animator"))
+    worker = _secret_refs(_container(rendered, "worker"))
+    assert nova["NOVA_API_KEYS"] == "nova-api-keys"
+    assert nova["NOVA_ANIMATOR_API_KEY"] == animator["ANIMATOR_API_KEYS"] == "animator-api-key"
+    assert worker["NOVA_WORKER_API_KEY"] == "worker-api-key"
+
+
+def test_the_dev_secret_lets_the_worker_and_nova_in() -> None:
+    """NOVA's accepted keys include the worker's (it calls NOVA's public API for each item)."""
+    kustomization = yaml.safe_load((K8S / "overlays/dev/kustomization.yaml").read_text())
+    [generator] = [g for g in kustomization["secretGenerator"] if g["name"] == "gesture-secrets"]
+    literals = dict(literal.split("=", 1) for literal in generator["literals"])
+    assert literals["worker-api-key"] in literals["nova-api-keys"].split(",")
+    assert literals["animator-api-key"]
+
+
+def test_each_service_answers_its_in_cluster_name_and_its_probes(
+    rendered: list[dict[str, Any]],
+) -> None:
+    """The Host allow-list names the Service each caller uses (NOVA_URL for the worker,
+    ANIMATOR_URL for NOVA) and the Host the probes send; workers follow the CPU limit."""
+    settings = _settings(rendered)
+    for name, url_setting in (("nova", "NOVA_URL"), ("animator", "ANIMATOR_URL")):
+        allowed = settings[f"{name.upper()}_ALLOWED_HOSTS"].split(",")
+        assert "*" not in allowed
+        assert urlsplit(settings[url_setting]).hostname in allowed
+        container = _container(rendered, name)
+        for probe in ("readinessProbe", "livenessProbe", "startupProbe"):
+            headers = container.get(probe, {}).get("httpGet", {}).get("httpHeaders", [])
+            assert {h["value"] for h in headers if h["name"] == "Host"} <= set(allowed)
+        cpu_limit = container["resources"]["limits"]["cpu"]
+        assert settings[f"{name.upper()}_WORKERS"] == str(cpu_limit)

@@ -35,6 +35,12 @@ spec:
           envFrom:
             - configMapRef:
                 name: gesture-settings
+          env:
+            - name: ANIMATOR_API_KEYS
+              valueFrom:
+                secretKeyRef:
+                  name: gesture-secrets
+                  key: animator-api-key
           readinessProbe:
             httpGet:
               path: /readyz

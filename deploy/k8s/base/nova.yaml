@@ -36,6 +36,16 @@ spec:
             - configMapRef:
                 name: gesture-settings
           env:
+            - name: NOVA_API_KEYS
+              valueFrom:
+                secretKeyRef:
+                  name: gesture-secrets
+                  key: nova-api-keys
+            - name: NOVA_ANIMATOR_API_KEY
+              valueFrom:
+                secretKeyRef:
+                  name: gesture-secrets
+                  key: animator-api-key
             - name: NOVA_WEBHOOK_SECRET
               valueFrom:
                 secretKeyRef:

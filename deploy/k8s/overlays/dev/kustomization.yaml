@@ -14,6 +14,8 @@ secretGenerator:
   - name: gesture-secrets
     literals:
       - worker-api-key=dev-key-change-me
+      - nova-api-keys=dev-client-key-change-me,dev-key-change-me
+      - animator-api-key=dev-animator-key-change-me
       - broker-url=redis://redis:6379/0
       - job-store-url=postgresql://gesture:gesture@postgres:5432/gesture
       - webhook-secret=dev-webhook-secret
