@@ -14,6 +14,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import asdict
 from pathlib import Path
 
+from bench.admission import admission_figures
 from bench.avatars import avatar_figures
 from bench.figures import Figure, Missing, Row, render_table
 from bench.http_latency import latency_figures
@@ -48,7 +49,12 @@ def _http_rows(requests: int) -> list[Row]:
     with tempfile.TemporaryDirectory(prefix="bench-nova-") as data_dir:
         try:
             with launched_services(env={"NOVA_DATA_DIR": data_dir}) as services:
-                return latency_figures(services.nova_url, requests)
+                rows = latency_figures(services.nova_url, requests)
+                return rows + _guarded(
+                    "admission control",
+                    lambda n: admission_figures(services.nova_url, services.animator_url, n < 2),
+                    requests,
+                )
         except (ServicesError, RuntimeError) as error:
             return [Missing("/v1/animate latency", str(error).splitlines()[0][:300])]
 

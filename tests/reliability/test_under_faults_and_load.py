@@ -2,11 +2,13 @@
 hostile clients (issue 16). One launch serves the whole module; the tests run in file order, the
 destructive ones last.
 
-Latency ratios (accepted requests against one client, a .glb against queued renders) are
-performance figures: they are measured by `make bench`, not asserted here, since on a machine
-shared with other work they say more about the neighbours than about the code. The tests assert
-what admission control guarantees whatever the machine: bounded work, the rest refused at once
-with Retry-After, nothing hanging, memory bounded.
+The issue's latency ratios (accepted requests' p99 under 64 clients within 3× the one-client
+p99; a .glb within 3× its latency alone while 48 mp4s queue) are performance figures: `make
+bench` measures them (`bench/admission.py`), since on a two-core machine shared with other work
+they say more about the neighbours than about the code. The tests assert what admission control
+guarantees whatever the machine: accepted requests complete, the rest are refused at once with
+503 + Retry-After, nothing hangs, memory stays bounded, and a .glb never waits behind a render.
+The services run with API keys (NOVA presents its own to the animator).
 """
 
 from __future__ import annotations
@@ -45,6 +47,9 @@ SPEECH = {
     "ultimate weapon, *the Death Star*.]",
 }
 """The markup example of NOVA's /docs (seed 7 animates): about five seconds of speech."""
+CLIENT_KEY, NOVA_KEY = "reliability-client-key", "reliability-nova-key"
+AUTH = {"Authorization": f"Bearer {CLIENT_KEY}"}
+"""Writes need a key: the clients' key for both services; NOVA presents its own to the animator."""
 _PROCESS_LINE = re.compile(r"^(?:Started|Restarted) (NOVA|Animator) \(pid (\d+)\)")
 
 
@@ -88,6 +93,9 @@ def stack(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Stack]:
         # Render threads at normal priority: on a machine shared with other work, niced
         # renders (the default) can wait tens of seconds for a core.
         "ANIMATOR_RENDER_NICE": "0",
+        "NOVA_API_KEYS": CLIENT_KEY,
+        "ANIMATOR_API_KEYS": f"{CLIENT_KEY},{NOVA_KEY}",
+        "NOVA_ANIMATOR_API_KEY": NOVA_KEY,
     }
     with launched_services(env=env, cwd=REPO_ROOT) as launched:
         yield Stack(launched)
@@ -96,6 +104,11 @@ def stack(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Stack]:
 def animate_body(seed: int = 7, **animation: Any) -> dict[str, Any]:
     options = {"mode": "kinematic", "format": "glb", "fps": 30, "character": "jl", **animation}
     return {"speaker": "jl", "seed": seed, "speech": SPEECH, "animation": options}
+
+
+def post(url: str, **kwargs: Any) -> httpx.Response:
+    """A write as a client with the clients' API key sends it."""
+    return httpx.post(url, headers=AUTH, **kwargs)
 
 
 def wait_until(predicate: Callable[[], bool], timeout_s: float, interval_s: float = 0.05) -> float:
@@ -132,7 +145,7 @@ def counter(url: str, name: str, lane: str) -> float:
 
 def script_of(stack: Stack, text: str, seed: int) -> dict[str, Any]:
     """A script NOVA plans for `text` whose kinematic clip the animator can make."""
-    with httpx.Client(timeout=60, trust_env=False) as client:
+    with httpx.Client(timeout=60, trust_env=False, headers=AUTH) as client:
         for candidate in range(seed, seed + 40):
             body = {
                 "speaker": "jl",
@@ -162,7 +175,7 @@ class Load:
 
     def run(self) -> None:
         async def client() -> None:
-            async with httpx.AsyncClient(timeout=60.0, trust_env=False) as http:
+            async with httpx.AsyncClient(timeout=60.0, trust_env=False, headers=AUTH) as http:
                 while not self._stop.is_set():
                     start = time.monotonic()
                     try:
@@ -243,7 +256,7 @@ def test_64_clients_get_their_latency_or_a_503_with_retry_after(stack: Stack) ->
     warm_up = Load(url, animate_body(), clients=4)  # every worker and connection in use once
     with warm_up.running():
         wait_until(lambda: len(warm_up.statuses) >= 8, 60)
-    with httpx.Client(timeout=60, trust_env=False) as client:
+    with httpx.Client(timeout=60, trust_env=False, headers=AUTH) as client:
         single = []
         for _ in range(8):
             start = time.monotonic()
@@ -267,7 +280,9 @@ def test_64_clients_get_their_latency_or_a_503_with_retry_after(stack: Stack) ->
 
     async def run() -> None:
         limits = httpx.Limits(max_connections=64)
-        async with httpx.AsyncClient(timeout=60, trust_env=False, limits=limits) as http:
+        async with httpx.AsyncClient(
+            timeout=60, trust_env=False, limits=limits, headers=AUTH
+        ) as http:
             until_s = time.monotonic() + 6.0
             await asyncio.gather(*(one_client(http, until_s) for _ in range(64)))
 
@@ -275,10 +290,10 @@ def test_64_clients_get_their_latency_or_a_503_with_retry_after(stack: Stack) ->
     assert accepted and refused
     assert {r.status_code for r in refused} == {503}
     assert all(int(r.headers["retry-after"]) >= 1 for r in refused)
-    # Without admission, 64 clients would queue 64 deep: every request ~16 times the time of
-    # one of the four that run at once. Accepted ones wait for at most one ahead of them.
-    accepted_p99 = float(np.percentile(accepted, 99))
-    assert accepted_p99 < 16 * single_p99, (accepted_p99, single_p99, len(accepted))
+    assert all(r.headers["content-type"] == "application/problem+json" for r in refused)
+    # Refusing costs next to nothing: a 503 comes back sooner than one accepted request alone
+    # (the p99 ratio of accepted requests is `make bench`'s admission_p99_64c_over_1c).
+    assert float(np.median([r.elapsed.total_seconds() for r in refused])) < single_p99
     for pid, before in rss_before.items():
         assert rss_bytes(pid) < before + 150_000_000
 
@@ -301,7 +316,7 @@ def test_queued_mp4s_do_not_delay_a_glb(stack: Stack) -> None:
     glb = {"script": script, "format": "glb"}
     mp4 = {"script": script, "format": "mp4", "fps": 10}
     url = stack.animator + "/v1/clips"
-    with httpx.Client(timeout=60, trust_env=False) as client:
+    with httpx.Client(timeout=60, trust_env=False, headers=AUTH) as client:
 
         def glb_latency_s() -> float:
             start = time.monotonic()
@@ -309,14 +324,18 @@ def test_queued_mp4s_do_not_delay_a_glb(stack: Stack) -> None:
             return time.monotonic() - start
 
         alone = float(np.median([glb_latency_s() for _ in range(5)]))
+        start = time.monotonic()
+        assert client.post(url, json=mp4).status_code == 200
+        one_render_s = time.monotonic() - start
         load = Load(url, mp4, clients=48)
         with load.running():
             wait_until(lambda: gauge(stack.animator, "work_in_progress", "render") >= 1, 30)
             loaded = float(np.median([glb_latency_s() for _ in range(5)]))
             refused = load.statuses.count(503)
-    # Renders have their own lane: the .glb never waits behind 48 of them (it would for
-    # minutes); on an idle machine it takes about as long as alone (`make bench`).
-    assert loaded < 10 * alone, (loaded, alone)
+    # Renders have their own lane: the .glb never waits behind even one of them (behind 48 it
+    # would wait for minutes). Its ratio to `alone` is `make bench`'s
+    # admission_glb_under_48_mp4_over_alone.
+    assert loaded < one_render_s, (loaded, alone, one_render_s)
     # Two workers render one each and queue one each; the other 44 were told to come back.
     assert set(load.statuses) <= {200, 503} and refused >= 40
 
@@ -332,18 +351,59 @@ def test_a_disconnected_clients_render_stops_within_a_second(stack: Stack) -> No
     sock = socket.create_connection((host, int(port)))
     head = (
         f"POST /v1/clips HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
+        f"Authorization: Bearer {CLIENT_KEY}\r\n"
         f"Content-Length: {len(payload)}\r\n\r\n"
     ).encode()
     sock.sendall(head + payload)
     wait_until(lambda: gauge(stack.animator, "work_in_progress", "render") >= 1, 30)
     time.sleep(3.0)  # past the realization: frames are being rendered
     sock.close()
-    # The renderer checks between frames; a frame takes milliseconds on an idle machine and
-    # up to a second or two on a busy one (render threads run at nice 10).
+    # The disconnect cancels the render's token at once; the renderer checks it between frames.
     wait_until(
-        lambda: gauge(stack.animator, "work_in_progress", "render") == 0, 10, interval_s=0.02
+        lambda: gauge(stack.animator, "work_in_progress", "render") == 0, 1.0, interval_s=0.02
     )
     assert counter(stack.animator, "work_cancelled_total", "render") >= 1
+
+
+# -- hostile clients ------------------------------------------------------------------------
+
+
+def test_deep_nesting_foreign_hosts_and_keyless_writes_are_refused(stack: Stack) -> None:
+    deep_json = b'{"script": ' + b"[" * 1000 + b"]" * 1000 + b"}"
+    clip = httpx.post(
+        stack.animator + "/v1/clips",
+        content=deep_json,
+        headers={**AUTH, "Content-Type": "application/json"},
+        timeout=30,
+        trust_env=False,
+    )
+    assert clip.status_code == 400 and "nests" in clip.json()["detail"]
+    deep_elan = (
+        '<?xml version="1.0"?><ANNOTATION_DOCUMENT>' + "<TIER>" * 1000 + "</TIER>" * 1000
+        + "</ANNOTATION_DOCUMENT>"
+    ).encode()  # fmt: skip
+    for path in ("/v1/speakers", "/v1/recreations"):
+        response = httpx.post(
+            stack.nova + path,
+            files={"corpus": ("deep.eaf", deep_elan, "application/xml")},
+            data={"id": "deep"} if path == "/v1/speakers" else {},
+            headers=AUTH,
+            timeout=30,
+            trust_env=False,
+        )
+        assert 400 <= response.status_code < 500, (path, response.status_code, response.text)
+        assert "nests elements" in response.json()["detail"], response.text
+    for url in (stack.nova, stack.animator):
+        foreign = httpx.get(
+            url + "/v1/lexicon", headers={"Host": "rebind.example"}, timeout=10, trust_env=False
+        )
+        assert foreign.status_code == 421
+    keyless = httpx.post(
+        stack.nova + "/v1/animate", json=animate_body(), timeout=30, trust_env=False
+    )
+    assert keyless.status_code == 401 and keyless.headers["www-authenticate"].startswith("Bearer")
+    # NOVA's own key reaches the animator: the clip came through (API keys on both services).
+    assert post(stack.nova + "/v1/animate", json=animate_body(), timeout=60).status_code == 200
 
 
 # -- faults ---------------------------------------------------------------------------------
@@ -355,7 +415,7 @@ def test_a_hung_animator_gives_504_within_the_deadline(stack: Stack) -> None:
         os.kill(pid, signal.SIGSTOP)
     try:
         start = time.monotonic()
-        response = httpx.post(
+        response = post(
             stack.nova + "/v1/animate", json=animate_body(), timeout=60, trust_env=False
         )
         took_s = time.monotonic() - start
@@ -394,18 +454,16 @@ def test_killing_a_services_workers_under_load(stack: Stack, victim: str, other:
 def test_nova_answers_503_while_the_animator_is_down_and_recovers_by_itself(stack: Stack) -> None:
     os.kill(stack.supervisor_pid("Animator"), signal.SIGKILL)  # its workers die with it
     wait_until(lambda: not ready(stack.animator), 5)
-    response = httpx.post(
-        stack.nova + "/v1/animate", json=animate_body(), timeout=30, trust_env=False
-    )
+    response = post(stack.nova + "/v1/animate", json=animate_body(), timeout=30, trust_env=False)
     assert response.status_code == 503 and int(response.headers["retry-after"]) >= 1
     assert "127.0.0.1" not in response.text
     assert httpx.get(stack.nova + "/readyz", trust_env=False).json()["status"] == "degraded"
     script_body = {k: v for k, v in animate_body().items() if k != "animation"}
-    scripts = httpx.post(stack.nova + "/v1/scripts", json=script_body, timeout=30, trust_env=False)
+    scripts = post(stack.nova + "/v1/scripts", json=script_body, timeout=30, trust_env=False)
     assert scripts.status_code == 200  # what needs no animator is served meanwhile
     wait_until(lambda: ready(stack.animator), 120, interval_s=0.5)
     wait_until(
-        lambda: httpx.post(
+        lambda: post(
             stack.nova + "/v1/animate", json=animate_body(), timeout=30, trust_env=False
         ).status_code
         == 200,

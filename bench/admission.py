@@ -1,0 +1,114 @@
+"""Admission control against both services as real processes (issue 16, "Tests and figures").
+
+Two ratios, measured here rather than asserted in `tests/reliability`, since on a machine shared
+with other work they say more about the neighbours than about the code:
+
+* `admission_p99_64c_over_1c`: 64 clients post `/v1/animate` (a 5 s kinematic .glb) for
+  `LOAD_S` seconds; the p99 latency of the accepted requests (the others are 503 with
+  Retry-After, after which a client waits as it says, at most 1 s) over the p99 of one client
+  alone. Target: at most 3×.
+* `admission_glb_under_48_mp4_over_alone`: the median latency of a kinematic .glb from the
+  animator while 48 clients post mp4 renders of the same script, over its median alone.
+  Target: at most 3×.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import threading
+import time
+from typing import Any
+
+import httpx
+import numpy as np
+
+from bench.figures import Figure, Row
+
+LOAD_S = 10.0
+CLIENTS = 64
+RENDER_CLIENTS = 48
+RATIO_TARGET = 3.0
+SPEECH = {
+    "format": "markup",
+    "language": "en",
+    "document": "During the battle, [rebel spies managed to steal secret plans to the Empire's "
+    "ultimate weapon, *the Death Star*.]",
+}
+
+
+def _animate_body() -> dict[str, Any]:
+    animation = {"mode": "kinematic", "format": "glb", "fps": 30, "character": "jl"}
+    return {"speaker": "jl", "seed": 7, "speech": SPEECH, "animation": animation}
+
+
+def _timed(client: httpx.Client, url: str, body: dict[str, Any]) -> float:
+    start = time.perf_counter()
+    response = client.post(url, json=body)
+    response.raise_for_status()
+    return time.perf_counter() - start
+
+
+async def _load(url: str, body: dict[str, Any], clients: int, load_s: float) -> list[float]:
+    accepted: list[float] = []
+
+    async def one(http: httpx.AsyncClient, until_s: float) -> None:
+        while time.monotonic() < until_s:
+            start = time.perf_counter()
+            response = await http.post(url, json=body)
+            if response.status_code == 200:
+                accepted.append(time.perf_counter() - start)
+            else:
+                await asyncio.sleep(min(1.0, float(response.headers.get("retry-after", "1"))))
+
+    limits = httpx.Limits(max_connections=clients)
+    async with httpx.AsyncClient(timeout=120, trust_env=False, limits=limits) as http:
+        until_s = time.monotonic() + load_s
+        await asyncio.gather(*(one(http, until_s) for _ in range(clients)))
+    return accepted
+
+
+def admission_figures(nova_url: str, animator_url: str, smoke: bool) -> list[Row]:
+    url, body = nova_url + "/v1/animate", _animate_body()
+    with httpx.Client(timeout=120, trust_env=False) as client:
+        for _ in range(3):
+            _timed(client, url, body)
+        single = [_timed(client, url, body) for _ in range(3 if smoke else 20)]
+        script = client.post(
+            nova_url + "/v1/scripts", json={k: v for k, v in body.items() if k != "animation"}
+        ).json()
+    accepted = asyncio.run(_load(url, body, CLIENTS, 2.0 if smoke else LOAD_S))
+    rows: list[Row] = [
+        Figure(
+            "admission_p99_64c_over_1c",
+            f"/v1/animate p99 of accepted requests, {CLIENTS} clients over 1 client "
+            f"({len(accepted)} accepted)",
+            float(np.percentile(accepted, 99)) / float(np.percentile(single, 99)),
+            "×",
+            target=RATIO_TARGET,
+        )
+    ]
+    clips = animator_url + "/v1/clips"
+    glb, mp4 = {"script": script, "format": "glb"}, {"script": script, "format": "mp4", "fps": 10}
+    with httpx.Client(timeout=120, trust_env=False) as client:
+        alone = float(np.median([_timed(client, clips, glb) for _ in range(3 if smoke else 10)]))
+        stop = threading.Event()
+
+        def renders() -> None:
+            asyncio.run(_load(clips, mp4, RENDER_CLIENTS, 4.0 if smoke else 20.0))
+            stop.set()
+
+        thread = threading.Thread(target=renders, daemon=True)
+        thread.start()
+        time.sleep(2.0)  # the renders are running and queued
+        loaded = [_timed(client, clips, glb) for _ in range(3 if smoke else 10)]
+        thread.join()
+    rows.append(
+        Figure(
+            "admission_glb_under_48_mp4_over_alone",
+            f".glb median latency while {RENDER_CLIENTS} clients post mp4s, over alone",
+            float(np.median(loaded)) / alone,
+            "×",
+            target=RATIO_TARGET,
+        )
+    )
+    return rows
