@@ -9,7 +9,10 @@ from __future__ import annotations
 
 import os
 
-TEST_HOSTS = "127.0.0.1,localhost,::1,testserver,test,nova,animator,animator.test,svc,container"
+TEST_HOSTS = (
+    "127.0.0.1,localhost,::1,testserver,test,nova,animator,animator.test,animator.in-process,"
+    "svc,container"
+)
 
 for prefix in ("", "NOVA_", "ANIMATOR_"):
     os.environ.setdefault(f"{prefix}ALLOWED_HOSTS", TEST_HOSTS)

@@ -243,8 +243,11 @@ async def test_every_example_gets_a_documented_success(
     for operation in operations(documents[service]):
         if operation.path.startswith("/v1/jobs/"):
             continue  # they need a job that exists: tests/jobs runs them against real workers
-        if (operation.method, operation.path) == ("post", "/v1/characters"):
-            continue  # it needs a .vrm file: tests/avatars uploads real ones
+        if (operation.method, operation.path) in (
+            ("post", "/v1/characters"),
+            ("delete", "/v1/characters/{character_id}"),
+        ):
+            continue  # they need a .vrm file: tests/avatars uploads (and deletes) real ones
         path = operation.path
         query: dict[str, Any] = {}
         for parameter in operation.spec.get("parameters", []):

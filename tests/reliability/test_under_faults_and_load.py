@@ -32,6 +32,7 @@ import numpy as np
 import pytest
 
 from gesture_tools.launch.launched import LaunchedServices, launched_services
+from nova.animator_deadline import BASE_S
 
 pytestmark = pytest.mark.slow
 
@@ -419,9 +420,14 @@ def test_a_hung_animator_gives_504_within_the_deadline(stack: Stack) -> None:
             stack.nova + "/v1/animate", json=animate_body(), timeout=60, trust_env=False
         )
         took_s = time.monotonic() - start
-        # The deadline of a 5 s kinematic .glb: 10 s + 0.5 s per clip second (animator_deadline).
-        assert response.status_code == 504 and "deadline" in response.json()["detail"]
-        assert took_s < 10.0 + 0.5 * 6.0 + 2.0
+        # The deadline of a 5 s kinematic .glb: BASE_S + 0.5 s per clip second
+        # (nova.animator_deadline); the 504 names it and comes within it.
+        assert response.status_code == 504, response.text
+        deadline = re.search(r"deadline of ([0-9.]+) s", response.json()["detail"])
+        assert deadline is not None, response.text
+        deadline_s = float(deadline[1])
+        assert BASE_S < deadline_s < BASE_S + 0.5 * 6.0
+        assert took_s < deadline_s + 2.0
         assert "127.0.0.1" not in response.text
         status = httpx.get(stack.nova + "/readyz", timeout=5, trust_env=False)
         assert status.status_code == 200 and status.json()["status"] == "degraded"

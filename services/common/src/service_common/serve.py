@@ -162,6 +162,10 @@ class WorkerSupervisor:
             os.waitpid(pid, 0)
 
 
+class _StopDuringPreload(BaseException):
+    """Raised by the SIGTERM/SIGINT handler while the preload runs: nothing to wait for."""
+
+
 def _describe(status: int) -> str:
     if os.WIFSIGNALED(status):
         return f"signal {signal.Signals(os.WTERMSIG(status)).name}"
@@ -218,9 +222,12 @@ def _main(argv: Sequence[str] | None) -> int:
         parser.error(str(error))
     configure_logging(settings.log_level)
     stop = threading.Event()
+    preloading = True
 
     def request_stop(signum: int, _frame: FrameType | None) -> None:
         stop.set()
+        if preloading:  # a preload takes seconds (minutes on a loaded machine): stop now
+            raise _StopDuringPreload
 
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, request_stop)
@@ -232,7 +239,14 @@ def _main(argv: Sequence[str] | None) -> int:
         return 2
     supervisor = WorkerSupervisor(args.factory, listener, settings.workers, metrics_dir)
     try:
-        _preload(args.factory)
+        try:
+            _preload(args.factory)
+        except _StopDuringPreload:
+            logger.info("Stopped while preloading %s", args.factory)
+            return 0
+        preloading = False
+        if stop.is_set():
+            return 0
         for slot in supervisor.slots:
             supervisor.start(slot)
         while not stop.wait(POLL_INTERVAL_S):

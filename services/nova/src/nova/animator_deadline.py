@@ -13,9 +13,10 @@ from typing import Final
 
 from gesture_schemas.clip import DEFAULT_FPS, AnimationOptions, ClipFormat, RealizationMode
 
-BASE_S: Final = 10.0
-"""Start-up of any clip request: parsing, planning the motion, waiting in a short queue on a
-loaded machine."""
+BASE_S: Final = 20.0
+"""Start-up of any clip request: parsing, planning the motion, loading a character's MuJoCo
+model, waiting in a short queue on a machine shared with other work (on the two-core test
+machine, in-process clips of a few seconds were seen to take over 30 s under load)."""
 WORK_S_PER_CLIP_S: Final = {"kinematic": 0.5, "dynamic": 4.0, "render": 3.0}
 """Seconds of work per second of clip, by kind; rendering at DEFAULT_FPS (scaled by fps)."""
 RENDERED_FORMATS: Final = frozenset({ClipFormat.MP4, ClipFormat.PNG})
