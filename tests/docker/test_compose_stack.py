@@ -140,12 +140,24 @@ def _base_image() -> str:
     return BASE_TAG
 
 
-def _post_json(url: str, body: dict[str, Any], timeout_s: float) -> tuple[int, str, bytes]:
+CLIENT_KEY = "stack-test-client-key"
+KEYS = {
+    "NOVA_API_KEYS": CLIENT_KEY,
+    "NOVA_WORKER_API_KEY": "stack-test-worker-key",
+    "ANIMATOR_API_KEY": "stack-test-animator-key",
+}
+"""The keys the compose file reads from `docker compose`'s environment (README, *The deployment
+files set the keys*): the test's client key, the worker's and the one NOVA presents."""
+
+
+def _post_json(
+    url: str, body: dict[str, Any], timeout_s: float, key: str | None = CLIENT_KEY
+) -> tuple[int, str, bytes]:
+    headers = {"Content-Type": "application/json"}
+    if key is not None:
+        headers["Authorization"] = f"Bearer {key}"
     request = urllib.request.Request(
-        url,
-        data=json.dumps(body).encode(),
-        headers={"Content-Type": "application/json"},
-        method="POST",
+        url, data=json.dumps(body).encode(), headers=headers, method="POST"
     )
     try:
         with _NO_PROXY.open(request, timeout=timeout_s) as response:
@@ -175,6 +187,7 @@ def test_images_build_the_stack_starts_and_a_clip_comes_back(
         "COMPOSE_PROJECT_NAME": project,
         "NOVA_PUBLISH_PORT": str(nova_port),
         "ANIMATOR_PUBLISH_PORT": str(animator_port),
+        **KEYS,
     }
     started = time.monotonic()
     _run([*compose, "build"], timeout_s=BUILD_TIMEOUT_S, env=env)
@@ -186,22 +199,36 @@ def test_images_build_the_stack_starts_and_a_clip_comes_back(
         while not _ready(f"{nova}/readyz"):
             assert time.monotonic() < deadline, _run([*compose, "logs"], timeout_s=60, env=env)
             time.sleep(2)
-        status, content_type, body = _post_json(
-            f"{nova}/v1/animate",
-            {
-                "speaker": "jl",
-                "seed": 7,
-                "speech": {
-                    "format": "text",
-                    "language": "en",
-                    "document": "Good evening, everybody. What a show we have for you tonight.",
-                },
-                "animation": {"mode": "kinematic", "format": "glb", "fps": 30},
+        request = {
+            "speaker": "jl",
+            "seed": 7,
+            "speech": {
+                "format": "text",
+                "language": "en",
+                "document": "Good evening, everybody. What a show we have for you tonight.",
             },
-            timeout_s=120,
-        )
+            "animation": {"mode": "kinematic", "format": "glb", "fps": 30},
+        }
+        keyless, _, _ = _post_json(f"{nova}/v1/animate", request, timeout_s=60, key=None)
+        assert keyless == 401
+        # NOVA presents its own key to the animator (Host `animator`): the clip comes through.
+        status, content_type, body = _post_json(f"{nova}/v1/animate", request, timeout_s=120)
         assert status == 200, body[:2000]
         assert content_type == "model/gltf-binary"
+        # The worker presents its key to NOVA (Host `nova`) for each item of a batch job.
+        status, _, submitted = _post_json(f"{nova}/v1/jobs", {"items": [request]}, timeout_s=60)
+        assert status == 202, submitted[:2000]
+        job_url = f"{nova}/v1/jobs/{json.loads(submitted)['id']}"
+        job: dict[str, Any] = {}
+        while job.get("state") not in ("succeeded", "failed", "cancelled"):
+            assert time.monotonic() < deadline + 240, job
+            time.sleep(2)
+            lookup = urllib.request.Request(
+                job_url, headers={"Authorization": f"Bearer {CLIENT_KEY}"}
+            )
+            with _NO_PROXY.open(lookup, timeout=30) as answer:
+                job = json.loads(answer.read())
+        assert job["state"] == "succeeded", job
         with _NO_PROXY.open(f"{nova}/docs", timeout=30) as docs:
             assert docs.status == 200, "the image serves Swagger UI from its own assets"
         with _NO_PROXY.open(f"{nova}/docs/assets/swagger-ui-bundle.js", timeout=30) as bundle:
