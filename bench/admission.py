@@ -10,11 +10,16 @@ with other work they say more about the neighbours than about the code:
 * `admission_glb_under_48_mp4_over_alone`: the median latency of a kinematic .glb from the
   animator while 48 clients post mp4 renders of the same script, over its median alone.
   Target: at most 3×.
+* `render_cancel_s`: a client posts a 120 fps mp4 (600 frames) and disconnects once frames are
+  being rendered; seconds until the animator's `work_in_progress{lane="render"}` is 0 again.
+  Target: at most 1 s.
 """
 
 from __future__ import annotations
 
 import asyncio
+import re
+import socket
 import threading
 import time
 from typing import Any
@@ -67,6 +72,39 @@ async def _load(url: str, body: dict[str, Any], clients: int, load_s: float) -> 
     return accepted
 
 
+def _rendering(animator_url: str) -> float:
+    text = httpx.get(animator_url + "/metrics", timeout=5.0, trust_env=False).text
+    match = re.search(r'^work_in_progress{lane="render"} ([0-9.e+-]+)$', text, re.MULTILINE)
+    return float(match[1]) if match else 0.0
+
+
+def _until(predicate: Any, timeout_s: float) -> float:
+    start = time.perf_counter()
+    while not predicate():
+        if time.perf_counter() - start > timeout_s:
+            raise TimeoutError(f"not within {timeout_s} s")
+        time.sleep(0.01)
+    return time.perf_counter() - start
+
+
+def render_cancel_s(animator_url: str, script: dict[str, Any]) -> float:
+    """Seconds from a disconnect to the end of the render (module docstring)."""
+    _until(lambda: _rendering(animator_url) == 0, 120)
+    payload = httpx.Request(
+        "POST", animator_url + "/v1/clips", json={"script": script, "format": "mp4", "fps": 120}
+    ).read()
+    host, port = animator_url.removeprefix("http://").split(":")
+    head = (
+        f"POST /v1/clips HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
+        f"Content-Length: {len(payload)}\r\n\r\n"
+    ).encode()
+    with socket.create_connection((host, int(port))) as sock:
+        sock.sendall(head + payload)
+        _until(lambda: _rendering(animator_url) >= 1, 60)
+        time.sleep(2.0)  # past the realization: frames are being rendered
+    return _until(lambda: _rendering(animator_url) == 0, 60)
+
+
 def admission_figures(nova_url: str, animator_url: str, smoke: bool) -> list[Row]:
     url, body = nova_url + "/v1/animate", _animate_body()
     with httpx.Client(timeout=120, trust_env=False) as client:
@@ -109,6 +147,15 @@ def admission_figures(nova_url: str, animator_url: str, smoke: bool) -> list[Row
             float(np.median(loaded)) / alone,
             "×",
             target=RATIO_TARGET,
+        )
+    )
+    rows.append(
+        Figure(
+            "render_cancel_s",
+            "mp4 render (120 fps) stops after its client disconnects",
+            render_cancel_s(animator_url, script),
+            "s",
+            target=1.0,
         )
     )
     return rows

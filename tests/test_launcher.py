@@ -74,7 +74,15 @@ def launch(repo_root: Path) -> Iterator[Callable[..., Launched]]:
         env = {k: v for k, v in os.environ.items() if not k.endswith(("_PORT", "_URL"))}
         env.update(NOVA_WORKERS="1", ANIMATOR_WORKERS="1")
         process = subprocess.Popen(
-            [sys.executable, "-m", "service_common.launcher", *args],
+            # The launcher waits as long for readiness as this test waits for its line.
+            [
+                sys.executable,
+                "-m",
+                "service_common.launcher",
+                "--ready-timeout",
+                str(READY_TIMEOUT_S),
+                *args,
+            ],
             cwd=repo_root,
             env=env,
             stdin=subprocess.DEVNULL,
