@@ -129,6 +129,14 @@ def alive(pid: int) -> bool:
         return False
 
 
+def answers(get: Callable[[str], tuple[int, bytes]], url: str) -> bool:
+    """Whether `url` answers 200 (a port nobody listens on yet does not)."""
+    try:
+        return get(url)[0] == 200
+    except OSError:  # urllib's URLError: connection refused
+        return False
+
+
 def refuses_connections(port: int) -> bool:
     with socket.socket() as sock:
         sock.settimeout(1.0)
@@ -175,7 +183,7 @@ def test_a_service_that_dies_is_restarted_and_the_other_keeps_serving(launch, ge
         time.sleep(0.2)
     assert alive(pids["NOVA"]) and launched.child_pids()["NOVA"] == pids["NOVA"]
     assert alive(pids["Worker"]) and launched.child_pids()["Worker"] == pids["Worker"]
-    while get(urls["Animator"] + "/readyz")[0] != 200:
+    while not answers(get, urls["Animator"] + "/readyz"):  # the new one binds, then serves
         assert time.monotonic() < deadline
         time.sleep(0.5)
     assert any("restarting it in" in line["msg"] for line in launched.log())
