@@ -56,8 +56,9 @@ COPY services/${SERVICE} services/${SERVICE}
 RUN UV_PYTHON="$(command -v python3)" /opt/uv/bin/uv sync --frozen --no-dev \
       --package "${SERVICE}" --no-editable
 
-# The npm packages the services serve themselves (Swagger UI and ReDoc at /docs, /redoc): the
-# lock's production dependencies, from the npm registry, in a stage of their own.
+# The npm packages the services serve themselves (Swagger UI and ReDoc at /docs, /redoc; three.js
+# and three-vrm for NOVA's viewer at /): the lock's production dependencies, from the npm
+# registry, in a stage of their own.
 FROM ${BASE_IMAGE} AS docs-assets
 ARG EXTRA_CA_CERTS_B64=""
 RUN apt-get update -qq \
@@ -88,6 +89,13 @@ COPY --from=build /app/.venv /app/.venv
 COPY --from=docs-assets /assets/node_modules/swagger-ui-dist /app/node_modules/swagger-ui-dist
 COPY --from=docs-assets /assets/node_modules/redoc/bundles/redoc.standalone.js \
      /app/node_modules/redoc/bundles/redoc.standalone.js
+# The viewer's three.js (its module build and the addons) and three-vrm's ES module builds.
+COPY --from=docs-assets /assets/node_modules/three/build /app/node_modules/three/build
+COPY --from=docs-assets /assets/node_modules/three/examples/jsm /app/node_modules/three/examples/jsm
+COPY --from=docs-assets /assets/node_modules/@pixiv/three-vrm/lib \
+     /app/node_modules/@pixiv/three-vrm/lib
+COPY --from=docs-assets /assets/node_modules/@pixiv/three-vrm-animation/lib \
+     /app/node_modules/@pixiv/three-vrm-animation/lib
 # Both services' host and port are set; each reads only its own prefix.
 ENV PATH="/app/.venv/bin:${PATH}" \
     PYTHONUNBUFFERED=1 \
@@ -99,6 +107,7 @@ ENV PATH="/app/.venv/bin:${PATH}" \
     NOVA_PORT=8001 \
     NOVA_DATA_DIR=/data \
     NOVA_DOCS_ASSETS_DIR=/app/node_modules \
+    NOVA_VIEWER_ASSETS_DIR=/app/node_modules/three \
     ANIMATOR_DOCS_ASSETS_DIR=/app/node_modules \
     ANIMATOR_HOST=0.0.0.0 \
     ANIMATOR_PORT=8002

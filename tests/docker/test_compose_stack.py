@@ -206,6 +206,12 @@ def test_images_build_the_stack_starts_and_a_clip_comes_back(
             assert docs.status == 200, "the image serves Swagger UI from its own assets"
         with _NO_PROXY.open(f"{nova}/docs/assets/swagger-ui-bundle.js", timeout=30) as bundle:
             assert bundle.status == 200 and len(bundle.read()) > 100_000
+        with _NO_PROXY.open(f"{nova}/", timeout=30) as page:
+            assert page.status == 200, "the image serves the viewer (three.js installed)"
+            assert 'data-testid="animate"' in page.read().decode("utf-8")
+        with _NO_PROXY.open(f"{nova}/viewer/three/build/three.module.js", timeout=30) as three:
+            assert three.status == 200 and len(three.read()) > 100_000
+            assert three.headers["Content-Type"].startswith("text/javascript")
         report = gltf_validator(body)
         assert report["issues"]["numErrors"] == 0, report["issues"]["messages"][:5]
         sizes = {
