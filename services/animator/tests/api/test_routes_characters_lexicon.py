@@ -20,6 +20,7 @@ async def test_list_characters(client: httpx.AsyncClient) -> None:
     listed = response.json()["characters"]
     assert [c["id"] for c in listed] == list(character_ids())
     assert all(c["dof_count"] == 89 and c["name"] for c in listed)
+    assert not any(c["uploaded"] for c in listed)  # the shipped characters only
 
 
 async def test_character_detail_is_the_skeleton(client: httpx.AsyncClient) -> None:

@@ -64,6 +64,7 @@ async def test_upload_builds_a_character_that_every_mode_and_format_animates(
     assert (settings.avatar_dir / "shorty.vrm").read_bytes() == data
     listed = (await client.get("/v1/characters")).json()["characters"]
     assert [c["id"] for c in listed][-1] == "shorty"
+    assert [c["id"] for c in listed if c["uploaded"]] == ["shorty"]
     detail = (await client.get("/v1/characters/shorty")).json()
     assert detail["name"] == "Shorty" and detail["dof_count"] == 89
     vrm = await client.get("/v1/characters/shorty/vrm")

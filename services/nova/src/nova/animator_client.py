@@ -263,6 +263,53 @@ class AnimatorClient:
                     f"request was sent ({type(error).__name__}: {error or 'no detail'})."
                 ) from error
 
+    async def fetch(self, path: str, accept: str) -> Clip:
+        """GET `path` (a character list, an avatar's .vrm) from the animator: the body as it
+        sent it, or an AnimatorError as for `create_clip`. Connect failures are retried the
+        same way (a GET is safe to repeat)."""
+        headers = {"accept": accept}
+        request_id = current_request_id()
+        if request_id is not None:
+            headers[REQUEST_ID_HEADER] = request_id
+        attempt = 0
+        while True:
+            attempt += 1
+            try:
+                response = await self._http.get(path, headers=headers)
+                break
+            except RETRIED_ERRORS as error:
+                if attempt == self.settings.connect_attempts:
+                    raise AnimatorUnreachableError(
+                        f"The animator cannot be reached ({type(error).__name__}) after "
+                        f"{attempt} attempt{'s' if attempt > 1 else ''}; is it running, and is "
+                        "ANIMATOR_URL right?",
+                        attempts=attempt,
+                    ) from error
+                await asyncio.sleep(self.settings.retry_backoff_s * 2 ** (attempt - 1))
+            except httpx.TimeoutException as error:
+                raise AnimatorTimeoutError(
+                    f"The animator did not answer GET {path} in time ({type(error).__name__})."
+                ) from error
+            except httpx.TransportError as error:
+                raise AnimatorProtocolError(
+                    f"The connection to the animator failed during GET {path} "
+                    f"({type(error).__name__})."
+                ) from error
+        if response.is_success:
+            return Clip(
+                content=response.content,
+                media_type=response.headers.get("content-type", "application/octet-stream"),
+                content_disposition=response.headers.get("content-disposition"),
+                attempts=attempt,
+            )
+        problem = _problem_of(response)
+        raise AnimatorRejectedError(
+            str(problem["detail"]),
+            status=response.status_code,
+            problem=problem,
+            retry_after=response.headers.get("retry-after"),
+        )
+
 
 @asynccontextmanager
 async def open_animator_client(

@@ -1,4 +1,5 @@
-"""The viewer's static routes in-process: the page, three.js from the setting, a 503 without it."""
+"""The viewer's static routes in-process: the page, three.js and three-vrm from beside it (the
+setting), a 503 without three.js, the page's flag for three-vrm."""
 
 from __future__ import annotations
 
@@ -11,7 +12,7 @@ import pytest
 
 from nova.api.app import create_app
 from nova.settings import NovaSettings
-from nova.viewer.assets import default_three_dir, three_installed
+from nova.viewer.assets import default_three_dir, three_installed, three_vrm_installed
 
 pytestmark = pytest.mark.anyio
 
@@ -41,6 +42,13 @@ def three_dir(tmp_path: Path) -> Path:
     return root
 
 
+def _install_three_vrm(three_dir: Path) -> None:
+    for package in ("three-vrm", "three-vrm-animation"):
+        lib = three_dir.parent / "@pixiv" / package / "lib"
+        lib.mkdir(parents=True)
+        (lib / f"{package}.module.min.js").write_text(f"export const NAME = '{package}';\n")
+
+
 async def test_the_page_and_its_files_are_served(tmp_path: Path, three_dir: Path) -> None:
     async with _client(tmp_path, three_dir) as client:
         page = await client.get("/")
@@ -56,6 +64,30 @@ async def test_the_page_and_its_files_are_served(tmp_path: Path, three_dir: Path
             await client.get("/viewer/three/examples/jsm/loaders/GLTFLoader.js")
         ).status_code == 200
         assert "/" not in (await client.get("/openapi.json")).json()["paths"]
+        assert 'data-three-vrm="no"' in page.text  # no three-vrm beside three.js here
+        assert page.headers["cache-control"] == "no-cache"
+        assert three.headers["cache-control"] == "public, max-age=86400"
+        assert (
+            await client.get("/viewer/pixiv/three-vrm/three-vrm.module.min.js")
+        ).status_code == 404
+
+
+async def test_three_vrm_beside_three_js_is_served_and_flagged(
+    tmp_path: Path, three_dir: Path
+) -> None:
+    _install_three_vrm(three_dir)
+    async with _client(tmp_path, three_dir) as client:
+        page = await client.get("/")
+        assert 'data-three-vrm="yes"' in page.text
+        for package in ("three-vrm", "three-vrm-animation"):
+            module = await client.get(f"/viewer/pixiv/{package}/{package}.module.min.js")
+            assert module.status_code == 200
+            assert module.text == f"export const NAME = '{package}';\n"
+            assert module.headers["content-type"].startswith("text/javascript")
+        other = await client.get("/viewer/pixiv/three-vrm-core/x.js")
+        assert other.status_code == 404 and "@pixiv/three-vrm" in other.json()["detail"]
+        escape = await client.get("/viewer/pixiv/three-vrm/%2e%2e/%2e%2e/%2e%2e/three/package.json")
+        assert escape.status_code == 404
 
 
 async def test_files_outside_the_served_folders_are_not_found(
@@ -84,3 +116,4 @@ async def test_without_three_js_the_page_is_a_clear_503(tmp_path: Path) -> None:
 def test_the_default_assets_are_the_repositorys_npm_package() -> None:
     assert default_three_dir().parts[-2:] == ("node_modules", "three")
     assert three_installed(default_three_dir())  # `npm ci` ran (the repository's bootstrap)
+    assert three_vrm_installed(default_three_dir())  # package.json's @pixiv/three-vrm*

@@ -17,7 +17,12 @@ from fastapi.concurrency import run_in_threadpool
 from pydantic import BaseModel, ConfigDict, Field
 from starlette.responses import Response
 
-from animator.api.character_lookup import AvatarStoreDep, all_character_ids, find_character
+from animator.api.character_lookup import (
+    AvatarStoreDep,
+    FoundCharacter,
+    all_character_ids,
+    find_character,
+)
 from animator.api.routes_avatars import get_character_vrm
 from animator.character.character import Character
 from animator.character.skeleton import ROOT_DOF_COUNT
@@ -47,6 +52,10 @@ class CharacterSummary(_Out):
     id: str = Field(description="Character id, the `character` of a clip request.")
     name: str
     dof_count: int = Field(description="Degrees of freedom including the root's six (89).")
+    uploaded: bool = Field(
+        description="An avatar uploaded with POST /v1/characters (its VRM 1.0 file is "
+        "GET /v1/characters/{id}/vrm), not a shipped character."
+    )
 
 
 class CharacterList(_Out):
@@ -98,9 +107,13 @@ class CharacterDetail(_Out):
     parameters: ParametersOut
 
 
-def _summary(character: Character) -> CharacterSummary:
+def _summary(found: FoundCharacter) -> CharacterSummary:
+    character = found.character
     return CharacterSummary(
-        id=character.id, name=character.name, dof_count=character.skeleton.dof_count
+        id=character.id,
+        name=character.name,
+        dof_count=character.skeleton.dof_count,
+        uploaded=found.avatar is not None,
     )
 
 
@@ -159,11 +172,10 @@ def _detail(character: Character) -> CharacterDetail:
 
 @router.get("/characters", summary="The characters clips can be animated on")
 async def list_characters(store: AvatarStoreDep) -> CharacterList:
-    characters = [
-        (await run_in_threadpool(find_character, store, cid)).character
-        for cid in all_character_ids(store)
+    found = [
+        await run_in_threadpool(find_character, store, cid) for cid in all_character_ids(store)
     ]
-    return CharacterList(characters=tuple(_summary(c) for c in characters))
+    return CharacterList(characters=tuple(_summary(f) for f in found))
 
 
 @router.get(

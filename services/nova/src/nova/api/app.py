@@ -16,6 +16,7 @@ from fastapi import APIRouter, FastAPI
 from nova.animator_client import open_animator_client
 from nova.api import (
     routes_animate,
+    routes_characters,
     routes_jobs,
     routes_lexicon,
     routes_phonemes,
@@ -41,6 +42,7 @@ ROUTERS: tuple[APIRouter, ...] = (
     routes_phonemes.router,
     routes_recreations.router,
     routes_animate.router,
+    routes_characters.router,
     routes_jobs.router,
     routes_viewer.router,
 )
