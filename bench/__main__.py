@@ -20,6 +20,7 @@ from bench.http_latency import latency_figures
 from bench.in_process import dynamic_figures, kinematic_figures, planning_figures
 from bench.jobs import job_figures
 from bench.machine import Machine, pinned_to_one_core
+from bench.viewer import LABEL, viewer_figures
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -40,7 +41,7 @@ def _guarded(label: str, measure: Callable[[int], list[Row]], repeats: int) -> l
         return [Missing(label, f"failed: {type(error).__name__}: {first_line}")]
 
 
-def _http_rows(requests: int) -> list[Row]:
+def _http_rows(requests: int, clicks: int) -> list[Row]:
     from gesture_tools.launch.errors import ServicesError
     from gesture_tools.launch.launched import launched_services
 
@@ -48,7 +49,10 @@ def _http_rows(requests: int) -> list[Row]:
     with tempfile.TemporaryDirectory(prefix="bench-nova-") as data_dir:
         try:
             with launched_services(env={"NOVA_DATA_DIR": data_dir}) as services:
-                return latency_figures(services.nova_url, requests)
+                rows = latency_figures(services.nova_url, requests)
+                return rows + _guarded(
+                    LABEL, lambda n: viewer_figures(services.nova_url, n), clicks
+                )
         except (ServicesError, RuntimeError) as error:
             return [Missing("/v1/animate latency", str(error).splitlines()[0][:300])]
 
@@ -65,7 +69,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             *_guarded("avatars", avatar_figures, 1 if smoke else 10),
         ]
     if not args.no_http:
-        rows += _http_rows(1 if smoke else 20)
+        rows += _http_rows(1 if smoke else 20, 1 if smoke else 10)
         rows += _guarded("batch jobs", job_figures, 2 if smoke else 200)
     title = (
         f"{machine.header()}\n"
