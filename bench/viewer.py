@@ -3,7 +3,8 @@
 `viewer_probe.mjs` drives NOVA's viewer (`GET /`) in Debian's headless Chromium: each round clicks
 Animate on `TEN_SECOND_LINE` (speaker jl, kinematic, the default character) and reads the page's
 `viewer.firstFrameMs` (click to the first frame drawn) and its Performance marks, then posts the
-page's own `/v1/animate` request from the probe process and times it; one warm-up round first.
+page's own `/v1/animate` request from the probe process and times it; one warm-up round first
+(none in a smoke run of one round, whose numbers mean nothing).
 The target: the median of the per-round ratios at most 1.5 (the page adds little of its own).
 The services are those of the `/v1/animate` figures (unpinned), on this machine's cores.
 """
@@ -30,6 +31,8 @@ TEN_SECOND_LINE: Final = (
 )
 """About 10 s of espeak-ng speech at its default 175 words per minute."""
 TIMEOUT_S: Final = 600.0
+WARMUP: Final = 1
+"""Clicks before the measured ones (the first compiles the shaders and uploads the mesh)."""
 LABEL: Final = "viewer click → first frame"
 
 
@@ -46,7 +49,8 @@ def viewer_figures(nova_url: str, rounds: int) -> list[Row]:
     if shutil.which("node") is None or not CHROMIUM.exists():
         return [Missing(LABEL, f"needs node and {CHROMIUM} (Debian's chromium)")]
     run = subprocess.run(
-        ["node", str(PROBE), nova_url, str(rounds), TEN_SECOND_LINE],
+        ["node", str(PROBE), nova_url, str(rounds), str(WARMUP if rounds > 1 else 0),
+         TEN_SECOND_LINE],
         cwd=PROBE.parent, capture_output=True, text=True, timeout=TIMEOUT_S, check=False,
     )  # fmt: skip
     if run.returncode != 0:

@@ -2,9 +2,9 @@
 // Debian's headless Chromium (playwright-core, /usr/bin/chromium, a fresh profile; nothing is
 // downloaded) opens NOVA's viewer, and each round clicks Animate on TEXT (speaker jl, kinematic,
 // the default character), waits until the clip plays and the script and audio are in, then posts
-// the page's own /v1/animate request from this process and times it. One warm-up round first.
-// Prints {"rounds": [{firstFrameMs, animateMs, timings}], "errors": [...]} on stdout.
-//   node viewer_probe.mjs NOVA_URL ROUNDS TEXT
+// the page's own /v1/animate request from this process and times it, after WARMUP rounds that
+// are not reported. Prints {"rounds": [{firstFrameMs, animateMs, timings}], "errors": [...]}.
+//   node viewer_probe.mjs NOVA_URL ROUNDS WARMUP TEXT
 import { mkdtempSync, rmSync } from "node:fs";
 import { tmpdir } from "node:os";
 import path from "node:path";
@@ -12,8 +12,8 @@ import { createRequire } from "node:module";
 
 const require = createRequire(import.meta.url);
 const { chromium } = require("playwright-core");
-const [novaUrl, roundsArg, text] = process.argv.slice(2);
-const rounds = Number(roundsArg);
+const [novaUrl, roundsArg, warmupArg, text] = process.argv.slice(2);
+const [rounds, warmup] = [Number(roundsArg), Number(warmupArg)];
 const TIMEOUT_MS = 120000;
 
 const userData = mkdtempSync(path.join(tmpdir(), "bench-viewer-"));
@@ -36,7 +36,7 @@ try {
   await page.fill("[data-testid=text]", text);
   await page.selectOption("[data-testid=speaker]", "jl");
   await page.selectOption("[data-testid=mode]", "kinematic");
-  for (let k = 0; k <= rounds; k++) {
+  for (let k = 0; k < warmup + rounds; k++) {
     await page.click("[data-testid=animate]");
     await page.waitForFunction(() => window.viewer.complete || document.body.dataset.state === "error",
       null, { timeout: TIMEOUT_MS });
@@ -52,7 +52,7 @@ try {
     if (!direct.ok) throw new Error(`/v1/animate answered ${direct.status}: ${await direct.text()}`);
     await direct.arrayBuffer();
     const animateMs = performance.now() - t0;
-    if (k > 0) out.rounds.push({ firstFrameMs: seen.firstFrameMs, animateMs, timings: seen.timings });
+    if (k >= warmup) out.rounds.push({ firstFrameMs: seen.firstFrameMs, animateMs, timings: seen.timings });
   }
 } catch (error) {
   out.failure = String(error);
