@@ -48,8 +48,10 @@ def encode_clip(
             from animator.export.vrm_expression_weights import expression_weights
             from animator.face.vrm_expressions import vrm_expression_table
 
-            presets = vrm_expression_table().presets
-            expressions = expression_weights(motion.face.target_names, motion.face.weights, presets)
+            table = vrm_expression_table()
+            expressions = expression_weights(
+                motion.face.target_names, motion.face.weights, table.presets, table.custom
+            )
         bones = avatar.present_bones if avatar is not None else None
         return encode_vrma(motion, bones, expressions)
     if clip_format is ClipFormat.PNG:

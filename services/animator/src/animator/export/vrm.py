@@ -4,17 +4,22 @@ The document is the .glb writer's static part (nodes named with VRM humanoid bon
 T-pose as rest and bind pose, one skinned mesh; `animator.export.gltf`) plus the root extension
 `VRMC_vrm` 1.0: `meta` (name, authors, license fields), `humanoid.humanBones` (every joint of the
 skeleton), `lookAt` (expression type, the eyes' offset from the head: the body has no eye bones)
-and `expressions`, bound to morph targets where the mesh has them (`morph_binds`).
+and `expressions`: the face's morph targets (ARKit names, `mesh.extras.targetNames` of the body)
+bound to VRM presets and brow customs by the face's table (`animator.face.vrm_expressions`),
+each with `isBinary` false and its procedural overrides (`overrideMouth`, `overrideBlink`,
+`overrideLookAt`). three-vrm's `expressionManager.setValue("aa", 1)` then sets the body
+primitive's `jawOpen` influence to 0.8, and a `.vrma`'s expression tracks drive the mouth.
 """
 
 from __future__ import annotations
 
 import copy
-from collections.abc import Mapping
+from collections.abc import Sequence
 from typing import Any
 
 from animator.export.glb_container import pack
 from animator.export.gltf import static_document
+from animator.face.vrm_expressions import VRM_PRESETS, ExpressionBinds, expression_binds
 from animator.frames import vectors_to_y_up
 from animator.poses.gaze import EYE_OFFSET_HEAD_M
 
@@ -46,32 +51,44 @@ def vrm_meta(name: str, version: str) -> dict[str, Any]:
     }
 
 
+def vrm_expressions(expressions: Sequence[ExpressionBinds], body_node: int) -> dict[str, Any]:
+    """`VRMC_vrm.expressions`: {"preset": {...}, "custom": {...}} (empty groups left out)."""
+    groups: dict[str, dict[str, Any]] = {"preset": {}, "custom": {}}
+    for e in sorted(expressions, key=lambda e: e.name):
+        if e.preset and e.name not in VRM_PRESETS:
+            raise ValueError(f"{e.name!r} is not a VRM 1.0 preset; presets: {VRM_PRESETS}")
+        if not e.preset and e.name in VRM_PRESETS:
+            raise ValueError(f"custom expression {e.name!r} has a preset's name")
+        groups["preset" if e.preset else "custom"][e.name] = {
+            "morphTargetBinds": [
+                {"node": body_node, "index": int(i), "weight": float(w)} for i, w in e.morph_binds
+            ],
+            "isBinary": False,
+            "overrideBlink": e.overrides.blink,
+            "overrideLookAt": e.overrides.look_at,
+            "overrideMouth": e.overrides.mouth,
+        }
+    return {k: v for k, v in groups.items() if v}
+
+
 def encode_vrm(
     name: str,
     version: str,
-    morph_binds: Mapping[str, Mapping[int, float]] | None = None,
+    expressions: Sequence[ExpressionBinds] | None = None,
 ) -> bytes:
     """The character body as .vrm bytes.
 
-    morph_binds: VRM expression name -> {morph target index of the body mesh: weight} for the
-    expressions the mesh can show (the face's ARKit targets through its VRM table); none
-    without a face.
+    expressions: the VRM expressions of the body mesh; default: the face's table on the
+    body's morph targets (`expression_binds`); `()` writes none.
     """
     gltf, binary = static_document()
     document = copy.deepcopy(gltf)
     nodes = document["nodes"]
     bones = {node["name"]: {"node": i} for i, node in enumerate(nodes) if "mesh" not in node}
-    expressions: dict[str, Any] = {"preset": {}, "custom": {}}
     body_node = next(i for i, n in enumerate(nodes) if n.get("mesh") == 0)
-    for expression, binds in sorted((morph_binds or {}).items()):
-        group = "preset" if expression in _PRESETS else "custom"
-        expressions[group][expression] = {
-            "morphTargetBinds": [
-                {"node": body_node, "index": int(i), "weight": float(w)}
-                for i, w in sorted(binds.items())
-            ],
-            "isBinary": False,
-        }
+    if expressions is None:
+        target_names = document["meshes"][0].get("extras", {}).get("targetNames", [])
+        expressions = expression_binds(target_names)
     extension = {
         "specVersion": SPEC_VERSION,
         "meta": vrm_meta(name, version),
@@ -84,20 +101,9 @@ def encode_vrm(
             "rangeMapVerticalDown": RANGE_MAP,
             "rangeMapVerticalUp": RANGE_MAP,
         },
-        "expressions": {k: v for k, v in expressions.items() if v},
+        "expressions": vrm_expressions(expressions, body_node),
     }
     document["extensionsUsed"] = [*document.get("extensionsUsed", []), EXTENSION]
     document["extensions"] = {**document.get("extensions", {}), EXTENSION: extension}
     document.pop("buffers", None)
     return pack(document, binary)
-
-
-_PRESETS = frozenset(
-    {
-        "happy", "angry", "sad", "relaxed", "surprised",
-        "aa", "ih", "ou", "ee", "oh",
-        "blink", "blinkLeft", "blinkRight",
-        "lookUp", "lookDown", "lookLeft", "lookRight",
-        "neutral",
-    }
-)  # fmt: skip
