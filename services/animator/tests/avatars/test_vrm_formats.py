@@ -16,6 +16,7 @@ from animator.character.character import load_character
 from animator.export.humanoid_pose import humanoid_bones, normalized_rotations
 from animator.export.vrm import encode_vrm
 from animator.export.vrma import encode_vrma
+from animator.face.vrm_expressions import vrm_expression_table
 from animator.frames import vectors_to_y_up
 from animator.motion.sampled import SampledMotion
 from animator.planning import realize_kinematic
@@ -120,3 +121,27 @@ def test_bones_an_avatar_lacks_are_folded_into_the_bone_below_exactly(
     expected = rotations_w[:, bones.joint_indices]
     dots = np.abs(np.sum(world * expected, axis=-1))
     assert np.min(dots) > 1 - 1e-12
+
+
+def test_vrm_expressions_bind_the_face_targets_per_the_table() -> None:
+    doc = gltf_json(encode_vrm("JL", "0.1.0"))
+    expressions = doc["extensions"]["VRMC_vrm"]["expressions"]
+    body = next(i for i, n in enumerate(doc["nodes"]) if n.get("mesh") == 0)
+    targets = doc["meshes"][0]["extras"]["targetNames"]
+    table = vrm_expression_table()
+    assert set(expressions["preset"]) == set(table.presets)
+    assert set(expressions["custom"]) == set(table.custom) and "browInnerUp" in table.custom
+    for group, binds_of in (("preset", table.presets), ("custom", None)):
+        for name, e in expressions[group].items():
+            binds = binds_of[name] if binds_of is not None else {name: 1.0}
+            assert {targets[b["index"]]: b["weight"] for b in e["morphTargetBinds"]} == binds
+            assert all(b["node"] == body for b in e["morphTargetBinds"])
+            assert e["isBinary"] is False
+            for kind in ("overrideBlink", "overrideLookAt", "overrideMouth"):
+                assert e[kind] in ("none", "block", "blend")
+    # procedural presets override nothing; emotions blend lip-sync out
+    for name in ("aa", "ih", "ou", "ee", "oh", "blink", "blinkLeft", "blinkRight"):
+        p = expressions["preset"][name]
+        assert (p["overrideMouth"], p["overrideBlink"], p["overrideLookAt"]) == ("none",) * 3
+    assert all(expressions["preset"][e]["overrideMouth"] == "blend" for e in ("happy", "sad"))
+    assert "expressions" not in gltf_json(encode_vrm("JL", "0.1.0", ()))["extensions"]["VRMC_vrm"]

@@ -4,7 +4,10 @@
 T-pose (Y up, facing +Z, its left at +X) of a given height and arm length, optionally without
 fingers, chest, neck or shoulders, optionally with rotations in the bones' rest transforms (an
 unnormalized model, as exported by many tools) under a root node, and one box per bone skinned
-rigidly to it. Loaded by path from the tests (they run with --import-mode=importlib).
+rigidly to it; with `expressions`, the head box has two morph targets of its own (`A` opens
+its lower half, `Blink` squashes it), bound to the presets `aa` (at 0.9) and `blink` (at 1), as
+an avatar that brings its own expressions. Loaded by path from the tests (they run with
+--import-mode=importlib).
 """
 
 from __future__ import annotations
@@ -114,6 +117,7 @@ def make_vrm(
     name: str = "test avatar",
     drop_bones: tuple[str, ...] = (),
     seed: int = 0,
+    expressions: bool = False,
 ) -> bytes:
     """A VRM 1.0 avatar as .vrm bytes (see the module doc)."""
     rng = np.random.default_rng(seed)
@@ -184,6 +188,18 @@ def make_vrm(
         ibm.append(np.linalg.inv(m).T.reshape(-1))  # column-major
     ibm_arr = np.array(ibm, dtype=np.float32)
     blobs = [pos.tobytes(), jnt.tobytes(), wgt.tobytes(), idx.tobytes(), ibm_arr.tobytes()]
+    morphs: list[np.ndarray] = []
+    if expressions:
+        head = names.index("head") * 8
+        opened = np.zeros_like(pos)
+        low = pos[head : head + 8, 1] < pos[head : head + 8, 1].mean()
+        opened[head : head + 8][low, 1] = -0.03 * height_m  # the lower half drops
+        squashed = np.zeros_like(pos)
+        squashed[head : head + 8, 2] = -0.5 * (
+            pos[head : head + 8, 2] - pos[head : head + 8, 2].mean()
+        )
+        morphs = [opened.astype(np.float32), squashed.astype(np.float32)]
+        blobs += [m.tobytes() for m in morphs]
     binary = b""
     views = []
     for blob in blobs:
@@ -200,35 +216,46 @@ def make_vrm(
         {"bufferView": 3, "componentType": 5123, "count": len(idx), "type": "SCALAR"},
         {"bufferView": 4, "componentType": 5126, "count": len(names), "type": "MAT4"},
     ]  # fmt: skip
+    accessors += [
+        {"bufferView": 5 + k, "componentType": 5126, "count": len(pos), "type": "VEC3",
+         "min": [float(c) for c in m.min(0)], "max": [float(c) for c in m.max(0)]}
+        for k, m in enumerate(morphs)
+    ]  # fmt: skip
+    primitive: dict[str, object] = {
+        "attributes": {"POSITION": 0, "JOINTS_0": 1, "WEIGHTS_0": 2},
+        "indices": 3,
+        "material": 0,
+    }
+    mesh: dict[str, object] = {"primitives": [primitive]}
+    vrm_extension: dict[str, object] = {
+        "specVersion": "1.0",
+        "meta": {
+            "name": name,
+            "authors": ["the tests"],
+            "licenseUrl": "https://vrm.dev/licenses/1.0/",
+        },
+        "humanoid": {"humanBones": {b: {"node": index[b]} for b in names}},
+    }
+    if expressions:
+        primitive["targets"] = [{"POSITION": 5}, {"POSITION": 6}]
+        mesh["weights"] = [0.0, 0.0]
+        mesh["extras"] = {"targetNames": ["A", "Blink"]}
+        body = len(nodes)  # the body node, appended below
+        vrm_extension["expressions"] = {
+            "preset": {
+                "aa": {"morphTargetBinds": [{"node": body, "index": 0, "weight": 0.9}]},
+                "blink": {"morphTargetBinds": [{"node": body, "index": 1, "weight": 1.0}]},
+            }
+        }
     nodes.append({"name": "body", "mesh": 0, "skin": 0})
     document = {
         "asset": {"version": "2.0", "generator": "tests/tools/make_vrm.py"},
         "extensionsUsed": ["VRMC_vrm"],
-        "extensions": {
-            "VRMC_vrm": {
-                "specVersion": "1.0",
-                "meta": {
-                    "name": name,
-                    "authors": ["the tests"],
-                    "licenseUrl": "https://vrm.dev/licenses/1.0/",
-                },
-                "humanoid": {"humanBones": {b: {"node": index[b]} for b in names}},
-            }
-        },
+        "extensions": {"VRMC_vrm": vrm_extension},
         "scene": 0,
         "scenes": [{"nodes": [0, len(nodes) - 1]}],
         "nodes": nodes,
-        "meshes": [
-            {
-                "primitives": [
-                    {
-                        "attributes": {"POSITION": 0, "JOINTS_0": 1, "WEIGHTS_0": 2},
-                        "indices": 3,
-                        "material": 0,
-                    }
-                ]
-            }
-        ],
+        "meshes": [mesh],
         "materials": [
             {"name": "skin", "pbrMetallicRoughness": {"baseColorFactor": [0.8, 0.6, 0.5, 1]}}
         ],

@@ -51,7 +51,8 @@ def require_three_vrm() -> Any:
 
 def probe(jobs: list[dict[str, Any]]) -> list[dict[str, Any]]:
     """Each job: {"vrm": bytes, "vrma": bytes | None, "rawAnimation": bool, "times": [...],
-    "bones": [...]}; returns what three-vrm saw, one result per job."""
+    "bones": [...], "set": {expression: value}}; returns what three-vrm saw, one result per
+    job (per time: bone positions, lookAt, expression weights, morph influences by name)."""
     node = shutil.which("node")
     assert node is not None
     with tempfile.TemporaryDirectory() as tmp:
@@ -70,6 +71,7 @@ def probe(jobs: list[dict[str, Any]]) -> list[dict[str, Any]]:
                     "rawAnimation": bool(job.get("rawAnimation", False)),
                     "times": list(job.get("times", [])),
                     "bones": list(job.get("bones", [])),
+                    "set": dict(job.get("set", {})),
                 }
             )
         request = Path(tmp) / "request.json"

@@ -2,12 +2,15 @@
 // Debian's headless Chromium (playwright-core, a fresh profile; nothing is downloaded) and prints, as
 // JSON, what the real consumer sees: the clip's track names and duration, the avatar's meta and
 // humanoid bones, and at each requested time the world positions (Y up, metres) of the requested
-// raw bones plus the lookAt direction.
+// raw bones, the lookAt direction, every expression's weight and every morph target's influence
+// (by its name in the mesh's morphTargetDictionary) after vrm.update.
 //
 //   node three_vrm_probe.mjs <request.json>
 //   request: {"jobs": [job...]}, one browser session for all; prints {"results": [...]}
 //   job: {"vrm": path, "vrma": path | null, "rawAnimation": bool, "times": [s...],
-//         "bones": [name...]}  (rawAnimation: play the .vrm's own glTF animation instead)
+//         "bones": [name...], "set": {expression: value}}
+//   (rawAnimation: play the .vrm's own glTF animation instead; set: expressionManager.setValue
+//    each of them at every time, after the clip and before vrm.update)
 import { createServer } from "node:http";
 import { readFileSync } from "node:fs";
 import { mkdtempSync, rmSync } from "node:fs";
@@ -82,6 +85,12 @@ window.probe = async (req, index) => {
   }
   for (const t of req.times) {
     if (mixer) mixer.setTime(t);
+    for (const [name, value] of Object.entries(req.set || {})) {
+      if (!vrm.expressionManager || !vrm.expressionManager.getExpression(name)) {
+        throw new Error("the avatar has no expression " + name);
+      }
+      vrm.expressionManager.setValue(name, value);
+    }
     vrm.update(0);
     vrm.scene.updateMatrixWorld(true);
     const frame = { time: t, bones: {} };
@@ -97,6 +106,13 @@ window.probe = async (req, index) => {
     if (vrm.expressionManager) {
       for (const e of vrm.expressionManager.expressions) frame.expressions[e.expressionName] = e.weight;
     }
+    frame.morphs = {};
+    vrm.scene.traverse((object) => {
+      if (!object.isMesh || !object.morphTargetDictionary) return;
+      for (const [name, i] of Object.entries(object.morphTargetDictionary)) {
+        if (!(name in frame.morphs)) frame.morphs[name] = object.morphTargetInfluences[i];
+      }
+    });
     out.frames.push(frame);
   }
   return out;

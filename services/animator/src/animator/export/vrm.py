@@ -89,7 +89,7 @@ def encode_vrm(
     if expressions is None:
         target_names = document["meshes"][0].get("extras", {}).get("targetNames", [])
         expressions = expression_binds(target_names)
-    extension = {
+    extension: dict[str, Any] = {
         "specVersion": SPEC_VERSION,
         "meta": vrm_meta(name, version),
         "humanoid": {"humanBones": bones},
@@ -101,8 +101,10 @@ def encode_vrm(
             "rangeMapVerticalDown": RANGE_MAP,
             "rangeMapVerticalUp": RANGE_MAP,
         },
-        "expressions": vrm_expressions(expressions, body_node),
     }
+    groups = vrm_expressions(expressions, body_node)
+    if groups:
+        extension["expressions"] = groups
     document["extensionsUsed"] = [*document.get("extensionsUsed", []), EXTENSION]
     document["extensions"] = {**document.get("extensions", {}), EXTENSION: extension}
     document.pop("buffers", None)
