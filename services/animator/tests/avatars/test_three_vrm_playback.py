@@ -113,7 +113,10 @@ async def test_our_vrma_plays_on_our_vrm_and_on_an_uploaded_avatar(
     assert set(ours["humanoidRotationTracks"]) == set(joint_names)
     assert ours["humanoidTranslationTracks"] == ["hips"]
     assert ours["hasLookAtTrack"]
-    assert len(ours["tracks"]) == len(joint_names) + 2
+    # ... and one per face expression, each of which our avatar has (13: visemes, blinks, brows)
+    assert set(ours["expressionTracks"]) <= set(ours["expressions"])
+    assert len(ours["expressionTracks"]) == 13
+    assert len(ours["tracks"]) == len(joint_names) + 2 + len(ours["expressionTracks"])
     assert ours["duration"] == pytest.approx(ours_json["duration_s"], abs=1e-4)
     assert_hands_match(ours, ours_expected)
     # the eyes look where our gaze target is (the same request realized in-process)
