@@ -1,11 +1,13 @@
 """The avatar figures (issue 13), measured in the same run and pinned like the others:
 
-* a 58 s clip as .vrma against the same clip as .glb: `realize_kinematic` + the encoder, timed
-  together per request as `POST /v1/clips` computes them, interleaved; the ratio's target is
-  1.2; the encoders alone for context;
+* a 58 s clip as .vrma against the same clip as .glb: `realize_kinematic` + the encoder
+  (`animator.export.clip_formats.encode_clip`, so the .vrma's face expressions are decomposed
+  and the .glb carries its morph weights), timed together per request as `POST /v1/clips`
+  computes them, interleaved; the ratio's target is 1.2; the encoders alone for context;
 * building a character from an uploaded avatar (`animator.character.avatar.build_avatar` on the
   shipped character's own .vrm, 0.8 MB: read, limits, humanoid, fitted skeleton, character)
-  against one kinematic 58 s clip (.glb); the ratio's target is 10.
+  against one kinematic 58 s clip (.glb); the ratio's target is 10. The .vrm is what
+  `GET /v1/characters/jl/vrm` serves, its expressions bound to the head's morph targets.
 """
 
 from __future__ import annotations
@@ -33,14 +35,14 @@ def avatar_figures(repeats: int) -> list[Row]:
     try:
         from animator.character.avatar import build_avatar
         from animator.character.vrm_document import AvatarLimits
+        from animator.export.clip_formats import encode_clip
         from animator.export.vrm import encode_vrm
-        from animator.export.vrma import encode_vrma
     except ModuleNotFoundError as error:
         return [Missing("avatars (.vrma, upload)", str(error))]
     from animator.character.character import load_character
-    from animator.export.gltf import encode_glb
     from animator.planning import realize_kinematic
     from bench.in_process import _bench_script
+    from gesture_schemas import ClipFormat
 
     script, source = _bench_script()
     character = load_character(CHARACTER)
@@ -49,6 +51,12 @@ def avatar_figures(repeats: int) -> list[Row]:
 
     def realize() -> Any:
         return realize_kinematic(script, character, fps=FPS, seed=0)
+
+    def encode_glb(motion: Any) -> bytes:
+        return encode_clip(motion, ClipFormat.GLB)
+
+    def encode_vrma(motion: Any) -> bytes:
+        return encode_clip(motion, ClipFormat.VRMA)
 
     motion = realize()
     encode_glb(motion), encode_vrma(motion), build_avatar(upload, "bench", limits)  # warm up
@@ -61,7 +69,8 @@ def avatar_figures(repeats: int) -> list[Row]:
         build_ms.append(_ms(lambda: build_avatar(upload, "bench", limits)))
     glb, vrma = statistics.median(glb_ms), statistics.median(vrma_ms)
     build = statistics.median(build_ms)
-    label = f"{script.duration:.0f} s at {FPS} fps ({source})"
+    phonemes = sum(len(word.phonemes or ()) for word in script.words)
+    label = f"{script.duration:.0f} s at {FPS} fps ({source}, {phonemes} phonemes)"
     return [
         Figure("vrma_clip_median_ms", f"kinematic {label} → .vrma (realize + encode), median",
                vrma, "ms", pinned=True),

@@ -82,8 +82,12 @@ def test_the_decomposition_is_the_nonnegative_least_squares_solution() -> None:
     faces[:50] = rng.uniform(0.0, 0.6, size=(50, len(visemes))) @ basis  # exact mixes
     ours = nonnegative_least_squares(basis, faces)
     reference = np.array([exact_nnls(basis, f) for f in faces])
-    assert np.abs(ours - reference).max() < 1e-5
+    assert np.abs(ours - reference).max() < 1e-9
     assert np.abs(ours[:50] @ basis - faces[:50]).max() < 1e-6
+    # optimality (KKT): no preset can lower the error by growing, none in use by shrinking
+    gradient = (ours @ basis - faces) @ basis.T
+    assert np.all(ours >= 0) and np.all(gradient > -1e-9)
+    assert np.all(np.abs(gradient[ours > 1e-9]) < 1e-9)
 
 
 def test_expressions_become_vrma_expression_nodes() -> None:

@@ -17,16 +17,19 @@ each weight clipped to [0, 1]. Emotions (`happy`, `sad`, ...) and `look*` are no
 speech does not drive them (the gaze is the .vrma's lookAt). The brows, which VRM has no preset
 for, go out as custom expressions under their ARKit names, at the face's weight.
 
-The least squares are cyclic coordinate descent, vectorized over frames, with a fixed number
-of sweeps (deterministic; converged for groups of 3-5 presets, checked against scipy's NNLS
-in the tests).
+The least squares are solved exactly, vectorized over frames (`nonnegative_least_squares`;
+the tests check its optimality conditions).
 """
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from functools import cache
 
 import numpy as np
+from numpy.typing import NDArray
 
 from animator.face.vrm_expressions import BLINK_PRESETS, MOUTH_PRESETS, vrm_expression_table
 from animator.quaternion import FloatArray
@@ -37,26 +40,71 @@ PRESET_GROUPS: tuple[tuple[str, ...], ...] = (MOUTH_PRESETS, BLINK_PRESETS)
 VRMA_PRESETS: frozenset[str] = frozenset(p for group in PRESET_GROUPS for p in group)
 """Presets a .vrma animates."""
 
-SWEEPS = 60
-"""Coordinate-descent sweeps per group."""
+
+@dataclass(frozen=True)
+class _Supports:
+    """Every non-empty support of P presets, smaller ones first, side by side in C columns."""
+
+    solve: FloatArray
+    """(C, P) c -> every support's least-squares solution: the pseudo-inverse of each
+    support's Gram matrix in its own rows (C = the supports' sizes summed)."""
+    preset_of_column: NDArray[np.intp]
+    """(C,) the preset each column solves for."""
+    starts: NDArray[np.intp]
+    """(N,) each support's first column."""
+    column_of: NDArray[np.intp]
+    """(N, P) the column of preset p in support n, or C where the support lacks p."""
+
+
+@cache
+def _supports(basis_bytes: bytes, count: int) -> _Supports:
+    basis = np.frombuffer(basis_bytes, dtype=np.float64).reshape(count, -1)
+    blocks, presets, starts = [], [], []
+    for size in range(1, count + 1):
+        for support in itertools.combinations(range(count), size):
+            rows = list(support)
+            block = np.zeros((size, count))
+            block[:, rows] = np.linalg.pinv(basis[rows] @ basis[rows].T)
+            starts.append(len(presets))
+            blocks.append(block)
+            presets += rows
+    column_of = np.full((len(starts), count), len(presets))
+    for n, start in enumerate(starts):
+        size = len(blocks[n])
+        column_of[n, presets[start : start + size]] = np.arange(start, start + size)
+    return _Supports(np.vstack(blocks), np.array(presets), np.array(starts), column_of)
 
 
 def nonnegative_least_squares(basis: FloatArray, targets: FloatArray) -> FloatArray:
-    """(T, P) x >= 0 minimizing |x @ basis - targets| per row.
+    """(T, P) x >= 0 minimizing |x @ basis - targets| per row, exactly.
 
-    basis: (P, K) one bind vector per preset (each non-zero); targets: (T, K).
+    basis: (P, K) one bind vector per preset (P small: the 2^P - 1 supports are tried);
+    targets: (T, K). The optimum is the unconstrained least squares on its own support (the
+    KKT conditions), so each frame takes the cheapest non-negative one of those, smaller
+    supports first on a tie (a full blink is one `blink`, not `blinkLeft` + `blinkRight`).
+    Vectorized over frames and supports, in the presets' terms: c = w Bᵀ, and on a support
+    S, x_S = c_S (B_S B_Sᵀ)⁺ with cost |w|² - x_S · c_S. Frames run along the last axis
+    (contiguous), and the products are einsums: small, and BLAS threads only contend.
     """
-    b = np.asarray(basis, dtype=np.float64)
+    b = np.ascontiguousarray(basis, dtype=np.float64)
     w = np.asarray(targets, dtype=np.float64)
-    norms = np.einsum("pk,pk->p", b, b)
-    x = np.zeros((w.shape[0], b.shape[0]))
-    residual = w.copy()
-    for _ in range(SWEEPS):
-        for p in range(b.shape[0]):
-            updated = np.maximum(x[:, p] + residual @ b[p] / norms[p], 0.0)
-            residual -= (updated - x[:, p])[:, None] * b[p]
-            x[:, p] = updated
-    return x
+    s = _supports(b.tobytes(), b.shape[0])
+    c = np.einsum("tk,pk->pt", w, b)  # (P, T)
+    x = np.einsum("cp,pt->ct", s.solve, c)  # (C, T): every support's solution
+    explained = np.add.reduceat(x * c[s.preset_of_column], s.starts, axis=0)  # (N, T)
+    feasible = np.minimum.reduceat(x, s.starts, axis=0) >= -TIE_TOLERANCE
+    order = np.arange(len(s.starts))[:, None] * TIE_TOLERANCE
+    cost = np.where(feasible, np.einsum("tk,tk->t", w, w) - explained + order, np.inf)
+    choice = np.argmin(cost, axis=0)  # (T,)
+    frames = np.arange(w.shape[0])
+    columns = np.where(feasible[choice, frames][:, None], s.column_of[choice], len(x))  # (T, P)
+    padded = np.vstack((x, np.zeros((1, w.shape[0]))))
+    return np.maximum(padded[columns, frames[:, None]], 0.0)
+
+
+TIE_TOLERANCE = 1e-12
+"""Costs closer than this are a tie (the smaller support wins); solutions this far below 0
+still count as non-negative."""
 
 
 def expression_weights(
