@@ -59,7 +59,9 @@ class _Supports:
 @cache
 def _supports(basis_bytes: bytes, count: int) -> _Supports:
     basis = np.frombuffer(basis_bytes, dtype=np.float64).reshape(count, -1)
-    blocks, presets, starts = [], [], []
+    blocks: list[FloatArray] = []
+    presets: list[int] = []
+    starts: list[int] = []
     for size in range(1, count + 1):
         for support in itertools.combinations(range(count), size):
             rows = list(support)
@@ -99,7 +101,7 @@ def nonnegative_least_squares(basis: FloatArray, targets: FloatArray) -> FloatAr
     frames = np.arange(w.shape[0])
     columns = np.where(feasible[choice, frames][:, None], s.column_of[choice], len(x))  # (T, P)
     padded = np.vstack((x, np.zeros((1, w.shape[0]))))
-    return np.maximum(padded[columns, frames[:, None]], 0.0)
+    return np.asarray(np.maximum(padded[columns, frames[:, None]], 0.0), dtype=np.float64)
 
 
 TIE_TOLERANCE = 1e-12
