@@ -10,7 +10,9 @@ from pydantic import BaseModel
 
 from gesture_schemas import ClipRequest, GestureScript, TaggedSpeech
 from gesture_schemas.corpus import AnnotatedCorpus
+from gesture_schemas.examples import cup_script, cup_script_text_form
 from gesture_schemas.profile import GestureProfile
+from gesture_schemas.text_form import parse_text_script
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 MODELS: dict[str, type[BaseModel]] = {
@@ -59,3 +61,14 @@ def test_appendix_script_keeps_the_papers_numbers() -> None:
     assert fist.stroke.count == 1 + len(fist.stroke.after_stroke_ends) == 3
     assert umbrella.start == pytest.approx(fist.end)
     assert script.units[0].retraction.pose.value == "at-side"
+
+
+def test_the_swagger_cup_script_is_a_valid_script_whose_text_form_reads_back() -> None:
+    script = GestureScript.model_validate(cup_script())
+    text = cup_script_text_form()
+    assert "lexeme=Cup" in text and "RETRACT_GESTURE pose=at-side" in text
+    assert parse_text_script(text) == script
+    # A fresh copy each call: one service's example edits cannot leak into the other's.
+    first = cup_script()
+    first["speaker"] = "mr"
+    assert cup_script()["speaker"] == "jl"

@@ -8,6 +8,8 @@ from __future__ import annotations
 
 from typing import Any, Final
 
+from gesture_schemas.examples import cup_script_text_form
+
 _STAR_WARS_MARKUP: Final = (
     "During the battle, [rebel spies managed to steal secret plans to the Empire's ultimate "
     "weapon, *the Death Star*.]"
@@ -250,50 +252,6 @@ RECREATION_UPLOAD_EXAMPLE: Final[dict[str, Any]] = {
 }
 """The multipart form of `POST /v1/recreations`."""
 
-TEXT_SCRIPT_EXAMPLE: Final = (
-    '# schema_version = "1.0"\n'
-    '# speaker = "jl"\n'
-    '# generator = {"name": "swagger-example", "seed": null, "version": "1"}\n'
-    "# duration = 3.0\n"
-    '# timing_source = "measured"\n'
-    "\n"
-    "BEGIN_BODY_ROTATIONS\n"
-    "END_BODY_ROTATIONS\n"
-    "\n"
-    "BEGIN_HEAD_ROTATIONS\n"
-    "  ROTATE_HEAD right-front 0.4\n"
-    "END_HEAD_ROTATIONS\n"
-    "\n"
-    "#-----\n"
-    "BEGIN_G_UNIT\n"
-    "  BEGIN_GESTURE\n"
-    "    # start time = 0.5\n"
-    "    lexeme=Cup\n"
-    "    handedness=2H\n"
-    "    handshape=open-rlx\n"
-    "    type=prep+stroke+hold\n"
-    "    # total stroke duration = 0.4\n"
-    "    stroke.trajectory=curved\n"
-    "    hold.time.duration=0.5\n"
-    "    hold.time.start=1.4\n"
-    "    stroke.time.duration=0.4\n"
-    "    stroke.time.end=1.4\n"
-    "    stroke.number=1\n"
-    "    stroke.position.start.2h_distance=0.8\n"
-    "    stroke.position.start.height=chest\n"
-    "    stroke.position.start.distance=close\n"
-    "    stroke.position.start.radial=front\n"
-    "    stroke.position.start.inclination=normal\n"
-    "    stroke.position.end.2h_distance=1.2\n"
-    "    stroke.position.end.height=chest\n"
-    "    stroke.position.end.distance=normal\n"
-    "    stroke.position.end.radial=front\n"
-    "    stroke.position.end.inclination=normal\n"
-    "    # end time = 1.9\n"
-    "  END_GESTURE\n"
-    "\n"
-    "  RETRACT_GESTURE pose=at-side # start time = 1.9\n"
-    "END_G_UNIT\n"
-)
+TEXT_SCRIPT_EXAMPLE: Final = cup_script_text_form()
 """A short script in the text form of the paper's appendix, as `Accept: text/x-gesture-script`
 gives it."""
