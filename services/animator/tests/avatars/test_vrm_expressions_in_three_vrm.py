@@ -7,6 +7,7 @@
 * our .vrma of a line NOVA planned with a face, played on our .vrm, drives the mouth through
   the visemes (where the clip's jaw is open, `aa`/`oh` are too and the jaw target moves), the
   lids and brows exactly as the clip's weights, and no emotion;
+* both files pass the Khronos glTF validator (0 errors, 0 warnings; VRM extensions unknown);
 * an uploaded avatar that brings its own `aa` and `blink` keeps them: our .vrma moves its own
   bound morph targets.
 """
@@ -84,9 +85,15 @@ def weights_of(result: dict[str, Any], expression: str) -> np.ndarray:
 async def test_our_vrm_expressions_move_their_bound_targets_and_our_vrma_drives_them(
     client: httpx.AsyncClient,
     three_vrm: Callable[[list[dict[str, Any]]], list[dict[str, Any]]],
+    gltf_validator: Callable[[bytes], dict[str, Any]],
 ) -> None:
     vrm = (await client.get("/v1/characters/jl/vrm")).content
     vrma = await clip(client, "jl", "vrma")
+    for data, extension in ((vrm, "VRMC_vrm"), (vrma, "VRMC_vrm_animation")):
+        issues = gltf_validator(data)["issues"]
+        assert issues["numErrors"] == 0 and issues["numWarnings"] == 0, issues["messages"][:5]
+        unknown = [m for m in issues["messages"] if m["code"] == "UNSUPPORTED_EXTENSION"]
+        assert all(extension in m["message"] for m in unknown)
     face = json.loads(await clip(client, "jl", "json"))["face"]
     frames, weights, names = sample_frames(face)
     times = [f / FPS for f in frames]
