@@ -762,7 +762,8 @@ async function loadCharacters() {
     viewer.characters.set(c.id, c);
     const option = document.createElement("option");
     option.value = c.id;
-    option.textContent = c.uploaded ? `${c.id} (uploaded avatar ${c.name})` : c.id;
+    option.textContent = c.uploaded ? `${c.id} (upload)` : c.id;
+    option.title = c.name;
     option.dataset.uploaded = String(c.uploaded);
     select.append(option);
   }
