@@ -12,6 +12,7 @@
 
 from __future__ import annotations
 
+import os
 import statistics
 import time
 from typing import Any
@@ -47,21 +48,25 @@ def planning_figures(repeats: int) -> list[Row]:
 
 
 def _face_figures(result: dict[str, float]) -> list[Row]:
-    """The face's share of planning (issue 12), from the same run as the planning figures."""
+    """The face's share of planning (issue 12), from the same run as the planning figures:
+    phonemes given with the speech, and phonemes looked up by G2P (lexicon cache warm: words
+    seen before, their timings new to the spreading); each label names the core count."""
     none_ms = result["no_face_median_ms"]
     given_ms = result["face_given_phonemes_median_ms"]
     default_ms = result["median_ms"]
+    cores = f"1 core of {os.cpu_count() or 1}"
     return [
         Figure("planning_no_face_median_ms", "  planning without the face (face='none'), median",
                none_ms, "ms", pinned=True),
         Figure("planning_face_given_phonemes_median_ms",
                "  planning with eyebrows+blinks, phonemes given, median", given_ms, "ms",
                pinned=True),
-        Figure("face_overhead_percent", "  eyebrows+blinks over planning without the face",
+        Figure("face_overhead_percent",
+               f"  face, phonemes given: eyebrows+blinks over no face ({cores})",
                100.0 * (given_ms - none_ms) / none_ms, "%", FACE_OVERHEAD_TARGET_PERCENT,
                pinned=True),
         Figure("face_g2p_overhead_percent",
-               "  G2P phonemes (warm cache)+eyebrows+blinks over planning without",
+               f"  face, phonemes by G2P (warm lexicon)+eyebrows+blinks over no face ({cores})",
                100.0 * (default_ms - none_ms) / none_ms, "%", FACE_OVERHEAD_TARGET_PERCENT,
                pinned=True),
         Figure("g2p_cold_median_ms", "  G2P phonemes of the speech alone, cold cache, median",

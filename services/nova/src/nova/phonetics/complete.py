@@ -1,8 +1,10 @@
 """Give every word of a TaggedSpeech its phonemes: those it has, else G2P in its span.
 
 Words that already carry phonemes (vendor visemes, espeak-ng synthesis, a client's aligner)
-keep them; the others get `word_phones` spread over their measured span (`phoneme_source`
-'g2p'). A word G2P gives no phones (punctuation, a symbol) stays without phonemes.
+keep them; the others get their G2P phones (`g2p.pronunciation`, cached per voice and word)
+spread over their measured span (`phoneme_source` 'g2p'), all words in one vectorized pass
+(`spread_batch`), identical to `timing.spread` word by word. A word G2P gives no phones
+(punctuation, a symbol) stays without phonemes.
 """
 
 from __future__ import annotations
@@ -13,11 +15,24 @@ from collections.abc import Sequence
 from gesture_schemas.phonemes import PHONEME_SOURCES
 from gesture_schemas.speech import TaggedSpeech, Word
 from nova.phonetics.errors import IpaError
-from nova.phonetics.g2p import word_phones
-from nova.phonetics.timing import spread
+from nova.phonetics.g2p import Pronunciation, pronunciation
+from nova.phonetics.spread_batch import spread_words
+from nova.phonetics.trusted import trusted_word
+from nova.phonetics.voices import voice_for
 
 NO_PHONEMES = "none"
 """`phoneme_source_summary` when no word has phonemes."""
+_UNKNOWN = Pronunciation((), ())
+"""What a word gets whose transcription has a sound outside the inventory."""
+
+
+def _entry(text: str, voice: str) -> Pronunciation:
+    try:
+        return pronunciation(text, voice)
+    except IpaError:
+        # espeak-ng knows a sound the inventory lacks: the word stays without phonemes,
+        # which the X-Phoneme-Source summary reports (none=...), rather than failing.
+        return _UNKNOWN
 
 
 def with_phonemes(speech: TaggedSpeech) -> TaggedSpeech:
@@ -26,30 +41,21 @@ def with_phonemes(speech: TaggedSpeech) -> TaggedSpeech:
     Raises:
         UnsupportedPhoneticsLanguageError: a word lacks phonemes and the language has no G2P.
     """
-    if all(word.phonemes is not None for word in speech.words):
+    missing = [i for i, word in enumerate(speech.words) if word.phonemes is None]
+    if not missing:
         return speech
-    words: list[Word] = []
-    for word in speech.words:
-        if word.phonemes is not None:
-            words.append(word)
-            continue
-        try:
-            phones = word_phones(word.text, speech.language)
-        except IpaError:
-            # espeak-ng knows a sound the inventory lacks: the word stays without phonemes,
-            # which the X-Phoneme-Source summary reports (none=...), rather than failing.
-            phones = ()
-        phonemes = spread(phones, word.start, word.end)
+    voice = voice_for(speech.language, needed_for="G2P")
+    targets = [speech.words[i] for i in missing]
+    spread = spread_words(
+        [_entry(word.text, voice) for word in targets],
+        [word.start for word in targets],
+        [word.end for word in targets],
+    )
+    words = list(speech.words)
+    for i, word, phonemes in zip(missing, targets, spread, strict=True):
         if phonemes:
             # The phonemes lie inside the word by construction: no re-validation per word.
-            word = Word.model_construct(
-                text=word.text,
-                start=word.start,
-                end=word.end,
-                phonemes=phonemes,
-                phoneme_source="g2p",
-            )
-        words.append(word)
+            words[i] = trusted_word(word.text, word.start, word.end, phonemes, "g2p")
     return speech.model_copy(update={"words": tuple(words), "schema_version": "1.1"})
 
 

@@ -1,28 +1,63 @@
 """Grapheme-to-phoneme conversion of single words with espeak-ng's phonemizer (offline).
 
-`word_phones` asks libespeak-ng (`espeak_TextToPhonemes`, the same conversion as
+`transcribe` asks libespeak-ng (`espeak_TextToPhonemes`, the same conversion as
 `espeak-ng -q -x --ipa`) for one word at a time, so that a word's phones are the word's even
-where espeak-ng reads one written word as several (digits: "42" -> "forty two"). Results are
-cached per (voice, word).
+where espeak-ng reads one written word as several (digits: "42" -> "forty two"). It is the
+definition; `pronunciation` is the same result kept in a lexicon cache keyed by (voice, word),
+together with what spreading the phones over a span needs (their cumulative duration
+fractions), so that a word seen before costs one dictionary lookup (planning asks for every
+word of every request).
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from functools import lru_cache
 
 from nova.phonetics.espeak_engine import PHONEME_SEPARATOR, text_to_ipa
 from nova.phonetics.ipa import Phone, parse_phonemes
+from nova.phonetics.timing import duration_fractions
 from nova.phonetics.voices import voice_for
 
 CACHE_WORDS = 65_536
 """Distinct (voice, word) pairs kept; a long monologue has a few thousand."""
 
 
-@lru_cache(maxsize=CACHE_WORDS)
-def _phones(word: str, voice: str) -> tuple[Phone, ...]:
+def transcribe(word: str, voice: str) -> tuple[Phone, ...]:
+    """The phones of one written word with lexical stress, asked of espeak-ng (no cache).
+
+    Raises:
+        EspeakUnavailableError: the library or the voice is missing.
+        IpaError: espeak-ng printed a symbol outside the inventory.
+    """
     clauses = text_to_ipa(word, voice)
     joined = PHONEME_SEPARATOR.join(c.replace(" ", PHONEME_SEPARATOR) for c in clauses)
     return parse_phonemes(joined, PHONEME_SEPARATOR, voice)
+
+
+@dataclass(frozen=True)
+class Pronunciation:
+    """One lexicon entry: a word's phones and their cumulative duration fractions.
+
+    Attributes:
+        phones: the phones in order, shape (P,); empty for punctuation.
+        fractions: `timing.duration_fractions(phones)`, shape (P + 1,), 0 ... 1; empty when
+            `phones` is.
+    """
+
+    phones: tuple[Phone, ...]
+    fractions: tuple[float, ...]
+
+
+@lru_cache(maxsize=CACHE_WORDS)
+def pronunciation(word: str, voice: str) -> Pronunciation:
+    """`transcribe(word, voice)` with its duration fractions, cached per (voice, word).
+
+    Raises:
+        EspeakUnavailableError, IpaError: see `transcribe` (errors are not cached).
+    """
+    phones = transcribe(word, voice)
+    return Pronunciation(phones, duration_fractions(phones) if phones else ())
 
 
 def word_phones(word: str, language: str) -> tuple[Phone, ...]:
@@ -32,9 +67,9 @@ def word_phones(word: str, language: str) -> tuple[Phone, ...]:
         UnsupportedPhoneticsLanguageError: no voice for the language (lists the supported).
         IpaError: espeak-ng printed a symbol outside the inventory.
     """
-    return _phones(word, voice_for(language, needed_for="G2P"))
+    return pronunciation(word, voice_for(language, needed_for="G2P")).phones
 
 
 def clear_cache() -> None:
     """Forget every cached transcription (for benchmarks of a speech never seen before)."""
-    _phones.cache_clear()
+    pronunciation.cache_clear()

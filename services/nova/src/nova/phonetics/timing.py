@@ -3,6 +3,8 @@
 `spread` divides a word's span among its phones in proportion to their inherent durations
 (`durations.json`, after Klatt 1979): vowels longer than consonants, long and stressed vowels
 longer still. The phones fill the span exactly, so the word's measured times stay the truth.
+It is the definition, one word at a time; `spread_batch.spread_words` computes the same for
+every word of a speech at once (what planning runs).
 
 `transfer_stress` puts the lexical stress of a G2P transcription onto phones that came without
 it (espeak-ng's synthesis events, vendor visemes): vowel by vowel when both have the same number
@@ -12,7 +14,6 @@ of vowels, else primary stress on the longest vowel when the word has a stress a
 from __future__ import annotations
 
 from collections.abc import Sequence
-from functools import lru_cache
 
 import numpy as np
 
@@ -39,9 +40,8 @@ def _weights(phones: Sequence[Phone]) -> list[float]:
     return weights
 
 
-@lru_cache(maxsize=65_536)
-def _fractions(phones: tuple[Phone, ...]) -> tuple[float, ...]:
-    """Cumulative duration fractions of the phones, shape (P + 1,), from 0 to 1."""
+def duration_fractions(phones: Sequence[Phone]) -> tuple[float, ...]:
+    """Cumulative duration fractions of the phones, shape (P + 1,), from 0 to 1 (P >= 1)."""
     weights = _weights(phones)
     total = sum(weights)
     return (0.0, *(float(x) for x in np.cumsum(weights) / total))
@@ -57,7 +57,7 @@ def spread(phones: Sequence[Phone], start_s: float, end_s: float) -> tuple[Phone
     if not phones:
         return ()
     span_s = end_s - start_s
-    edges = [round(start_s + span_s * f, TIME_DECIMALS) for f in _fractions(tuple(phones))]
+    edges = [round(start_s + span_s * f, TIME_DECIMALS) for f in duration_fractions(phones)]
     edges[0], edges[-1] = start_s, end_s
     # Built without re-validation: symbols come from the inventory, the edges increase and
     # lie in the span by construction (this runs for every word of every request).
