@@ -2,7 +2,9 @@
 
 Speech annotation (§4.1.1: words, discourse segments, theme/rheme/focus, monologue labels) and
 the three gesture tracks of §4.1.2 / Fig. 6: phases, phrases (the fields of Table IV) and units.
-Importers for ANVIL, ELAN and the native JSON form all produce this model.
+Importers for ANVIL, ELAN and the native JSON form all produce this model. Version 1.1
+(additive) adds the optional `face` track (`gesture_schemas.corpus_face`); a corpus without it
+serializes exactly as in 1.0.
 """
 
 from __future__ import annotations
@@ -13,6 +15,7 @@ from typing import Final, Literal, Self
 from pydantic import Field, field_validator, model_validator
 
 from gesture_schemas.base import TIME_TOLERANCE_S, ContractModel, DurationSeconds, Seconds
+from gesture_schemas.corpus_face import CorpusFaceTrack
 from gesture_schemas.enums import Handedness, RestPose, Trajectory
 from gesture_schemas.lexemes import check_lexeme
 from gesture_schemas.position import Position
@@ -28,6 +31,14 @@ from gesture_schemas.speech import (
 )
 
 ANNOTATED_CORPUS_VERSION: Final = "1.0"
+ANNOTATED_CORPUS_FACE_VERSION: Final = "1.1"
+"""What importers write when the corpus has a face track."""
+
+
+def _is_none(value: object) -> bool:
+    return value is None
+
+
 SPEAKER_ID_PATTERN = r"^[a-z][a-z0-9-]{0,47}$"
 """Speaker ids: lowercase letters, digits and hyphens; no dots or slashes (no path tricks)."""
 
@@ -120,8 +131,9 @@ class CorpusSource(ContractModel):
 class AnnotatedCorpus(ContractModel):
     """A speaker's annotated corpus: speech and gesture tracks (paper §4.1, Fig. 6)."""
 
-    schema_version: Literal["1.0"] = Field(
-        default=ANNOTATED_CORPUS_VERSION, description="AnnotatedCorpus schema version."
+    schema_version: Literal["1.0", "1.1"] = Field(
+        default=ANNOTATED_CORPUS_VERSION,
+        description="AnnotatedCorpus schema version; 1.1 adds the optional face track.",
     )
     speaker: str = Field(pattern=SPEAKER_ID_PATTERN, description="Speaker id.")
     language: str = Field(pattern=r"^[a-z]{2}(-[A-Z]{2})?$", description="Language of the speech.")
@@ -140,10 +152,27 @@ class AnnotatedCorpus(ContractModel):
     phases: tuple[PhaseAnnotation, ...] = Field(default=(), description="Phase track.")
     phrases: tuple[PhraseAnnotation, ...] = Field(default=(), description="Phrase track.")
     units: tuple[UnitAnnotation, ...] = Field(default=(), description="Unit track.")
+    face: CorpusFaceTrack | None = Field(
+        default=None,
+        # Absent, not null: a corpus without it serializes (and hashes) exactly as in 1.0.
+        exclude_if=_is_none,
+        description=(
+            "Contract 1.1: the face annotation (eyebrow movements, blinks) the profile's face "
+            "style is learned from. Absent: the corpus has no face track."
+        ),
+    )
 
     @model_validator(mode="after")
     def _consistent(self) -> Self:
         n = len(self.words)
+        if self.face is not None:
+            for name in ("eyebrows", "blinks"):
+                for i, item in enumerate(getattr(self.face, name) or ()):
+                    if item.end > self.media_duration + TIME_TOLERANCE_S:
+                        raise ValueError(
+                            f"face.{name}[{i}] ends at {item.end} s, after media_duration "
+                            f"{self.media_duration} s"
+                        )
         check_words_ordered(self.words)
         check_spans_inside(self.utterances, n, "utterances")
         check_spans_disjoint(self.utterances, "utterances")

@@ -18,8 +18,9 @@ Field names (JSON), all times in seconds from the start of the speech:
   `"spontaneous"`; the lids close and reopen within `[start, start + duration_s]`.
 * `GestureProfile.face` = `FaceStyle` `{eyebrow_raise_rate_per_min,
   eyebrow_raise_probability, eyebrow_amplitude_mean, eyebrow_amplitude_sd, eyebrow_rise_s,
-  eyebrow_hold_s, eyebrow_decay_s, blink_rate_per_min, provenance: {source, citation,
-  raise_count, blink_count}}`; `source` is `"corpus-face-track"` (learned) or `"demo-constant"`.
+  eyebrow_hold_s, eyebrow_decay_s, eyebrow_apex_offset_s (optional), blink_rate_per_min,
+  provenance: {source, citation, raise_count, blink_count}}`; `source` is
+  `"corpus-face-track"` (learned) or `"demo-constant"`.
 """
 
 from __future__ import annotations
@@ -39,6 +40,12 @@ from gesture_schemas.base import (
 )
 
 EYEBROW_AMPLITUDE_RANGE: Final = (0.0, 1.0)
+
+
+def _is_none(value: object) -> bool:
+    return value is None
+
+
 """Eyebrow amplitude is a fraction of a full raise."""
 
 
@@ -177,6 +184,18 @@ class FaceStyle(ContractModel):
     )
     eyebrow_decay_s: DurationSeconds | None = Field(
         default=None, le=2.0, description="Learned decay time in s (release to end), if any."
+    )
+    eyebrow_apex_offset_s: float | None = Field(
+        default=None,
+        ge=-0.5,
+        le=0.5,
+        allow_inf_nan=False,
+        # Absent, not null: a style without it serializes exactly as before.
+        exclude_if=_is_none,
+        description=(
+            "Learned apex time relative to the stressed vowel's onset in s (apex − onset), if "
+            "any; absent: the planner's rule (a fixed fraction into the vowel)."
+        ),
     )
     blink_rate_per_min: float = Field(
         ge=0.0, le=120.0, allow_inf_nan=False, description="Blinks per minute of speech."

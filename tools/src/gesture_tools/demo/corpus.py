@@ -22,6 +22,7 @@ from gesture_tools.demo.data_files import (
     read_text_file,
 )
 from gesture_tools.demo.errors import DemoDataError
+from gesture_tools.demo.face_track import FaceTrackPlan, plant_face_track
 from gesture_tools.demo.gestures import GestureTracks, generate_gesture_tracks
 from gesture_tools.demo.information_structure import information_structure
 from gesture_tools.demo.spec import SpeakerSpec
@@ -78,8 +79,12 @@ def _note(spec: SpeakerSpec) -> str:
     )
 
 
-def build_demo_corpus(spec: SpeakerSpec, analyzer: AnalyzerLike) -> DemoCorpus:
-    """Generate the corpus of one demo speaker.
+def build_demo_corpus(
+    spec: SpeakerSpec, analyzer: AnalyzerLike, *, face_track: FaceTrackPlan | None = None
+) -> DemoCorpus:
+    """Generate the corpus of one demo speaker; with `face_track`, also its face annotation
+    (``gesture_tools.demo.face_track``: planted eyebrow raises and blinks, AnnotatedCorpus 1.1;
+    the rest of the corpus is the same as without).
 
     Raises:
         DemoDataError: a data file or the text is invalid.
@@ -107,7 +112,20 @@ def build_demo_corpus(spec: SpeakerSpec, analyzer: AnalyzerLike) -> DemoCorpus:
         load_lexeme_forms().forms,
         rng,
     )
+    face = (
+        None
+        if face_track is None
+        else plant_face_track(
+            timing.words,
+            information,
+            spec.language,
+            spec.table_v.duration_s,
+            face_track,
+            spec.seed,
+        )
+    )
     corpus = AnnotatedCorpus(
+        schema_version="1.0" if face is None else "1.1",
         speaker=spec.corpus_id,
         language=spec.language,
         media_duration=spec.table_v.duration_s,
@@ -122,6 +140,7 @@ def build_demo_corpus(spec: SpeakerSpec, analyzer: AnalyzerLike) -> DemoCorpus:
         phases=tracks.phases,
         phrases=tracks.phrases,
         units=tracks.units,
+        face=face,
     )
     return DemoCorpus(corpus, text, timing, tracks, analysis.coverage())
 

@@ -13,6 +13,8 @@ Rules, in the order they are applied:
 * Gesture phases and phrases keep their own times; the builder associates them by time.
 * Positions: a location is present when any of its four dimensions is annotated; then height,
   distance and radial are required and the inclination defaults to `normal` (Table III).
+* The optional face track (eyebrows, blinks) is read by `nova.corpus.face`; a corpus with one
+  is AnnotatedCorpus 1.1.
 * Errors name the track, the element (ANVIL `index`, ELAN annotation id), its times, and what
   would be valid.
 """
@@ -27,6 +29,8 @@ from dataclasses import dataclass
 from pydantic import ValidationError
 
 from gesture_schemas.corpus import (
+    ANNOTATED_CORPUS_FACE_VERSION,
+    ANNOTATED_CORPUS_VERSION,
     SPEAKER_ID_PATTERN,
     AnnotatedCorpus,
     CorpusSource,
@@ -55,15 +59,16 @@ from nova.corpus.errors import (
     MissingTrackError,
     TimeOrderError,
 )
+from nova.corpus.face import face_track
+from nova.corpus.fields import field_value as _field
+from nova.corpus.fields import vocabulary_value as _vocabulary_value
+from nova.corpus.fields import where as _where
 from nova.corpus.links import WordIndex, parse_link
 from nova.corpus.mapping import (
     LOCATION_DIMENSIONS,
-    VALUE_FIELD,
     TrackMapping,
     TrackSpec,
     canonical_name,
-    field_vocabulary,
-    valid_values,
 )
 from nova.corpus.tracks import RawDocument, RawElement, RawTrack
 
@@ -104,11 +109,15 @@ def assemble_corpus(
     phases = _phases(found, mapping)
     phrases = _phrases(found, mapping, index)
     units = _units(found, mapping)
+    face = face_track(found, mapping, (_key("eyebrows", 0), _key("blinks", 0)))
     speaker = _speaker(document, options)
     language = _language(document, options)
     duration = _duration(document, options)
     try:
         return AnnotatedCorpus(
+            schema_version=ANNOTATED_CORPUS_VERSION
+            if face is None
+            else ANNOTATED_CORPUS_FACE_VERSION,
             speaker=speaker,
             language=language,
             media_duration=duration,
@@ -124,6 +133,7 @@ def assemble_corpus(
             phases=phases,
             phrases=phrases,
             units=units,
+            face=face,
         )
     except ValidationError as error:
         raise validation_problem(error, "The imported corpus") from None
@@ -203,13 +213,6 @@ def _match(
     return None
 
 
-def _where(track: RawTrack, element: RawElement) -> str:
-    return (
-        f"track {track.name!r}, element {element.ident} "
-        f"({element.start_s:.3f}–{element.end_s:.3f} s)"
-    )
-
-
 def _check_time_order(track: RawTrack) -> None:
     for element in track.elements:
         for t in (element.start_s, element.end_s):
@@ -244,39 +247,6 @@ def _check_time_order(track: RawTrack) -> None:
             )
 
 
-def _lookup(element: RawElement, names: Sequence[str]) -> str | None:
-    """The first of `names` the element has (attributes compare case-insensitively)."""
-    canonical_attributes = {canonical_name(k): v for k, v in element.attributes.items()}
-    for name in names:
-        if name == VALUE_FIELD:
-            if element.value is not None and element.value.strip():
-                return element.value.strip()
-            continue
-        if name in element.attributes:
-            return element.attributes[name].strip()
-        value = canonical_attributes.get(canonical_name(name))
-        if value is not None:
-            return value.strip()
-    return None
-
-
-def _field(
-    track: RawTrack,
-    element: RawElement,
-    spec: TrackSpec,
-    mapping: TrackMapping,
-    field: str,
-) -> str | None:
-    """The raw value of `field` (fixed, else attribute, else default); None when absent."""
-    if field in spec.fixed:
-        return spec.fixed[field]
-    names = spec.fields.get(field)
-    value = _lookup(element, names) if names else None
-    if mapping.is_empty(value):
-        value = spec.defaults.get(field)
-    return value
-
-
 def _missing(
     track: RawTrack, element: RawElement, spec: TrackSpec, fields: Sequence[str]
 ) -> AnnotationValueError:
@@ -291,32 +261,6 @@ def _missing(
         element=element.ident,
         missing=list(fields),
     )
-
-
-def _vocabulary_value(
-    track: RawTrack,
-    element: RawElement,
-    spec: TrackSpec,
-    mapping: TrackMapping,
-    field: str,
-    raw: str,
-) -> str:
-    vocabulary = field_vocabulary(spec.role, field)
-    assert vocabulary is not None
-    value = mapping.resolve(vocabulary, raw)
-    if value is None:
-        noun = "lexeme" if vocabulary == "lexeme" else f"{field} value"
-        raise AnnotationValueError(
-            f"In {_where(track, element)}: unknown {noun} {raw!r}; valid {vocabulary} values: "
-            f"{', '.join(valid_values(vocabulary))}. Add an alias under 'values.{vocabulary}' "
-            "of a mapping file if this is another name for one of them.",
-            track=track.name,
-            element=element.ident,
-            time_s=element.start_s,
-            value=raw,
-            valid=list(valid_values(vocabulary)),
-        )
-    return value
 
 
 def _words(track: RawTrack, spec: TrackSpec, mapping: TrackMapping) -> tuple[Word, ...]:

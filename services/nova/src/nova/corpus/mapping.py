@@ -21,11 +21,12 @@ import re
 from collections.abc import Mapping
 from functools import cache
 from importlib import resources
-from typing import Literal, Self
+from typing import Literal, Self, get_args
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from gesture_schemas.corpus import PhaseKind
+from gesture_schemas.corpus_face import EyebrowKind
 from gesture_schemas.enums import (
     Distance,
     Handedness,
@@ -41,7 +42,15 @@ from gesture_schemas.lexemes import lexeme_names
 from nova.corpus.errors import MappingError
 
 Role = Literal[
-    "words", "utterances", "information_structure", "monologue", "phases", "phrases", "units"
+    "words",
+    "utterances",
+    "information_structure",
+    "monologue",
+    "phases",
+    "phrases",
+    "units",
+    "eyebrows",
+    "blinks",
 ]
 VALUE_FIELD = "@value"
 """Pseudo attribute name: the element's own value."""
@@ -69,8 +78,10 @@ ROLE_FIELDS: Mapping[str, frozenset[str]] = {
         }
     ),
     "units": frozenset({"retraction"}),
+    "eyebrows": frozenset({"kind", "amplitude", "apex", "release"}),
+    "blinks": frozenset(),
 }
-"""The fields each role can fill."""
+"""The fields each role can fill (eyebrows and blinks: the face track, `nova.corpus.face`)."""
 REQUIRED_FIELDS: Mapping[str, frozenset[str]] = {
     "words": frozenset({"text"}),
     "information_structure": frozenset({"kind"}),
@@ -79,7 +90,9 @@ REQUIRED_FIELDS: Mapping[str, frozenset[str]] = {
     "phrases": frozenset({"lexeme", "handedness"}),
 }
 """Fields a spec must say where to find (in `fields`) or fix (in `fixed`)."""
-SINGLE_ROLES = frozenset({"words", "utterances", "monologue", "phases", "phrases", "units"})
+SINGLE_ROLES = frozenset(
+    {"words", "utterances", "monologue", "phases", "phrases", "units", "eyebrows", "blinks"}
+)
 """Roles with at most one track spec; information_structure may have several."""
 
 VOCABULARIES: Mapping[str, tuple[str, ...]] = {
@@ -93,6 +106,7 @@ VOCABULARIES: Mapping[str, tuple[str, ...]] = {
     "retraction": tuple(p.value for p in RestPose),
     "information_kind": tuple(k.value for k in InformationKind),
     "monologue_label": tuple(m.value for m in MonologueLabel),
+    "eyebrow_kind": get_args(EyebrowKind),
 }
 """Closed vocabularies and their contract values; `lexeme` is the shared lexeme registry."""
 LEXEME_VOCABULARY = "lexeme"
@@ -236,6 +250,8 @@ def field_vocabulary(role: str, field: str) -> str | None:
     """The vocabulary of `field` in `role`, or None for free-form fields."""
     if field == "kind" and role == "information_structure":
         return "information_kind"
+    if field == "kind" and role == "eyebrows":
+        return "eyebrow_kind"
     return FIELD_VOCABULARY.get(field)
 
 

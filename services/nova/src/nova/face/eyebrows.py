@@ -4,7 +4,8 @@ Frequency: each candidate gets a raise with probability `p`, the style's
 `eyebrow_raise_probability` when given, else `rate × minutes of speech / candidates` (capped at
 1), so that the speaker's raises per minute are met where there are enough accented syllables.
 Amplitude: normal with the style's mean and sd, clipped to [`min_amplitude`, 1]. Timing: the
-apex falls `apex_in_vowel` into the stressed vowel; the brows rise for `rise_s` before it, hold
+apex falls `apex_in_vowel` into the stressed vowel (or the style's learned
+`eyebrow_apex_offset_s` after the vowel's onset); the brows rise for `rise_s` before it, hold
 `hold_s`, decay `decay_s` (the style's learned times where it has them, else the rules');
 a raise whose start would come less than `refractory_s` after the previous raise's end is
 dropped. Draws: one uniform and one normal per candidate, in candidate order, from the
@@ -59,9 +60,12 @@ def plan_raises(
     for candidate, take, amplitude in zip(candidates, chosen, amplitudes, strict=True):
         if not take:
             continue
-        apex_s = candidate.vowel_start_s + rules.apex_in_vowel * (
-            candidate.vowel_end_s - candidate.vowel_start_s
-        )
+        if style.eyebrow_apex_offset_s is not None:  # learned from the speaker's corpus
+            apex_s = max(0.0, candidate.vowel_start_s + style.eyebrow_apex_offset_s)
+        else:
+            apex_s = candidate.vowel_start_s + rules.apex_in_vowel * (
+                candidate.vowel_end_s - candidate.vowel_start_s
+            )
         start_s = max(0.0, apex_s - rise_s)
         if start_s < previous_end_s + rules.refractory_s:
             continue

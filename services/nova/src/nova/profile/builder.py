@@ -28,6 +28,8 @@ spans S that the speech analyzer finds in the corpus words):
 * `retractions`: each unit's pose and the gap to the next unit's start;
   `retraction_thresholds` by `statistics.retraction_thresholds`.
 * `gesture_db`: every gesture as a `GestureSample` (`nova.profile.gesture_db`).
+* `face` (paper §6): learned from the corpus's face track, else the demo values
+  (`nova.profile.face_style`; its provenance says which).
 
 Output is deterministic: every mapping has sorted keys, so the same corpus and options give
 the same bytes.
@@ -57,6 +59,7 @@ from gesture_schemas.profile import (
     Smoothing,
 )
 from nova.profile.errors import ProfileBuildError
+from nova.profile.face_style import demo_face_style, learned_face_style
 from nova.profile.gesture_db import gesture_sample
 from nova.profile.gestures import AnnotatedGesture, annotated_gestures
 from nova.profile.smoothing import conditional_table, distribution
@@ -99,8 +102,10 @@ class BuilderOptions:
     sequence_start: where bigram sequences start ('^'): once at the corpus start (the
         contract's definition) or at every unit.
     default_*: retraction thresholds used when the corpus lacks the poses (§5.2.4 gives none).
-    face: the face style (paper §6) written into the profile; None: none (the planner then
-        uses its neutral style).
+    face: the demo face style (paper §6) for what the corpus's face track does not annotate,
+        or for the whole style when it has none; None: `face_style.demo_face_style` of the
+        speaker (the shipped jl/mr values, else NOVA's neutral style). With a face track the
+        style is learned (`nova.profile.face_style`).
     """
 
     speaker: str | None = None
@@ -160,9 +165,17 @@ def build_profile(
     retractions = _retractions(corpus)
     if corpus.media_duration <= 0:
         raise ProfileBuildError("The corpus has media_duration 0 s; the gesture rate needs time.")
+    speaker = options.speaker or corpus.speaker
+    face = learned_face_style(
+        corpus.face,
+        corpus.media_duration,
+        options.face if options.face is not None else demo_face_style(speaker),
+        words=corpus.words,
+        language=corpus.language,
+    )
     try:
         return GestureProfile(
-            speaker=options.speaker or corpus.speaker,
+            speaker=speaker,
             display_name=options.display_name,
             language=corpus.language,
             description=options.description,
@@ -206,7 +219,7 @@ def build_profile(
             ),
             theta_unit=options.theta_unit_s,
             rotation_rules=options.rotation_rules,
-            face=options.face,
+            face=face,
             gesture_db=samples,
         )
     except ValidationError as error:
