@@ -7,8 +7,9 @@ corpus's face with a `FaceTrackPlan`:
 * eyebrow raises: exactly round(rate × minutes) of them (minutes of the media), each with its
   apex on the primary-stressed vowel (espeak-ng's lexical stress, G2P) of a focus word, else
   of any word of at least four letters: 30 % into the vowel, or `apex_offset_s` after its
-  onset when the plan gives one (words without a stressed vowel are skipped); candidates are taken in random order and a
-  raise that would come closer than `gap_s` to one already placed is skipped. Amplitude
+  onset when the plan gives one (words without a stressed vowel are skipped); candidates are
+  taken in random order and a raise that would come closer than `gap_s` to one already placed
+  is skipped. Amplitude
   ~ N(mean, sd) clipped to [0.05, 1] and rounded to 3 decimals; rise, hold and decay each the
   plan's value × (1 + jitter · N(0, 1)), clipped to ±50 %.
 * blinks: exactly round(rate × minutes), one in each of as many equal slots of the media,
