@@ -85,3 +85,12 @@ def test_an_azure_viseme_after_the_last_word_is_a_mismatch() -> None:
         run(_azure(visemes))
     assert f"viseme event {len(visemes) - 1}" in info.value.detail
     assert info.value.pointer == f"/visemes/{len(visemes) - 1}"
+
+
+def test_a_viseme_stream_without_words_is_a_mismatch_naming_the_mark() -> None:
+    # Found by the schemathesis run: a viseme with an empty Azure document was a 500.
+    request = {**_azure([{"audioOffset": 70336, "visemeId": 5}]), "document": []}
+    with pytest.raises(VisemeMismatchError) as info:
+        run(request)
+    assert "viseme event 0" in info.value.detail and "has no words" in info.value.detail
+    assert info.value.pointer == "/visemes/0"  # the API prefixes /speech

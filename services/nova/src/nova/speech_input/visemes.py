@@ -63,6 +63,13 @@ def attach_visemes(
             continue
         index = bisect_right(starts, mark.time_s + VISEME_TOLERANCE_S) - 1
         word = words[index] if index >= 0 else None
+        if not words:
+            raise VisemeMismatchError(
+                f"{mark.label} (viseme {mark.symbol!r} at {mark.time_s:g} s) lies in no word: "
+                "the speech has no words. Send the viseme marks of the same synthesis as the "
+                "words.",
+                pointer=mark.pointer,
+            )
         if word is None or mark.time_s > word.end_s + VISEME_TOLERANCE_S:
             near = _nearest_word(words, mark.time_s)
             raise VisemeMismatchError(
