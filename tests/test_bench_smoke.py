@@ -12,6 +12,12 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
+# The smoke run starts both services, a batch worker and Chromium once each; on a loaded two-core
+# machine that took six minutes, above the suite-wide 300 s limit.
+pytestmark = pytest.mark.timeout(660)
+
 
 def test_the_smoke_run_prints_a_table_of_finite_figures(repo_root: Path, tmp_path: Path) -> None:
     out = tmp_path / "bench.json"
@@ -20,7 +26,7 @@ def test_the_smoke_run_prints_a_table_of_finite_figures(repo_root: Path, tmp_pat
         cwd=repo_root,
         capture_output=True,
         text=True,
-        timeout=240,
+        timeout=600,
         check=False,
     )
     assert run.returncode == 0, run.stderr[-3000:]
