@@ -19,6 +19,7 @@ from starlette.responses import Response
 
 from animator.api.character_lookup import (
     AvatarStoreDep,
+    FoundCharacter,
     OwnerDep,
     all_character_ids,
     find_character,
@@ -52,6 +53,10 @@ class CharacterSummary(_Out):
     id: str = Field(description="Character id, the `character` of a clip request.")
     name: str
     dof_count: int = Field(description="Degrees of freedom including the root's six (89).")
+    uploaded: bool = Field(
+        description="An avatar uploaded with POST /v1/characters (its VRM 1.0 file is "
+        "GET /v1/characters/{id}/vrm), not a shipped character."
+    )
 
 
 class CharacterList(_Out):
@@ -103,9 +108,13 @@ class CharacterDetail(_Out):
     parameters: ParametersOut
 
 
-def _summary(character: Character) -> CharacterSummary:
+def _summary(found: FoundCharacter) -> CharacterSummary:
+    character = found.character
     return CharacterSummary(
-        id=character.id, name=character.name, dof_count=character.skeleton.dof_count
+        id=character.id,
+        name=character.name,
+        dof_count=character.skeleton.dof_count,
+        uploaded=found.avatar is not None,
     )
 
 
@@ -165,11 +174,11 @@ def _detail(character: Character) -> CharacterDetail:
 @router.get("/characters", summary="The characters clips can be animated on")
 async def list_characters(store: AvatarStoreDep, owner: OwnerDep) -> CharacterList:
     """The shipped characters and the avatars the caller's API key uploaded."""
-    characters = [
-        (await run_in_threadpool(find_character, store, cid, owner)).character
+    found = [
+        await run_in_threadpool(find_character, store, cid, owner)
         for cid in all_character_ids(store, owner)
     ]
-    return CharacterList(characters=tuple(_summary(c) for c in characters))
+    return CharacterList(characters=tuple(_summary(f) for f in found))
 
 
 @router.get(
