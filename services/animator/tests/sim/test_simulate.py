@@ -92,7 +92,7 @@ def test_an_absurd_gain_is_reported_with_time_and_joint(
     schedule = build_schedule(sim.model, sim.gains, targets, STEPS_PER_CONTROL)
     dof = sim.model.skeleton.dof_index("leftIndexDistal.flexion")
     stiffness = schedule.stiffness_nm.copy()
-    stiffness[50:, dof] = 1e6  # explicit spring far past the timestep's stability limit
+    stiffness[25:, dof] = 1e6  # explicit spring far past the timestep's stability limit
     broken = ControlSchedule(STEPS_PER_CONTROL, schedule.setpoint_rad, stiffness,
                              schedule.damping_nms)  # fmt: skip
     qpos = sim.model.qpos_from(reference_pose, targets.root_position_w[0], targets.root_quat[0])
@@ -100,7 +100,7 @@ def test_an_absurd_gain_is_reported_with_time_and_joint(
         simulate(sim.model, broken, initial_state_at(sim.model, qpos))
     error = caught.value
     period = STEPS_PER_CONTROL * sim.model.timestep_s
-    assert 50 * period <= error.time_s <= 1.0
+    assert 25 * period <= error.time_s <= 1.0
     assert error.joint.startswith("leftIndex")
     assert http_status(error) == 422
     assert error.extensions["joint"] == error.joint

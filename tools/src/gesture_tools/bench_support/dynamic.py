@@ -27,6 +27,7 @@ from animator.character.character import load_character
 from animator.sim.characters import character_sim
 from animator.sim.dynamic import (
     control_rate_hz,
+    dof_lag_lead_s,
     plan_dynamic,
     resolve_tension_factor,
     simulate_tracks,
@@ -89,7 +90,8 @@ def bench_dynamic(repeats: int = 3, *, character_id: str = "jl") -> dict[str, fl
     # bare stepping: the same model and start, the same set points once per control interval,
     # medium-tension gains fixed; no gain updates, guards, recording or pre/post-processing
     factor = resolve_tension_factor(sim, None)  # the character's default working tension
-    targets = targets_from_tracks(tracks, sim.gains, control_rate_hz(sim.model), factor)
+    lead = dof_lag_lead_s(sim.gains, factor)  # the default compensation's per-DOF lead
+    targets = targets_from_tracks(tracks, sim.gains, control_rate_hz(sim.model), factor, lead)
     schedule = build_schedule(sim.model, sim.gains, targets, STEPS_PER_CONTROL)
     qpos = sim.model.qpos_from(targets.desired_rad[0], targets.root_position_w[0],
                                targets.root_quat[0])  # fmt: skip

@@ -25,6 +25,7 @@ from animator.planning.planner import plan_tracks
 from animator.quaternion import FloatArray
 from animator.sim.characters import character_sim
 from animator.sim.dynamic import COMPENSATIONS, Compensation, plan_dynamic, simulate_tracks
+from animator.sim.gain_table import DEFAULT_GAIN_SET, GAIN_SETS, GainSet
 from animator.sim.working_tension import TensionOption
 from gesture_schemas import GestureScript
 from gesture_tools.sim import effects
@@ -86,11 +87,12 @@ def tally(
     tension: TensionOption | None = None,
     compensations: Sequence[Compensation] = COMPENSATIONS,
     seed: int = 0,
+    gain_set: GainSet = DEFAULT_GAIN_SET,
 ) -> EffectsTally:
     """Realize every script both ways and pool the measures (see the module doc). The effects
     are measured with the first compensation; timing with each."""
     character = load_character(character_id)
-    sim = character_sim(character_id)
+    sim = character_sim(character_id, gain_set)
     out = EffectsTally()
     for path in paths:
         script = GestureScript.model_validate_json(path.read_text("utf-8"))
@@ -107,8 +109,9 @@ def tally(
                 max_duration_s=120.0,
                 compensation=compensation,
                 tension=tension,
+                gain_set=gain_set,
             )
-            dynamic = simulate_tracks(tracks, sim, FPS, tension).motion
+            dynamic = simulate_tracks(tracks, sim, FPS, tension, compensation).motion
             out.timing_s.setdefault((compensation, speaker), []).extend(
                 movement_end_errors_s(dynamic, script).tolist()
             )
@@ -233,6 +236,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         "--scripts", type=Path, default=NOVA_SCRIPTS, help="directory of GestureScript JSON files"
     )
     parser.add_argument("--tension", default=None, help="low, medium, high or a factor")
+    parser.add_argument(
+        "--gains", choices=GAIN_SETS, default=DEFAULT_GAIN_SET,
+        help="gain tables: tuned (default, low working tension) or tracking (earlier, stiff)",
+    )  # fmt: skip
     args = parser.parse_args(argv)
     paths = sorted(args.scripts.glob("*.json"))
     tension: Literal["low", "medium", "high"] | float | None = None
@@ -240,10 +247,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         tension = args.tension
     elif args.tension is not None:
         tension = float(args.tension)
-    result = tally(paths, character_id=args.character, tension=tension, seed=args.seed)
+    result = tally(
+        paths, character_id=args.character, tension=tension, seed=args.seed, gain_set=args.gains
+    )
     speakers = sorted({speaker_of(p) for p in paths})
     print(
-        f"{len(paths)} scripts, character {args.character}, "
+        f"{len(paths)} scripts, character {args.character}, gains {args.gains}, "
         f"tension {tension or 'the character default'}"
     )
     print(render(result, ("lag", "paper"), speakers))

@@ -44,7 +44,7 @@ import numpy as np
 from animator.character.character import load_character
 from animator.character.skeleton import Skeleton
 from animator.quaternion import FloatArray
-from animator.sim.gain_spec import GainSpec, PartSpec, load_spec
+from animator.sim.gain_spec import GainSpec, PartSpec, load_spec, parse_spec
 from animator.sim.gain_table import GainTable
 from animator.sim.inertia_weighting import (
     damping_for_ratio,
@@ -266,8 +266,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     )
     parser.add_argument("--character", required=True, help="character id, e.g. default, jl, mr")
     parser.add_argument("-o", "--output", type=Path, help="JSON file to write (default: stdout)")
+    parser.add_argument(
+        "--spec", type=Path, default=None,
+        help="gain spec to tune with (default: the shipped data/gains/spec.json; the earlier "
+        "stiff tables' is data/gains/tracking/spec.json)",
+    )  # fmt: skip
     args = parser.parse_args(argv)
-    table = tune_character(args.character)
+    spec = None if args.spec is None else parse_spec(args.spec.read_text("utf-8"), str(args.spec))
+    table = tune_character(args.character, spec=spec)
     text = json.dumps(table.to_json(), indent=1, ensure_ascii=False) + "\n"
     if args.output is None:
         sys.stdout.write(text)

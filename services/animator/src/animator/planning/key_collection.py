@@ -195,6 +195,8 @@ class KeyCollector:
         self.skeleton = character.skeleton
         self.lengths = ArmLengths.of(self.skeleton)
         self.arm_hand_dofs = {s: character.arm_dof_indices(s) + hands.dof_indices(s) for s in SIDES}
+        self._wrists: dict[int, FloatArray] = {}
+        self._rest_wrists: dict[RestPose, FloatArray] = {}
         left_upper = self.skeleton.joint_index("leftUpperArm")
         right_upper = self.skeleton.joint_index("rightUpperArm")
         self.shoulder_width_m = float(
@@ -303,6 +305,45 @@ class KeyCollector:
         if arrive_s < end_s - 1e-6:
             self._keys(side).append(ArmKey(end_s, pose, None, EASE_IN_OUT))
 
+    def _travel_m(self, side: Side, to_request: int) -> float | None:
+        """How far the wrist travels from the side's last key to a request's target (canonical
+        frame, before 2H separation), for §6.6's shortening where a phase cannot reach its pose;
+        None when the timing does not ask (no `reach` model)."""
+        if self.timing.reach is None:
+            return None
+        last = self._keys(side)[-1]
+        start = (
+            self._request_wrist(last.pose)
+            if last.pose is not None
+            else self._rest_wrist(last.rest or self.character.initial_rest)
+        )
+        return float(np.linalg.norm(self._request_wrist(to_request) - start))
+
+    def _request_wrist(self, index: int) -> FloatArray:
+        if index not in self._wrists:
+            request = [self.plan.requests[index]]
+            torso = request_torso(self.character, request)
+            self._wrists[index] = request_targets(self.character, request, torso)[0]
+        return self._wrists[index]
+
+    def _rest_wrist(self, pose: RestPose) -> FloatArray:
+        """A rest pose's wrist: forward kinematics of the default torso with the rest angles
+        (left arm, the canonical frame of the requests)."""
+        if pose not in self._rest_wrists:
+            character = self.character
+            angles = np.zeros(character.dof_limits_rad.shape[0])
+            angles[list(character.arm_dof_indices("left"))] = character.rest_poses[pose]
+            sp, ch = character.default_posture.spine.joint_angles(character.spine_lower_share)
+            for k, dof in enumerate(("axial", "flexion", "lateral")):
+                angles[character.dof_index(f"spine.{dof}")] = sp[k]
+                angles[character.dof_index(f"chest.{dof}")] = ch[k]
+            root = np.array(character.skeleton.rest_positions_w[0])
+            root[2] -= character.pelvis_drop_m
+            skeleton = character.skeleton
+            pos, _ = skeleton.forward_kinematics(skeleton.local_rotations(angles), root)
+            self._rest_wrists[pose] = np.asarray(pos[skeleton.joint_index("leftHand")])
+        return self._rest_wrists[pose]
+
     def _fingers(self, side: Side, time_s: float, angles: FloatArray | None) -> None:
         self.plan.finger_keys[side].append(FingerKey(time_s, angles))
 
@@ -403,10 +444,16 @@ class KeyCollector:
         t0 = gt.stroke_start_s
         ends = gt.stroke_ends_s
         progressive = entry.progressive is not None
+        level = int(entry.tension)
         for s in sides:
             circle_start = t0
             if has_prep:
-                self._arrive(s, gt.prep_start_s, t0, start[s], EASE_IN_OUT, prep_short)
+                short = prep_short
+                travel = self._travel_m(s, start[s])
+                if travel is not None:
+                    short = self.timing.prep_duration(gt.arrival_s - gt.prep_start_s,
+                                                      ends[0] - t0, travel)  # fmt: skip
+                self._arrive(s, gt.prep_start_s, t0, start[s], EASE_IN_OUT, short)
             elif progressive:
                 # no prep: the first part of the stroke carries the hand onto the circle
                 circle_start = t0 + min(NO_PREP_CIRCLE_ENTRY_S, 0.25 * (ends[-1] - t0))
@@ -426,15 +473,14 @@ class KeyCollector:
             before = self._keys(s)[-1]
             warp = entry.stroke_warp_exponent
             d_s = ends[0] - t0
-            self._arrive(
-                s, t0, ends[0], end[s], warped_ease(warp), self.timing.stroke_duration(d_s)
-            )
+            stroke_s = self.timing.stroke_duration(d_s, self._travel_m(s, end[s]), level)
+            self._arrive(s, t0, ends[0], end[s], warped_ease(warp), stroke_s)
             if g.stroke.trajectory.value == "curved":  # type: ignore[union-attr]
                 self.plan.curves.append(
                     CurveSpec(
                         s,
                         t0,
-                        min(ends[0], t0 + self.timing.stroke_duration(d_s)),
+                        min(ends[0], t0 + stroke_s),
                         before,
                         end[s],
                         warp,
@@ -489,7 +535,7 @@ class KeyCollector:
                     at.prep_end_s,
                     prep_req[s],
                     EASE_IN_OUT,
-                    self.timing.prep_duration(d_p, d_s),
+                    self.timing.prep_duration(d_p, d_s, self._travel_m(s, prep_req[s])),
                 )
                 self._arrive(
                     s,
@@ -497,7 +543,7 @@ class KeyCollector:
                     at.stroke_end_s,
                     stroke_req[s],
                     warped_ease(entry.stroke_warp_exponent),
-                    self.timing.stroke_duration(d_s),
+                    self.timing.stroke_duration(d_s, self._travel_m(s, stroke_req[s]), level),
                 )
 
     def retraction(self, start_s: float, end_s: float, pose: RestPose) -> None:

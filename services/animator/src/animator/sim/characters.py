@@ -11,7 +11,7 @@ from functools import cache
 
 from animator.character.character import Character, load_character
 from animator.character.skeleton import Skeleton
-from animator.sim.gain_table import GainTable, load_gain_table
+from animator.sim.gain_table import DEFAULT_GAIN_SET, GainSet, GainTable, load_gain_table
 from animator.sim.mjcf import build_mjcf
 from animator.sim.model import SimModel, compile_model
 
@@ -51,8 +51,9 @@ def register_avatar(character: Character, base_id: str = "default") -> Character
     return sim
 
 
-def character_sim(character_id: str) -> CharacterSim:
-    """The compiled model and gain table of a shipped or registered character.
+def character_sim(character_id: str, gain_set: GainSet = DEFAULT_GAIN_SET) -> CharacterSim:
+    """The compiled model and gain table (of `gain_set`) of a shipped or registered character
+    (a registered avatar has the default set's gains of its base character).
 
     Raises `UnknownCharacterError` (a 404 problem listing the valid ids) for unknown ids and
     `GainTableError` when the character has no valid gain table.
@@ -61,13 +62,13 @@ def character_sim(character_id: str) -> CharacterSim:
         registered = _AVATAR_SIMS.get(character_id)
     if registered is not None:
         return registered[1]
-    return _shipped_character_sim(character_id)
+    return _shipped_character_sim(character_id, gain_set)
 
 
 @cache
-def _shipped_character_sim(character_id: str) -> CharacterSim:
+def _shipped_character_sim(character_id: str, gain_set: GainSet) -> CharacterSim:
     character = load_character(character_id)
-    gains = load_gain_table(character_id, character.skeleton)
+    gains = load_gain_table(character_id, character.skeleton, gain_set)
     xml = mjcf_for(character_id, character.skeleton, gains)
     return CharacterSim(character_id, compile_model(character.skeleton, xml), gains)
 

@@ -1,17 +1,15 @@
 """`mode: "dynamic"`: plan the script with §6.6's timing compensation, simulate it in MuJoCo.
 
-1. `plan_tracks(..., timing=dynamic_timing(gains, compensation, factor))`: by default ("lag")
-   every pose starts earlier by the arms' PD lag k_d / k_p at the working tension, read from
-   the gain table (~0.05 s with the shipped gains at "medium"), and phases keep their
-   durations (`lag_matched_timing`); "paper" is §6.6 as printed: poses 0.12 s earlier,
-   strokes and preps shortened with pauses after them, progressives widened by 1.6
-   (`DYNAMIC_TIMING`). Measured on NOVA's scripts for the 12 evaluation texts, both speakers
-   (`python -m gesture_tools.sim.effects_report`, wrist-speed movement ends), the lag lead
-   lands stroke ends at about 54 ms median |error|, the paper's rule at about 77 ms: shortening
-   a stroke by 0.3 s makes it end early once the joints no longer lag by that much;
-2. the tracks are sampled (50 Hz, interpolated to the 100 Hz control instants): main and offset
-   parts of every DOF (Table IX); the tension per DOF and phase (preparations and holds at
-   the working tension, strokes at the lexicon's level of it, Table VI "tension changes"),
+1. `plan_tracks(..., timing=dynamic_timing(gains, compensation, factor))`. "paper" is §6.6
+   as printed: poses 0.12 s earlier, strokes and preps shortened with pauses after them,
+   progressives widened by 1.6 (`DYNAMIC_TIMING`). "lag" (beyond the paper) keeps the scripted
+   durations, except that a phase the arm cannot complete in its time at the working tension
+   is shortened by §6.6's rules (`arm_reach`, `animator.planning.phase_reach`); its lead is
+   per DOF, applied in step 2. Which one is the default, and why: `DEFAULT_COMPENSATION`;
+2. the tracks are sampled (50 Hz, at the 50 Hz control instants): main and offset parts of
+   every DOF (Table IX), for "lag" each DOF's curve `LAG_LEAD_GAIN` times its own PD lag
+   k_d / k_p earlier (`dof_lag_lead_s`); the tension per DOF and phase (preparations and holds
+   at the working tension, strokes at the lexicon's level of it, Table VI "tension changes"),
    times the request's working-tension factor (`animator.sim.working_tension`); and where the
    arms and hands relax (wherever no gesture of their side is under way: retractions and
    rests, `animator.sim.relaxation`);
@@ -28,12 +26,14 @@ from dataclasses import dataclass
 from typing import Final, Literal
 
 import numpy as np
+from numpy.typing import NDArray
 
 from animator import quaternion as quat
 from animator.character.character import Character
 from animator.lexicon.animation_lexicon import Tension
 from animator.motion.motion_tracks import MotionTracks
 from animator.motion.sampled import SampledMotion
+from animator.planning.phase_reach import PhaseReach
 from animator.planning.planner import plan_tracks
 from animator.planning.script_face import attach_face
 from animator.planning.timing_adjust import DYNAMIC_TIMING, TimingAdjust, lag_matched_timing
@@ -41,7 +41,7 @@ from animator.quaternion import FloatArray
 from animator.settings import AnimatorSettings
 from animator.sim.characters import CharacterSim, character_sim
 from animator.sim.errors import ClipTooLongError, SimulationError, TrackShapeError
-from animator.sim.gain_table import GainTable
+from animator.sim.gain_table import DEFAULT_GAIN_SET, LAG_PARTS, GainSet, GainTable
 from animator.sim.inertia_weighting import closed_chain_dofs
 from animator.sim.model import SimModel
 from animator.sim.relaxation import blend_times_s, relaxed_gains, rest_relaxation
@@ -51,9 +51,9 @@ from animator.sim.working_tension import TensionOption, default_tension, tension
 from gesture_schemas import GestureScript
 
 TRACK_SAMPLE_HZ: Final = 50
-"""Rate at which the planner's tracks are evaluated for the controller; linear interpolation
-to the 100 Hz control instants in between is within 0.5 % of a 0.15 s ease-in-out stroke's
-amplitude, far below what the PD loop tracks, and halves the planner's share of the time."""
+"""Rate at which the planner's tracks are evaluated for the controller (the control rate,
+`simulate.STEPS_PER_CONTROL`); a 0.15 s ease-in-out stroke is 7 samples, and the PD loop (arms
+below 3 Hz) smooths far more than the sampling does."""
 
 Compensation = Literal["lag", "paper"]
 """How the planner compensates the PD lag: "lag" leads poses by the gain table's tracking lag
@@ -70,9 +70,28 @@ def dynamic_timing(
     if compensation == "paper":
         return DYNAMIC_TIMING
     if compensation == "lag":
-        return lag_matched_timing(gains.tracking_lag_s(tension_scale=tension_factor))
+        # the lead itself is per DOF, applied when the tracks are sampled (`dof_lag_lead_s`)
+        scales = tuple(float(gains.spec.tension_scale[n]) for n in TENSION_NAMES.values())
+        return lag_matched_timing(
+            0.0, arm_reach(gains, tension_factor), (scales[0], scales[1], scales[2])
+        )
     raise SimulationError(
         f"unknown timing compensation {compensation!r}; valid values: {', '.join(COMPENSATIONS)}"
+    )
+
+
+def arm_reach(gains: GainTable, tension_factor: float = 1.0) -> PhaseReach:
+    """The arm as one second-order DOF for §6.6's shortening test: the median natural
+    frequency and damping ratio of the shoulder and elbow DOFs at the working tension times
+    `tension_factor`, led by their lag (`animator.planning.phase_reach`)."""
+    mask = np.isin(np.array(gains.parts), list(LAG_PARTS))
+    kp = gains.stiffness_nm[mask] * tension_factor
+    inertia = gains.effective_inertia_kg_m2[mask]  # armature included
+    kd = gains.damping_nms[mask] * np.sqrt(tension_factor) + gains.passive_damping_nms[mask]
+    return PhaseReach(
+        natural_frequency_rad_s=float(np.median(np.sqrt(kp / inertia))),
+        damping_ratio=float(np.median(kd / (2.0 * np.sqrt(kp * inertia)))),
+        lead_s=LAG_LEAD_GAIN * gains.tracking_lag_s(tension_scale=tension_factor),
     )
 
 
@@ -94,8 +113,32 @@ def control_rate_hz(model: SimModel, steps_per_control: int = STEPS_PER_CONTROL)
     return round(rate)
 
 
+LAG_LEAD_GAIN: Final = 1.6
+"""The "lag" compensation leads each DOF by this many times its PD lag k_d / k_p. k_d / k_p is
+the lag behind a set point moving at constant speed; a stroke accelerates and stops, and the
+underdamped arm comes to rest (the wrist-speed minimum the timing is measured by) later than
+it crosses its target. Measured on NOVA's scripts for the evaluation texts at the default
+tension (`python -m gesture_tools.sim.effects_report`): with the bare lag (gain 1) the
+simulated stroke ends come a median 20-40 ms late; this gain centres them (signed median
+about +10 ms) and lowers the median |error| most."""
+
+
+def dof_lag_lead_s(gains: GainTable, tension_factor: float = 1.0) -> FloatArray:
+    """(D,) how far the "lag" compensation leads each DOF's set point: `LAG_LEAD_GAIN` times
+    its PD tracking lag (k_d + passive damping) / k_p at the working tension times
+    `tension_factor` (the legs at factor 1; see `GainTable.tracking_lag_s` for the lag)."""
+    legs = np.array([p == "legs" for p in gains.parts])
+    factor = np.where(legs, 1.0, tension_factor)
+    kd = gains.damping_nms * np.sqrt(factor) + gains.passive_damping_nms
+    return np.asarray(LAG_LEAD_GAIN * kd / (gains.stiffness_nm * factor), dtype=np.float64)
+
+
 def targets_from_tracks(
-    tracks: MotionTracks, gains: GainTable, rate_hz: int, tension_factor: float = 1.0
+    tracks: MotionTracks,
+    gains: GainTable,
+    rate_hz: int,
+    tension_factor: float = 1.0,
+    lead_s: FloatArray | None = None,
 ) -> ControlTargets:
     """The planner's tracks at the midpoints of the control intervals covering the clip.
 
@@ -103,26 +146,50 @@ def targets_from_tracks(
     interpolated linearly to the control midpoints; tension levels are taken at the nearest
     earlier sample and multiplied by `tension_factor` (the working tension, all DOFs but the
     legs). Arms and hands relax wherever no gesture of their side is under way
-    (`animator.sim.relaxation`).
+    (`animator.sim.relaxation`). `lead_s` (D,), if given, leads each DOF's desired angle by
+    its own time (the "lag" compensation, `dof_lag_lead_s`); tension and relaxation then lead
+    by the arms' lag, the root not at all.
     """
     sample_hz = TRACK_SAMPLE_HZ
     desired = tracks.desired_angles(sample_hz)
+    samples = desired.times_s.shape[0]
     count = max(1, int(np.ceil(tracks.duration_s * rate_hz - 1e-9)))
     times = (np.arange(count, dtype=np.float64) + 0.5) / rate_hz
-    # position of each midpoint among the samples (the last sample is held beyond the clip)
-    x = np.minimum(times * sample_hz, desired.times_s.shape[0] - 1)
-    left = np.minimum(np.floor(x).astype(np.int64), desired.times_s.shape[0] - 2)
-    left = np.maximum(left, 0)
-    right = np.minimum(left + 1, desired.times_s.shape[0] - 1)
-    w = np.clip(x - left, 0.0, 1.0)[:, None]
+
+    def positions(at_s: FloatArray) -> tuple[NDArray[np.int64], NDArray[np.int64], FloatArray]:
+        # position of each instant among the samples (the last sample is held beyond the clip)
+        x = np.clip(at_s * sample_hz, 0.0, samples - 1)
+        left = np.maximum(np.minimum(np.floor(x).astype(np.int64), samples - 2), 0)
+        right = np.minimum(left + 1, samples - 1)
+        return left, right, np.clip(x - left, 0.0, 1.0)
+
+    left, right, w1 = positions(times)
+    w = w1[:, None]
 
     def at_midpoints(values: FloatArray) -> FloatArray:
         return np.asarray((1.0 - w) * values[left] + w * values[right], dtype=np.float64)
 
+    if lead_s is None:
+        main_rad, offset_rad = at_midpoints(desired.main_rad), at_midpoints(desired.offset_rad)
+        level_at = left
+        arm_lead_s = 0.0
+    else:
+        # every DOF's column sampled at its own led instants: (N, D) indices and weights
+        dl, dr, dw = positions(times[:, None] + lead_s[None, :])
+
+        def led(values: FloatArray) -> FloatArray:
+            a = np.take_along_axis(values, dl, axis=0)
+            b = np.take_along_axis(values, dr, axis=0)
+            return np.asarray((1.0 - dw) * a + dw * b, dtype=np.float64)
+
+        main_rad, offset_rad = led(desired.main_rad), led(desired.offset_rad)
+        arm_lead_s = LAG_LEAD_GAIN * gains.tracking_lag_s(tension_scale=tension_factor)
+        level_at = positions(times + arm_lead_s)[0]
+
     root_a = desired.root_rotation_w[left]
     root_b = desired.root_rotation_w[right]
     root_b = np.where(np.sum(root_a * root_b, axis=1, keepdims=True) < 0.0, -root_b, root_b)
-    levels = tracks.tension(sample_hz)[left]  # (N, D) Tension values
+    levels = tracks.tension(sample_hz)[level_at]  # (N, D) Tension values
     scale_of = np.zeros(max(int(t) for t in Tension) + 1)
     for level, name in TENSION_NAMES.items():
         scale_of[int(level)] = gains.spec.tension_scale[name]
@@ -130,13 +197,15 @@ def targets_from_tracks(
     factor = np.where(closed_chain_dofs(skeleton), 1.0, tension_factor)
     active = [(t.start_s, t.end_s, t.dof_indices) for t in tracks.tension_spans]
     relaxed = (
-        rest_relaxation(times, active, len(skeleton.dofs), blend_times_s(skeleton, gains.spec))
+        rest_relaxation(
+            times + arm_lead_s, active, len(skeleton.dofs), blend_times_s(skeleton, gains.spec)
+        )
         * relaxed_gains(skeleton, gains.spec).relaxable
     )
     return ControlTargets(
         times_s=times,
-        main_rad=at_midpoints(desired.main_rad),
-        offset_rad=at_midpoints(desired.offset_rad),
+        main_rad=main_rad,
+        offset_rad=offset_rad,
         tension_scale=scale_of[levels] * factor,
         relaxed=relaxed,
         root_position_w=at_midpoints(desired.root_position_w),
@@ -177,13 +246,18 @@ class DynamicResult:
 
 
 def simulate_tracks(
-    tracks: MotionTracks, sim: CharacterSim, fps: int, tension: TensionOption | None = None
+    tracks: MotionTracks,
+    sim: CharacterSim,
+    fps: int,
+    tension: TensionOption | None = None,
+    compensation: Compensation = DEFAULT_COMPENSATION,
 ) -> DynamicResult:
-    """Simulate planned tracks at a working tension (default: the character's) and sample the
-    result at `fps` (see the module doc)."""
+    """Simulate tracks planned by `plan_dynamic` with `compensation` at a working tension
+    (default: the character's) and sample the result at `fps` (see the module doc)."""
     rate = control_rate_hz(sim.model)
     factor = resolve_tension_factor(sim, tension)
-    targets = targets_from_tracks(tracks, sim.gains, rate, factor)
+    lead = dof_lag_lead_s(sim.gains, factor) if compensation == "lag" else None
+    targets = targets_from_tracks(tracks, sim.gains, rate, factor, lead)
     trajectory = simulate_targets(sim.model, sim.gains, targets)
     frame_times = tracks.frame_times(fps)
     angles, root_pos, root_quat = resample(sim.model, trajectory, frame_times)
@@ -208,13 +282,14 @@ def plan_dynamic(
     max_duration_s: float | None = None,
     compensation: Compensation = DEFAULT_COMPENSATION,
     tension: TensionOption | None = None,
+    gain_set: GainSet = DEFAULT_GAIN_SET,
 ) -> MotionTracks:
     """The script planned with the dynamic timing compensation for the working tension
-    (default: the character's), after the length check."""
+    (default: the character's) of a gain set, after the length check."""
     limit = AnimatorSettings().max_dynamic_clip_s if max_duration_s is None else max_duration_s
     if script.duration > limit:
         raise ClipTooLongError(script.duration, limit)
-    sim = character_sim(character.id)
+    sim = character_sim(character.id, gain_set)
     timing = dynamic_timing(sim.gains, compensation, resolve_tension_factor(sim, tension))
     tracks = plan_tracks(script, character, seed=seed, timing=timing)
     if tracks.duration_s > limit:
@@ -231,8 +306,12 @@ def realize_dynamic(
     max_duration_s: float | None = None,
     compensation: Compensation = DEFAULT_COMPENSATION,
     tension: TensionOption | None = None,
+    gain_set: GainSet = DEFAULT_GAIN_SET,
 ) -> SampledMotion:
     """The physically simulated realization of a script (paper §6.6).
+
+    `gain_set` "tracking" realizes it with the earlier stiff gain tables (see
+    `animator.sim.gain_table.GainSet`).
 
     `max_duration_s` defaults to the animator setting `max_dynamic_clip_s`; a longer script
     raises `ClipTooLongError` (413). A diverging simulation raises `DynamicSimulationError`
@@ -245,7 +324,9 @@ def realize_dynamic(
         max_duration_s=max_duration_s,
         compensation=compensation,
         tension=tension,
+        gain_set=gain_set,
     )
-    motion = simulate_tracks(tracks, character_sim(character.id), fps, tension).motion
+    sim = character_sim(character.id, gain_set)
+    motion = simulate_tracks(tracks, sim, fps, tension, compensation).motion
     # The face is kinematic on top of the simulated body (the same weights as mode kinematic).
     return attach_face(motion, script)

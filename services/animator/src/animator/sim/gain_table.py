@@ -14,7 +14,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cache
 from importlib import resources
-from typing import Annotated, Any, Final
+from typing import Annotated, Any, Final, Literal
 
 import numpy as np
 from pydantic import Field, ValidationError
@@ -27,6 +27,21 @@ from animator.sim.mjcf import DofDynamics
 
 TABLE_DIR: Final = "data/gains"
 SPEC_NAME: Final = "spec.json"
+GainSet = Literal["tuned", "tracking"]
+"""Which shipped tables: "tuned" (the default) at the low working tension §6.6 asks for;
+"tracking" the earlier stiff tables (arms about twice as fast, ω₀ 24-32 rad/s), which follow
+the kinematic curves closely (`data/gains/tracking/`, with the spec that made them)."""
+GAIN_SETS: Final = ("tuned", "tracking")
+DEFAULT_GAIN_SET: Final[GainSet] = "tuned"
+
+
+def gain_set_dir(gain_set: GainSet = DEFAULT_GAIN_SET) -> str:
+    """The package folder of a gain set's tables."""
+    if gain_set not in GAIN_SETS:
+        raise GainTableError(f"unknown gain set {gain_set!r}; valid: {', '.join(GAIN_SETS)}")
+    return TABLE_DIR if gain_set == "tuned" else f"{TABLE_DIR}/{gain_set}"
+
+
 LAG_PARTS: Final = ("shoulder", "elbow")
 """The parts whose PD lag sets the dynamic pose lead: they carry the wrist along a stroke."""
 
@@ -190,29 +205,37 @@ def parse_table(text: str, skeleton: Skeleton, where: str) -> GainTable:
     )
 
 
-def shipped_tables() -> tuple[str, ...]:
-    """Characters with a shipped gain table."""
-    folder = resources.files("animator").joinpath(TABLE_DIR)
+NOT_TABLES: Final = (SPEC_NAME, "working_tension.json")
+
+
+def shipped_tables(gain_set: GainSet = DEFAULT_GAIN_SET) -> tuple[str, ...]:
+    """Characters with a shipped gain table in a gain set."""
+    folder = resources.files("animator").joinpath(gain_set_dir(gain_set))
     return tuple(
         sorted(
             p.name.removesuffix(".json")
             for p in folder.iterdir()
-            if p.name.endswith(".json") and p.name != SPEC_NAME
+            if p.name.endswith(".json") and p.name not in NOT_TABLES
         )
     )
 
 
 @cache
-def _table_text(character: str) -> str:
-    valid = shipped_tables()
+def _table_text(character: str, gain_set: GainSet) -> str:
+    valid = shipped_tables(gain_set)
     if character not in valid:
         raise GainTableError(
             f"no gain table for character {character!r}; tables: {', '.join(valid)} "
             "(compute one with `python -m gesture_tools.sim.tuning --character ID -o FILE`)"
         )
-    return resources.files("animator").joinpath(f"{TABLE_DIR}/{character}.json").read_text("utf-8")
+    path = f"{gain_set_dir(gain_set)}/{character}.json"
+    return resources.files("animator").joinpath(path).read_text("utf-8")
 
 
-def load_gain_table(character: str, skeleton: Skeleton) -> GainTable:
-    """The shipped table of a character, validated against its skeleton (file read once)."""
-    return parse_table(_table_text(character), skeleton, f"{TABLE_DIR}/{character}.json")
+def load_gain_table(
+    character: str, skeleton: Skeleton, gain_set: GainSet = DEFAULT_GAIN_SET
+) -> GainTable:
+    """The shipped table of a character (in a gain set), validated against its skeleton (file
+    read once)."""
+    path = f"{gain_set_dir(gain_set)}/{character}.json"
+    return parse_table(_table_text(character, gain_set), skeleton, path)

@@ -47,13 +47,15 @@ WATCHED_WARNINGS: Final = (
     mujoco.mjtWarning.mjWARN_CNSTRFULL,
     mujoco.mjtWarning.mjWARN_CONTACTFULL,
 )
-STEPS_PER_CONTROL: Final = 2
-"""Physics steps per control interval: set points, kp and kv are updated every 10 ms (100 Hz),
-fine against gesture phases of 0.1 s and more, and few enough Python round trips to keep the
-loop within ~10 % of bare stepping."""
+STEPS_PER_CONTROL: Final = 4
+"""Physics steps per control interval: set points, kp and kv are updated every 20 ms (50 Hz,
+the rate at which the planner's tracks are sampled), fine against gesture phases of 0.1 s and
+more and against arms whose natural frequency is below 3 Hz; few enough Python round trips
+(and control rows to precompute) to keep the whole simulation within 1.2x of bare stepping.
+The physics timestep stays `mjcf.TIMESTEP_S` (5 ms) at every tension."""
 
-CHECK_EVERY_CONTROLS: Final = 25
-"""NaN, speed, energy and reset checks run over blocks of this many control intervals (0.25 s);
+CHECK_EVERY_CONTROLS: Final = 12
+"""NaN, speed, energy and reset checks run over blocks of this many control intervals (0.24 s);
 the warning counters are read after every interval."""
 _DOF_WARNINGS: Final = {
     mujoco.mjtWarning.mjWARN_BADQACC,
