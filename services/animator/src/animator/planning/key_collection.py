@@ -444,7 +444,6 @@ class KeyCollector:
         t0 = gt.stroke_start_s
         ends = gt.stroke_ends_s
         progressive = entry.progressive is not None
-        level = int(entry.tension)
         for s in sides:
             circle_start = t0
             if has_prep:
@@ -473,7 +472,7 @@ class KeyCollector:
             before = self._keys(s)[-1]
             warp = entry.stroke_warp_exponent
             d_s = ends[0] - t0
-            stroke_s = self.timing.stroke_duration(d_s, self._travel_m(s, end[s]), level)
+            stroke_s = self.timing.stroke_duration(d_s)
             self._arrive(s, t0, ends[0], end[s], warped_ease(warp), stroke_s)
             if g.stroke.trajectory.value == "curved":  # type: ignore[union-attr]
                 self.plan.curves.append(
@@ -543,7 +542,7 @@ class KeyCollector:
                     at.stroke_end_s,
                     stroke_req[s],
                     warped_ease(entry.stroke_warp_exponent),
-                    self.timing.stroke_duration(d_s, self._travel_m(s, stroke_req[s]), level),
+                    self.timing.stroke_duration(d_s),
                 )
 
     def retraction(self, start_s: float, end_s: float, pose: RestPose) -> None:

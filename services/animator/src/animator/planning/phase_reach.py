@@ -5,13 +5,14 @@ movement will be reduced in many cases as the movement will not have time to rea
 end-point before the control trajectory changes direction"; the paper's remedy is to shorten
 strokes and preparations (d_s = min(d_s, max(.15, d_s − .3)), d_p = min(d_p, max(.1, d_p − .15)),
 `animator.planning.timing_adjust`) and to let the motion catch up in the pause. The paper shortens
-every phase; the dynamic mode's measured-lag compensation shortens only the phases that the
-arm cannot complete: those whose wrist would still be more than `REACH_TOLERANCE_M` short of the
-pose at the phase's scripted end.
+every phase; the dynamic mode's measured-lag compensation shortens only the preparations that
+the arm cannot complete: those whose wrist would still be more than `REACH_TOLERANCE_M` short of
+the pose at the phase's scripted end (the stroke then starts from its pose; strokes keep their
+durations, `animator.planning.timing_adjust.TimingAdjust.reach`).
 
 The arm is modelled as one second-order DOF (the shoulder and elbow of the gain table:
 natural frequency ω = √(k_p / I) and damping ratio ζ at the phase's tension) following the
-phase's ease-in-out (minimum-jerk) set point, led by the compensation's lead; the wrist's miss
+phase's ease-in-out (minimum-jerk) set point (led by `lead_s`, if given); the wrist's miss
 is the phase's wrist distance times the fraction of the movement the DOF has not yet covered
 at the scripted end. The model is linear, so the fraction depends on the duration only and the miss
 grows with the distance: a far preparation in little time at a low tension is shortened, a

@@ -46,11 +46,10 @@ class TimingAdjust:
     around it ("a shorter offset being used for preparations as they normally have shorter base
     durations") reads as the prep's own duration, our default. True follows the print."""
     reach: PhaseReach | None = None
-    """Where `shorten_phases` is off: shorten by the same rules only the phases this arm model
-    cannot complete in their time (`animator.planning.phase_reach`); None: never."""
-    stroke_tension_scales: tuple[float, float, float] = (1.0, 1.0, 1.0)
-    """A stroke's tension over the working tension at the lexicon's low, medium and high
-    levels (for `reach`)."""
+    """Where `shorten_phases` is off: shorten by §6.6's prep rule only the preparations this
+    arm model cannot complete in their time (`animator.planning.phase_reach`), so that the
+    stroke starts from its pose; strokes keep their durations (a shortened stroke ends early
+    by the cut once a lead already times it). None: never."""
 
     def __post_init__(self) -> None:
         if not 0.0 <= self.pose_lead_s <= 1.0:
@@ -60,26 +59,21 @@ class TimingAdjust:
                 f"progressive_span_gain must lie in [0.1, 5], got {self.progressive_span_gain}"
             )
 
-    def _shortens(self, d: float, distance_m: float | None, tension_scale: float) -> bool:
-        if self.shorten_phases:
-            return True
-        if self.reach is None or distance_m is None:
-            return False
-        return not self.reach.reaches(d, distance_m, tension_scale)
-
-    def stroke_duration(self, d_s: float, distance_m: float | None = None, level: int = 1) -> float:
-        """Shortened stroke duration (the stroke then pauses until its scripted end).
-
-        `distance_m`: the wrist's travel in the stroke, `level` the lexicon's tension level
-        (0 low, 1 medium, 2 high), for the `reach` test."""
-        if not self._shortens(d_s, distance_m, self.stroke_tension_scales[level]):
+    def stroke_duration(self, d_s: float) -> float:
+        """Shortened stroke duration (the stroke then pauses until its scripted end)."""
+        if not self.shorten_phases:
             return d_s
         return min(d_s, max(STROKE_MIN_S, d_s - STROKE_CUT_S))
 
     def prep_duration(self, d_p: float, d_s: float, distance_m: float | None = None) -> float:
         """Shortened prep duration; d_s is the following stroke's (unshortened) duration,
         `distance_m` the wrist's travel in the prep (for the `reach` test)."""
-        if not self._shortens(d_p, distance_m, 1.0):
+        unreachable = (
+            self.reach is not None
+            and distance_m is not None
+            and not self.reach.reaches(d_p, distance_m)
+        )
+        if not (self.shorten_phases or unreachable):
             return d_p
         basis = d_s if self.prep_rule_uses_stroke_duration else d_p
         return min(d_p, max(PREP_MIN_S, basis - PREP_CUT_S))
@@ -98,9 +92,7 @@ PAPER_DYNAMIC_TIMING: Final = DYNAMIC_TIMING
 """The paper's compensation under the name the MuJoCo realization's `compensation="paper"` uses."""
 
 
-def lag_matched_timing(tracking_lag_s: float, reach: PhaseReach | None = None,
-                       stroke_tension_scales: tuple[float, float, float] = (1.0, 1.0, 1.0),
-                       ) -> TimingAdjust:  # fmt: skip
+def lag_matched_timing(tracking_lag_s: float, reach: PhaseReach | None = None) -> TimingAdjust:
     """Compensation for PD joints that lag their set point by `tracking_lag_s` (beyond §6.6).
 
     A DOF with stiffness k_p and damping k_d following a set point that moves at a steady speed
@@ -109,8 +101,8 @@ def lag_matched_timing(tracking_lag_s: float, reach: PhaseReach | None = None,
     the extent of a movement is no longer lost (a second-order system with ω₀ ≈ 24 rad/s passes
     gesture-rate motion at full amplitude), so strokes and preps keep their scripted durations
     and progressives their span: shortening them would make strokes end early instead —
-    except where `reach` says the arm cannot complete a phase in its time: those are shortened
-    by §6.6's rules.
+    except for the preparations that `reach` says the arm cannot complete in their time: those
+    are shortened by §6.6's rule, so that the stroke starts from its pose.
     """
     return TimingAdjust(
         pose_lead_s=tracking_lag_s,
@@ -118,5 +110,4 @@ def lag_matched_timing(tracking_lag_s: float, reach: PhaseReach | None = None,
         progressive_span_gain=1.0,
         limit_after_stroke_velocity=False,
         reach=reach,
-        stroke_tension_scales=stroke_tension_scales,
     )

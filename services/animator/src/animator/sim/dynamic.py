@@ -3,8 +3,8 @@
 1. `plan_tracks(..., timing=dynamic_timing(gains, compensation, factor))`. "paper" is §6.6
    as printed: poses 0.12 s earlier, strokes and preps shortened with pauses after them,
    progressives widened by 1.6 (`DYNAMIC_TIMING`). "lag" (beyond the paper) keeps the scripted
-   durations, except that a phase the arm cannot complete in its time at the working tension
-   is shortened by §6.6's rules (`arm_reach`, `animator.planning.phase_reach`); its lead is
+   durations, except that a preparation the arm cannot complete in its time at the working
+   tension is shortened by §6.6's rule (`arm_reach`, `animator.planning.phase_reach`); its lead is
    per DOF, applied in step 2. Which one is the default, and why: `DEFAULT_COMPENSATION`;
 2. the tracks are sampled (50 Hz, at the 50 Hz control instants): main and offset parts of
    every DOF (Table IX), for "lag" each DOF's curve `LAG_LEAD_GAIN` times its own PD lag
@@ -71,10 +71,7 @@ def dynamic_timing(
         return DYNAMIC_TIMING
     if compensation == "lag":
         # the lead itself is per DOF, applied when the tracks are sampled (`dof_lag_lead_s`)
-        scales = tuple(float(gains.spec.tension_scale[n]) for n in TENSION_NAMES.values())
-        return lag_matched_timing(
-            0.0, arm_reach(gains, tension_factor), (scales[0], scales[1], scales[2])
-        )
+        return lag_matched_timing(0.0, arm_reach(gains, tension_factor))
     raise SimulationError(
         f"unknown timing compensation {compensation!r}; valid values: {', '.join(COMPENSATIONS)}"
     )
@@ -83,7 +80,12 @@ def dynamic_timing(
 def arm_reach(gains: GainTable, tension_factor: float = 1.0) -> PhaseReach:
     """The arm as one second-order DOF for §6.6's shortening test: the median natural
     frequency and damping ratio of the shoulder and elbow DOFs at the working tension times
-    `tension_factor`, led by their lag (`animator.planning.phase_reach`)."""
+    `tension_factor` (`animator.planning.phase_reach`).
+
+    The model is not led: the lead answers §6.6's first problem (movements "behind their
+    desired time constraints"), the test its second, the extent: whether the arm reaches the
+    end-point "before the control trajectory changes direction", i.e. within the phase's own
+    time. Led by its lag the linear model would reach nearly every phase of 0.15 s or more."""
     mask = np.isin(np.array(gains.parts), list(LAG_PARTS))
     kp = gains.stiffness_nm[mask] * tension_factor
     inertia = gains.effective_inertia_kg_m2[mask]  # armature included
@@ -91,7 +93,7 @@ def arm_reach(gains: GainTable, tension_factor: float = 1.0) -> PhaseReach:
     return PhaseReach(
         natural_frequency_rad_s=float(np.median(np.sqrt(kp / inertia))),
         damping_ratio=float(np.median(kd / (2.0 * np.sqrt(kp * inertia)))),
-        lead_s=LAG_LEAD_GAIN * gains.tracking_lag_s(tension_scale=tension_factor),
+        lead_s=0.0,
     )
 
 
