@@ -124,3 +124,22 @@ def test_a_table_for_another_skeleton_is_rejected() -> None:
         parse_table(json.dumps(doc), skeleton, "data/gains/default.json")
     with pytest.raises(GainTableError, match="no gain table for character 'zz'"):
         load_gain_table("zz", skeleton)
+
+
+def test_the_earlier_stiff_tables_stay_available_as_the_tracking_set() -> None:
+    """The default tables run at the low working tension (kp halved against the earlier
+    tracking tables in the spine, head and arms); the tracking tables ship unchanged, with the
+    spec that made them."""
+    skeleton = load_skeleton()
+    tuned = load_gain_table("jl", skeleton)
+    tracking = load_gain_table("jl", skeleton, "tracking")
+    assert tracking.spec != tuned.spec
+    spec_text = resources.files("animator").joinpath("data/gains/tracking/spec.json")
+    assert tracking.spec == parse_spec(spec_text.read_text("utf-8"))
+    arms = np.isin(np.array(tuned.parts), ["shoulder", "elbow", "wrist", "clavicle"])
+    ratio = tuned.stiffness_nm[arms] / tracking.stiffness_nm[arms]
+    # ω₀ scaled by 1/√2 (gravity's floor lifts a few DOFs a little above half)
+    assert np.median(ratio) == pytest.approx(0.5, abs=0.01)
+    assert np.all(ratio < 0.75)
+    with pytest.raises(GainTableError, match="unknown gain set 'soft'; valid: tuned, tracking"):
+        load_gain_table("jl", skeleton, "soft")  # type: ignore[arg-type]

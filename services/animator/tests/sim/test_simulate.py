@@ -101,7 +101,13 @@ def test_an_absurd_gain_is_reported_with_time_and_joint(
     error = caught.value
     period = STEPS_PER_CONTROL * sim.model.timestep_s
     assert 25 * period <= error.time_s <= 1.0
-    assert error.joint.startswith("leftIndex")
+    # the finger, or a joint of its chain that the blow-up reached within the control interval
+    skeleton = sim.model.skeleton
+    chain, j = [], skeleton.joint_index("leftIndexDistal")
+    while j > 0:
+        chain.append(skeleton.joints[j].name)
+        j = skeleton.joints[j].parent
+    assert error.joint.split(".")[0] in chain
     assert http_status(error) == 422
     assert error.extensions["joint"] == error.joint
     assert f"{error.time_s:.3f}" in error.detail
