@@ -119,10 +119,10 @@ LAG_LEAD_GAIN: Final = 1.6
 """The "lag" compensation leads each DOF by this many times its PD lag k_d / k_p. k_d / k_p is
 the lag behind a set point moving at constant speed; a stroke accelerates and stops, and the
 underdamped arm comes to rest (the wrist-speed minimum the timing is measured by) later than
-it crosses its target. Measured on NOVA's scripts for the evaluation texts at the default
-tension (`python -m gesture_tools.sim.effects_report`): with the bare lag (gain 1) the
-simulated stroke ends come a median 20-40 ms late; this gain centres them (signed median
-about +10 ms) and lowers the median |error| most."""
+it crosses its target. Measured on NOVA's scripts for half the evaluation texts (the
+effects report's tally, the earlier tables at 0.6 and 0.5 of their stiffness): with gain 1 the
+simulated stroke ends came a signed median 20-25 ms late (main strokes ~40 ms), with 1.6
+10 ms late."""
 
 
 def dof_lag_lead_s(gains: GainTable, tension_factor: float = 1.0) -> FloatArray:
