@@ -75,8 +75,9 @@ class AnimationOptions(ContractModel):
         description=(
             "Timing compensation of mode 'dynamic' (§6.6). 'paper': poses 0.12 s earlier, "
             "strokes and preparations shortened with pauses inserted, progressives widened "
-            "x1.6. 'lag' (beyond the paper, default): poses earlier by the character's measured "
-            "tracking lag, no shortening. Ignored in mode 'kinematic'."
+            "x1.6. 'lag' (beyond the paper, default): each joint's set point leads by 1.6 times "
+            "its own PD lag k_d/k_p, and only a preparation the arm cannot complete in time is "
+            "shortened (by §6.6's rule). Ignored in mode 'kinematic'."
         ),
     )
     tension: (
