@@ -11,17 +11,28 @@ nearest focus covers exactly the tag's words, since it would duplicate the frame
 
 A lexeme with no sample in the profile's GestureDB cannot be planned (§5.2.4 takes positions
 and timing from a sample), so it produces no frame.
+
+With `pooled` (a `PooledTagLexemes`, beyond the paper) the rows are P̃(l|s) instead of P̂(l|s),
+a tag the corpus never had gets the speaker's prior row, and lexeme l is created when its share
+P̃(l|s) / w̃(s) of the tag's gestures exceeds the threshold (`nova.planner.tag_lexemes`). With
+`pooled` and an `rng` (selection "sample") the gate is a draw instead: each tag occurrence gets
+one lexeme drawn in proportion to P̃(l|s) (over the lexemes it may create), so that a lexeme
+holding a quarter of a tag's gestures gets a quarter of its frames; a threshold would hand every
+rarely seen tag to the speaker's most frequent lexeme.
 """
 
 from __future__ import annotations
 
-from collections.abc import Collection
+from collections.abc import Collection, Mapping, Sequence
+
+import numpy as np
 
 from gesture_schemas.profile import GestureProfile
 from nova.planner.errors import ProfileMismatchError
 from nova.planner.frames import CandidateFrame
 from nova.planner.graph import Arc, ArcKind, GenerationGraph, arcs_inside
 from nova.planner.lexicon import GestureLexicon
+from nova.planner.tag_lexemes import PooledTagLexemes
 
 
 def focus_gap_s(graph: GenerationGraph, tag: Arc, focus: Arc) -> float:
@@ -61,6 +72,8 @@ def create_frames(
     threshold: float,
     focus_copies: bool = True,
     allowed_lexemes: frozenset[str] | None = None,
+    pooled: PooledTagLexemes | None = None,
+    rng: np.random.Generator | None = None,
 ) -> tuple[CandidateFrame, ...]:
     """All candidate frames, sorted by gesture arc, then lexeme, then trigger.
 
@@ -77,20 +90,48 @@ def create_frames(
     for rheme in graph.of(ArcKind.RHEME):
         rheme_foci = arcs_inside(foci, rheme)
         for tag in arcs_inside(tags, rheme):
-            row = profile.lexeme_given_tag.get(tag.label, {})
+            row = (
+                profile.lexeme_given_tag.get(tag.label, {})
+                if pooled is None
+                else pooled.row(tag.label)
+            )
+            w = None if pooled is None else pooled.gesture_probability(tag.label)
             focus = nearest_focus(graph, tag, rheme_foci) if focus_copies else None
-            for lexeme in sorted(row):
+            eligible = [
+                lexeme
+                for lexeme in sorted(row)
+                if lexeme in sampled and (allowed_lexemes is None or lexeme in allowed_lexemes)
+            ]
+            drawn = pooled is not None and rng is not None
+            if drawn:
+                assert rng is not None
+                eligible = _drawn(eligible, row, rng)
+            for lexeme in eligible:
                 p = row[lexeme]
-                if not p > threshold or lexeme not in sampled:
-                    continue
-                if allowed_lexemes is not None and lexeme not in allowed_lexemes:
+                share = p if w is None else (p / w if w > 0 else 0.0)
+                if not (drawn or share > threshold):
                     continue
                 on_tag = Arc(tag.start_word, tag.end_word, ArcKind.GESTURE, lexeme)
-                frames.append(CandidateFrame(lexeme, tag, on_tag, "lexical-affiliate", p))
+                frames.append(
+                    CandidateFrame(lexeme, tag, on_tag, "lexical-affiliate", p, w, drawn)
+                )
                 if focus is not None and not focus.same_words(tag):
                     on_focus = Arc(focus.start_word, focus.end_word, ArcKind.GESTURE, lexeme)
-                    frames.append(CandidateFrame(lexeme, tag, on_focus, "focus", p))
+                    frames.append(CandidateFrame(lexeme, tag, on_focus, "focus", p, w, drawn))
     frames.sort(
         key=lambda f: (f.arc.start_word, f.arc.end_word, f.lexeme, f.tag.start_word, f.sync)
     )
     return tuple(frames)
+
+
+
+def _drawn(
+    lexemes: Sequence[str], row: Mapping[str, float], rng: np.random.Generator
+) -> list[str]:
+    """One of `lexemes` drawn in proportion to `row[lexeme]` (P̃(l|s)); [] if none can be."""
+    weights = np.array([row[lexeme] for lexeme in lexemes], dtype=np.float64)
+    if len(lexemes) == 0 or not weights.sum() > 0:
+        return []
+    cumulative = np.cumsum(weights)
+    k = int(np.searchsorted(cumulative, rng.random() * cumulative[-1], side="right"))
+    return [lexemes[min(k, len(lexemes) - 1)]]

@@ -27,7 +27,12 @@ class CandidateFrame:
         arc: the gesture arc: the words the stroke is timed to; the tag's words, or the
             nearest focus for a focus copy.
         sync: 'lexical-affiliate' when `arc` is the tag's words, 'focus' for a copy.
-        p_lexeme_given_tag: P̂(l|s) of the profile, > the creation threshold.
+        p_lexeme_given_tag: P̂(l|s) of the profile, > the creation threshold; with
+            `tag_lexemes: "pooled"` the pooled P̃(l|s) (`nova.planner.tag_lexemes`).
+        p_gesture_given_tag: with `tag_lexemes: "pooled"`, w̃(s) = Σ_l P̃(l|s), the
+            probability that the tag carries a gesture at all; None for the paper's creation.
+        drawn: the lexeme was drawn from P̃(·|s) at creation (pooled, sampling), so the draw
+            has already weighted it by its share and selection must not weight it again.
     """
 
     lexeme: str
@@ -35,6 +40,24 @@ class CandidateFrame:
     arc: Arc
     sync: SyncKind
     p_lexeme_given_tag: float
+    p_gesture_given_tag: float | None = None
+    drawn: bool = False
+
+    @property
+    def lexeme_share(self) -> float:
+        """P(l | s carries a gesture): P̃/w̃ when pooled, 1 once drawn from it, else P̂(l|s)."""
+        if self.p_gesture_given_tag is None:
+            return self.p_lexeme_given_tag
+        if self.drawn:
+            return 1.0
+        return self.p_lexeme_given_tag / self.p_gesture_given_tag
+
+    @property
+    def gesture_odds(self) -> float:
+        """w̃/(1 − w̃), the conditional-Bernoulli weight of a gesture at s; 1 for the paper's."""
+        if self.p_gesture_given_tag is None:
+            return 1.0
+        return self.p_gesture_given_tag / (1.0 - self.p_gesture_given_tag)
 
 
 @dataclass(frozen=True)

@@ -15,7 +15,8 @@ With `options.face == "plan"` the words first get their phonemes (`nova.phonetic
 the speech input, else G2P); the face plan (eyebrow raises, blinks) follows the rotations.
 
 Every random choice draws from one `numpy.random.Generator` seeded with `seed`, in this
-order: selection and handedness (only when sampling), unit planning, rotations, face. Writing
+order: creation (only pooled tag lexemes when sampling), selection and handedness (only when
+sampling), unit planning, rotations, face. Writing
 the plan out as a GestureScript is `nova.script`'s; `nova.pipeline.generate_script` does both.
 """
 
@@ -44,6 +45,7 @@ from nova.planner.options import DEFAULT_OPTIONS, GenerationOptions
 from nova.planner.rotation_rules import rule_set
 from nova.planner.rotations import plan_rotations
 from nova.planner.selection import select_gestures
+from nova.planner.tag_lexemes import pooled_tag_lexemes
 from nova.planner.unit_planning import DroppedGesture, PlannedUnit, PlanningContext, plan_units
 from nova.planner.units import Unit, form_units
 
@@ -121,6 +123,8 @@ def plan(
         allowed_lexemes=(
             frozenset(lexeme_registry().animated_names()) if options.lexemes == "animated" else None
         ),
+        pooled=pooled_tag_lexemes(profile) if options.tag_lexemes == "pooled" else None,
+        rng=rng if options.selection == "sample" else None,
     )
     rate = (
         profile.gesture_rate_per_min

@@ -79,6 +79,16 @@ class GenerationOptions(BaseModel):
             "modelled 28 of its 39 lexemes and never met the rest (§3.1, footnote 7)."
         ),
     )
+    tag_lexemes: Literal["paper", "pooled"] = Field(
+        default="paper",
+        description=(
+            "'paper': P̂(l|s) as the profile has it, frames iff P̂(l|s) > the threshold (§5.2.1). "
+            "'pooled' (beyond the paper): P̂(l|s) pooled with the speaker's lexeme mix by how "
+            "often the corpus saw s (prior strength fitted leave-one-out on the profile), frames "
+            "iff l's share of s's gestures exceeds the threshold, and selection weighted by the "
+            "odds that s carries a gesture at all (nova.planner.tag_lexemes)."
+        ),
+    )
     selection: Literal["map", "sample"] = Field(
         default="map",
         description=(

@@ -14,6 +14,12 @@ vectorized over candidates. Ties go to the lower candidate index.
 Beyond the paper, `sample_sequence` draws a sequence with probability proportional to its
 score, exactly, by forward filtering (sums over the same programme) and backward sampling.
 
+With pooled tag lexemes (`nova.planner.tag_lexemes`, beyond the paper) P̂(g_i | s_i) is the
+lexeme's share P̃/w̃ of the tag's gestures (1 for a lexeme already drawn from it at creation,
+which must not be weighted twice) and each factor is multiplied by the odds
+w̃/(1 − w̃) that the tag carries a gesture at all (the conditional-Bernoulli weight of choosing
+exactly N positions); for the paper's frames the odds are 1 and nothing changes.
+
 Two candidates overlap when they share a word; a candidate may follow another whose last word
 precedes its first word. If some factor is 0 (a zero weight and a zero probability) a sequence
 containing it has score 0; when no sequence of N has a positive score, N is lowered until one
@@ -127,13 +133,16 @@ def sequence_model(
         start_row = profile.lexeme_frequency
     start = np.array([start_row.get(lexeme, 0.0) for lexeme in lexemes], dtype=np.float64)
     lex = np.array([index[c.lexeme] for c in candidates], dtype=np.int64)
-    p_tag = np.array([c.p_lexeme_given_tag for c in candidates], dtype=np.float64)
+    p_tag = np.array([c.lexeme_share for c in candidates], dtype=np.float64)
+    odds = np.array([c.gesture_odds for c in candidates], dtype=np.float64)
     p_bigram = table[lex[:, None], lex[None, :]]
     p_first = start[lex]
     allowed = precedence(candidates)
-    transition = np.where(allowed, tag_weight * p_tag[None, :] + bigram_weight * p_bigram, 0.0)
+    transition = np.where(
+        allowed, odds[None, :] * (tag_weight * p_tag[None, :] + bigram_weight * p_bigram), 0.0
+    )
     return SequenceModel(
-        first=tag_weight * p_tag + bigram_weight * p_first,
+        first=odds * (tag_weight * p_tag + bigram_weight * p_first),
         transition=transition,
         allowed=allowed,
         p_tag=p_tag,
