@@ -7,6 +7,11 @@ Contract 1.1 (additive) adds the optional `face` (`gesture_schemas.face.FaceStyl
 `{eyebrow_raise_rate_per_min, eyebrow_raise_probability, eyebrow_amplitude_mean,
 eyebrow_amplitude_sd, eyebrow_rise_s, eyebrow_hold_s, eyebrow_decay_s, blink_rate_per_min,
 provenance: {source, citation, raise_count, blink_count}}`.
+
+Also additive in 1.1: the optional `unit_formation` (`UnitFormationFit`), a per-speaker θ_unit
+fitted so that re-planning the corpus's own text gives the corpus's g-unit sizes (beyond §5.2.3,
+which fixes θ_unit = 1.5 s); `theta_unit` keeps the paper's value. Absent, the document is as
+before.
 """
 
 from __future__ import annotations
@@ -105,6 +110,32 @@ class ProfileProvenance(ContractModel):
     smoothing: Smoothing = Field(description="Smoothing applied.")
 
 
+class UnitFormationFit(ContractModel):
+    """A per-speaker θ_unit learned from the corpus (beyond §5.2.3; see `unit_formation`)."""
+
+    theta_unit_s: DurationSeconds = Field(
+        description="The fitted θ_unit in s: units closer than this merge (§5.2.3)."
+    )
+    method: Literal["replan-unit-sizes"] = Field(
+        default="replan-unit-sizes",
+        description="θ minimizing the total-variation distance between the g-unit sizes of the "
+        "corpus's own text re-planned with the profile and the corpus's annotated unit sizes "
+        "(Table I's buckets 1..6, >6), over a grid.",
+    )
+    unit_size_tv: float = Field(
+        ge=0, le=1, description="That distance at the fitted θ (0 = the corpus's distribution)."
+    )
+    paper_unit_size_tv: float = Field(
+        ge=0, le=1, description="The same distance at the profile's `theta_unit` (the paper's)."
+    )
+    grid_s: tuple[DurationSeconds, ...] = Field(min_length=1, description="θ values tried, s.")
+    seeds: int = Field(ge=1, description="Planning seeds per θ.")
+    selection: Literal["map", "sample"] = Field(description="Selection mode of the re-planning.")
+    tag_lexemes: Literal["paper", "pooled"] = Field(
+        default="paper", description="Tag-lexeme estimate of the re-planning."
+    )
+
+
 class GestureProfile(ContractModel):
     """A speaker's gesture profile: statistics, averages and the GestureDB (paper §4.2)."""
 
@@ -166,5 +197,14 @@ class GestureProfile(ContractModel):
             "Contract 1.1: eyebrow raise frequency and amplitude and blink rate (paper §6), "
             "learned from a corpus face track or a demo constant; absent: the planner's neutral "
             "defaults."
+        ),
+    )
+    unit_formation: UnitFormationFit | None = Field(
+        default=None,
+        exclude_if=_is_none,
+        description=(
+            "Contract 1.1, additive: θ_unit fitted per speaker from the corpus (beyond §5.2.3). "
+            "The planner uses it unless a request asks for theta_unit_source 'paper' (the "
+            "profile's theta_unit, 1.5 s) or gives theta_unit_s; absent: theta_unit."
         ),
     )

@@ -18,6 +18,7 @@ from importlib import resources
 from gesture_schemas.corpus import AnnotatedCorpus
 from gesture_schemas.profile import GestureProfile
 from gesture_schemas.script import GestureScript
+from gesture_schemas.speech import TaggedSpeech
 from gesture_tools.demo.build import build_speaker_profile
 from gesture_tools.demo.data_files import load_demo_spec
 from gesture_tools.evaluation.bootstrap import bootstrap_interval
@@ -30,6 +31,8 @@ from gesture_tools.evaluation.recognizability import (
 )
 from gesture_tools.evaluation.script_observer import ScriptObserver
 from gesture_tools.evaluation.style_model import ScriptFeatures
+from nova.planner.options import GenerationOptions
+from nova.planner.unit_threshold import fit_theta_unit, with_fitted_theta
 from nova.recreation import recreate
 from nova.speech import SpeechAnalyzer
 
@@ -42,6 +45,7 @@ class SpeakerSplit:
     corpus: AnnotatedCorpus
     split: CorpusSplit
     profile: GestureProfile
+    """Built from the build part; with `unit_formation` when θ was fitted."""
     held_out: tuple[GestureScript, ...]
 
 
@@ -62,8 +66,31 @@ def demo_corpus(corpus_id: str) -> AnnotatedCorpus:
     return AnnotatedCorpus.model_validate_json(path.read_text(encoding="utf-8"))
 
 
-def split_speakers(speakers: Sequence[str], analyzer: SpeechAnalyzer) -> tuple[SpeakerSplit, ...]:
-    """Per profile id (e.g. 'jl'): the split demo corpus, build-part profile, held-out scripts."""
+def corpus_speech(corpus: AnnotatedCorpus) -> TaggedSpeech:
+    """The corpus's own text as TaggedSpeech: its words, utterances, information structure and
+    monologue segments."""
+    return TaggedSpeech(
+        language=corpus.language,
+        words=corpus.words,
+        utterances=corpus.utterances,
+        information_structure=corpus.information_structure,
+        monologue_segments=corpus.monologue_segments,
+    )
+
+
+def corpus_unit_sizes(profile: GestureProfile) -> dict[int, int]:
+    return {int(size): n for size, n in profile.unit_sizes.items()}
+
+
+def split_speakers(
+    speakers: Sequence[str],
+    analyzer: SpeechAnalyzer,
+    fit_options: GenerationOptions | None = None,
+) -> tuple[SpeakerSplit, ...]:
+    """Per profile id (e.g. 'jl'): the split demo corpus, build-part profile, held-out scripts.
+
+    With `fit_options`, θ_unit is fitted per speaker on the build part (re-planning its own text
+    with those options, `nova.planner.unit_threshold`) and stored in the profile."""
     spec = load_demo_spec()
     by_profile = {s.profile_id: s for s in spec.speakers}
     missing = [s for s in speakers if s not in by_profile]
@@ -77,6 +104,15 @@ def split_speakers(speakers: Sequence[str], analyzer: SpeechAnalyzer) -> tuple[S
         corpus = demo_corpus(speaker_spec.corpus_id)
         split = split_corpus(corpus)
         profile = build_speaker_profile(speaker_spec, split.build, analyzer)
+        if fit_options is not None:
+            fit = fit_theta_unit(
+                [corpus_speech(split.build)],
+                profile,
+                analyzer,
+                corpus_unit_sizes(profile),
+                options=fit_options,
+            )
+            profile = with_fitted_theta(profile, fit)
         held_out = tuple(
             recreate(corpus, start_s=start, end_s=end, speaker_profile=profile)
             for start, end in split.held_out_windows_s

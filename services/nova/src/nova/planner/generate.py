@@ -90,6 +90,15 @@ def specify(
     )
 
 
+def theta_unit_s(profile: GestureProfile, options: GenerationOptions) -> float:
+    """θ_unit of §5.2.3 for this request: the option, else the fitted or the paper's value."""
+    if options.theta_unit_s is not None:
+        return options.theta_unit_s
+    if options.theta_unit_source == "fitted" and profile.unit_formation is not None:
+        return profile.unit_formation.theta_unit_s
+    return profile.theta_unit
+
+
 def plan(
     speech: TaggedSpeech,
     profile: GestureProfile,
@@ -144,7 +153,7 @@ def plan(
     specified = specify(
         selected, profile, lexicon, options, rng if options.selection == "sample" else None
     )
-    theta = profile.theta_unit if options.theta_unit_s is None else options.theta_unit_s
+    theta = theta_unit_s(profile, options)
     formed = form_units(specified, graph, theta)
     context = PlanningContext(graph=graph, profile=profile, rng=rng)
     units = plan_units(context, formed)

@@ -111,6 +111,14 @@ class GenerationOptions(BaseModel):
         allow_inf_nan=False,
         description="θ_unit in s (§5.2.3): units closer than this merge; absent: the profile's.",
     )
+    theta_unit_source: Literal["fitted", "paper"] = Field(
+        default="fitted",
+        description=(
+            "Where θ_unit comes from when theta_unit_s is absent. 'fitted' (beyond the paper): "
+            "the profile's per-speaker unit_formation.theta_unit_s when it has one, else its "
+            "theta_unit. 'paper': the profile's theta_unit (§5.2.3's 1.5 s as built)."
+        ),
+    )
     rotations: bool = Field(default=True, description="Generate head and body rotations (§5.3).")
     face: Literal["plan", "none"] = Field(
         default="plan",

@@ -1,0 +1,118 @@
+"""A per-speaker θ_unit (beyond §5.2.3): fitted so that re-planning gives the corpus's unit sizes.
+
+§5.2.3 merges neighbouring g-units closer than θ_unit and fixes θ_unit = 1.5 s, remarking that
+"the threshold could be made speaker-dependent: a high value produces large units with many
+gestures, a low value produces more isolated gestures". Here it is: the corpus's own text (as
+TaggedSpeech) is planned with the speaker's profile; creation, selection and handedness run once
+per seed, and only unit formation (§5.2.3) and unit planning (§5.2.4, which can drop colliding
+gestures) are repeated for every θ of a grid. The fitted θ minimizes the total-variation distance
+between the re-planned unit sizes and the annotated ones, in Table I's buckets (1, 2, ..., 6, >6);
+ties go to the θ nearest the paper's 1.5 s.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from collections.abc import Mapping, Sequence
+from typing import Final
+
+import numpy as np
+
+from gesture_schemas.profile import GestureProfile, UnitFormationFit
+from gesture_schemas.speech import TaggedSpeech
+from nova.planner.analysis import Analyzer
+from nova.planner.generate import plan
+from nova.planner.options import GenerationOptions
+from nova.planner.unit_planning import PlanningContext, plan_units
+from nova.planner.units import form_units
+from nova.profile.statistics import THETA_UNIT_S
+
+THETA_GRID_S: Final = tuple(round(0.25 * k, 2) for k in range(0, 25))
+"""θ candidates, 0-6 s in steps of 0.25 s (ours)."""
+FIT_SEEDS: Final = 3
+"""Planning seeds per θ (ours): the re-planned sizes of a few hundred gestures settle by then."""
+LARGEST_BUCKET: Final = 6
+"""Table I's buckets: unit sizes 1..6 and '>6'."""
+
+
+def size_bucket(size: int) -> str:
+    return str(size) if size <= LARGEST_BUCKET else f">{LARGEST_BUCKET}"
+
+
+def bucket_shares(sizes: Mapping[int, float]) -> dict[str, float]:
+    """Unit-size counts {size: n} as shares of Table I's buckets (empty for no units)."""
+    out: Counter[str] = Counter()
+    for size, n in sizes.items():
+        out[size_bucket(int(size))] += float(n)
+    total = sum(out.values())
+    return {k: v / total for k, v in out.items()} if total > 0 else {}
+
+
+def bucket_tv(p: Mapping[str, float], q: Mapping[str, float]) -> float:
+    """½ Σ |p − q| over Table I's buckets (1 when either side is empty)."""
+    if not p or not q:
+        return 1.0
+    return 0.5 * sum(abs(p.get(k, 0.0) - q.get(k, 0.0)) for k in set(p) | set(q))
+
+
+def replanned_unit_sizes(
+    speeches: Sequence[TaggedSpeech],
+    profile: GestureProfile,
+    analyzer: Analyzer,
+    thetas_s: Sequence[float],
+    options: GenerationOptions,
+    seeds: int,
+) -> list[Counter[int]]:
+    """For every θ of `thetas_s`, the unit sizes {size: count} of all speeches and seeds."""
+    out: list[Counter[int]] = [Counter() for _ in thetas_s]
+    for speech in speeches:
+        for seed in range(seeds):
+            trace = plan(speech, profile, analyzer, seed=seed, options=options)
+            for k, theta in enumerate(thetas_s):
+                formed = form_units(trace.specified, trace.graph, theta)
+                ctx = PlanningContext(
+                    graph=trace.graph, profile=profile, rng=np.random.default_rng(seed)
+                )
+                out[k].update(len(u.gestures) for u in plan_units(ctx, formed))
+    return out
+
+
+def fit_theta_unit(
+    speeches: Sequence[TaggedSpeech],
+    profile: GestureProfile,
+    analyzer: Analyzer,
+    target_unit_sizes: Mapping[int, float],
+    *,
+    options: GenerationOptions,
+    grid_s: Sequence[float] = THETA_GRID_S,
+    seeds: int = FIT_SEEDS,
+) -> UnitFormationFit:
+    """The θ of `grid_s` whose re-planned unit sizes are nearest `target_unit_sizes` (docstring).
+
+    `options` are those of the planning the θ is for (selection, tag lexemes); the fit ignores
+    their θ settings and rotations/face (which do not change units).
+    """
+    if not grid_s:
+        raise ValueError("the θ grid is empty")
+    quiet = options.model_copy(update={"rotations": False, "face": "none", "theta_unit_s": None})
+    target = bucket_shares(target_unit_sizes)
+    thetas = [*grid_s, profile.theta_unit]
+    sizes = replanned_unit_sizes(speeches, profile, analyzer, thetas, quiet, seeds)
+    distances = [bucket_tv(bucket_shares(s), target) for s in sizes]
+    best = min(
+        range(len(grid_s)), key=lambda k: (round(distances[k], 9), abs(grid_s[k] - THETA_UNIT_S))
+    )
+    return UnitFormationFit(
+        theta_unit_s=float(grid_s[best]),
+        unit_size_tv=distances[best],
+        paper_unit_size_tv=distances[-1],
+        grid_s=tuple(float(t) for t in grid_s),
+        seeds=seeds,
+        selection=options.selection,
+        tag_lexemes=options.tag_lexemes,
+    )
+
+
+def with_fitted_theta(profile: GestureProfile, fit: UnitFormationFit) -> GestureProfile:
+    """`profile` with `fit` stored in its `unit_formation` (its `theta_unit` unchanged)."""
+    return GestureProfile.model_validate({**profile.model_dump(), "unit_formation": fit})
