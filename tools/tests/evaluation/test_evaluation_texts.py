@@ -20,6 +20,10 @@ from gesture_tools.evaluation.texts import (
 REPO = Path(__file__).resolve().parents[3]
 TEXTS = REPO / "tests" / "data" / "evaluation" / "texts"
 SPEECH = REPO / "tests" / "data" / "evaluation" / "speech"
+TEXTS_B = REPO / "tests" / "data" / "evaluation" / "texts-b"
+SPEECH_B = REPO / "tests" / "data" / "evaluation" / "speech-b"
+SETS = [(TEXTS, SPEECH), (TEXTS_B, SPEECH_B)]
+DOMAINS_B = {"travel-guide", "garden-advice", "town-meeting"}
 DOMAINS = {"product-announcement", "weather-report", "cooking-instructions",
            "sports-commentary", "short-lecture", "customer-support"}  # fmt: skip
 SHARED_RUN = 6
@@ -57,23 +61,38 @@ def test_every_domain_in_english_and_german() -> None:
     assert names == {f"{d}.{lang}" for d in DOMAINS for lang in ("en", "de")}
 
 
-def test_no_text_shares_a_phrase_with_a_corpus() -> None:
+def test_set_b_is_frozen_apart_from_set_a() -> None:
+    """Set B: its own domains in both languages, a frozen note, no phrase of set A."""
+    names = {path.stem for path in TEXTS_B.glob("*.txt")}
+    assert names == {f"{d}.{lang}" for d in DOMAINS_B for lang in ("en", "de")}
+    assert not DOMAINS_B & DOMAINS
+    assert "frozen" in (TEXTS_B / "FROZEN.md").read_text("utf-8").lower()
+    set_a = set().union(*(_runs(_words(p.read_text("utf-8")), SHARED_RUN) for p in TEXTS.glob("*.txt")))
+    for path in TEXTS_B.glob("*.txt"):
+        assert not _runs(_words(path.read_text("utf-8")), SHARED_RUN) & set_a, path.name
+
+
+@pytest.mark.parametrize(("texts_dir", "speech_dir"), SETS, ids=["A", "B"])
+def test_no_text_shares_a_phrase_with_a_corpus(texts_dir: Path, speech_dir: Path) -> None:
     corpora = _corpus_texts()
     assert corpora, "no packaged corpus found to compare with"
-    for path in sorted(TEXTS.glob("*.txt")):
+    for path in sorted(texts_dir.glob("*.txt")):
         ours = _runs(_words(path.read_text("utf-8")), SHARED_RUN)
         for name, words in corpora.items():
             shared = ours & _runs(words, SHARED_RUN)
             assert not shared, f"{path.name} shares {sorted(shared)[:3]} with {name}"
 
 
-def test_the_stored_speech_is_what_the_plain_text_input_makes() -> None:
-    texts = {t.name: t for t in load_texts(SPEECH)}
-    assert texts.keys() == {path.stem for path in TEXTS.glob("*.txt")}
-    for path in sorted(TEXTS.glob("*.txt")):
+@pytest.mark.parametrize(("texts_dir", "speech_dir"), SETS, ids=["A", "B"])
+def test_the_stored_speech_is_what_the_plain_text_input_makes(
+    texts_dir: Path, speech_dir: Path
+) -> None:
+    texts = {t.name: t for t in load_texts(speech_dir)}
+    assert texts.keys() == {path.stem for path in texts_dir.glob("*.txt")}
+    for path in sorted(texts_dir.glob("*.txt")):
         language = path.stem.rsplit(".", 1)[1]
         speech = speech_from_text(path.read_text("utf-8"), language)
-        stored = SPEECH / f"{path.stem}.json"
+        stored = speech_dir / f"{path.stem}.json"
         assert stored.read_bytes() == speech_file_bytes(speech), (
             f"{stored} is stale: run `uv run python -m gesture_tools.evaluation --write-speech`"
         )

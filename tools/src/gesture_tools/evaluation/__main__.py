@@ -9,7 +9,12 @@ Run from the repository root (the texts are in `tests/data/evaluation`). Options
     --animator-url URL  use a running animator instead of starting both services
     --no-timing         skip the timing part (no services needed)
     --json PATH         also write the figures as JSON
-    --write-speech      regenerate tests/data/evaluation/speech from the .txt files and exit
+    --tag-lexemes MODE  'pooled' (default) or 'paper' P(l|s) for the main run
+    --theta-unit SRC    'fitted' (default: per speaker, on the build part) or 'paper' (1.5 s)
+    --motion-seeds N    seeds per text and speaker animated for the motion observer (default 2)
+    --motion-fps N      frame rate of the motion observer's clips (default 15)
+    --no-second-set     skip text set B (tests/data/evaluation/speech-b)
+    --write-speech      regenerate both sets' speech from the .txt files and exit
 """
 
 from __future__ import annotations
@@ -25,7 +30,13 @@ from typing import Any
 from gesture_tools.evaluation.errors import EvaluationError
 from gesture_tools.evaluation.report import render
 from gesture_tools.evaluation.run import MODES, EvaluationConfig, EvaluationResult, run
-from gesture_tools.evaluation.texts import SPEECH_DIRECTORY, TEXTS_DIRECTORY, write_speech_files
+from gesture_tools.evaluation.texts import (
+    SECOND_SPEECH_DIRECTORY,
+    SECOND_TEXTS_DIRECTORY,
+    SPEECH_DIRECTORY,
+    TEXTS_DIRECTORY,
+    write_speech_files,
+)
 from gesture_tools.launch.errors import ServicesError
 
 
@@ -51,6 +62,13 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("--animator-url", default=None)
     parser.add_argument("--no-timing", action="store_true")
     parser.add_argument("--json", type=Path, default=None, help="write the figures here too")
+    parser.add_argument("--second-speech-dir", type=Path, default=SECOND_SPEECH_DIRECTORY)
+    parser.add_argument("--second-texts-dir", type=Path, default=SECOND_TEXTS_DIRECTORY)
+    parser.add_argument("--no-second-set", action="store_true")
+    parser.add_argument("--tag-lexemes", choices=("pooled", "paper"), default="pooled")
+    parser.add_argument("--theta-unit", choices=("fitted", "paper"), default="fitted")
+    parser.add_argument("--motion-seeds", type=int, default=2)
+    parser.add_argument("--motion-fps", type=int, default=15)
     parser.add_argument("--write-speech", action="store_true")
     return parser
 
@@ -59,11 +77,19 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     try:
         if args.write_speech:
-            for path in write_speech_files(args.texts_dir, args.speech_dir):
-                print(f"wrote {path}")
+            for texts_dir, speech_dir in (
+                (args.texts_dir, args.speech_dir),
+                (args.second_texts_dir, args.second_speech_dir),
+            ):
+                for path in write_speech_files(texts_dir, speech_dir):
+                    print(f"wrote {path}")
             return 0
-        if args.seeds < 1 or args.timing_seeds < 0:
-            raise EvaluationError("--seeds must be >= 1 and --timing-seeds >= 0")
+        if args.seeds < 1 or args.timing_seeds < 0 or args.motion_seeds < 0:
+            raise EvaluationError(
+                "--seeds must be >= 1, --timing-seeds and --motion-seeds >= 0"
+            )
+        if args.motion_fps < 1:
+            raise EvaluationError("--motion-fps must be >= 1")
         modes = tuple(m for m in args.modes.split(",") if m)
         unknown = [m for m in modes if m not in MODES]
         if unknown:
@@ -78,6 +104,11 @@ def main(argv: Sequence[str] | None = None) -> int:
             modes=modes,
             dynamic_timing=args.dynamic_timing,
             animator_url=args.animator_url,
+            tag_lexemes=args.tag_lexemes,
+            theta_unit_source=args.theta_unit,
+            second_speech_dir=None if args.no_second_set else args.second_speech_dir,
+            motion_seeds=args.motion_seeds,
+            motion_fps=args.motion_fps,
         )
         from nova.speech import SpeechAnalyzer
 
@@ -108,6 +139,15 @@ def _jsonable(result: EvaluationResult) -> dict[str, Any]:
         "fidelity": [dataclasses.asdict(f) for f in result.fidelity],
         "timing": [dataclasses.asdict(t) for t in result.timing],
         "timing_unavailable": dict(result.timing_unavailable),
+        "variants": [dataclasses.asdict(v) for v in result.variants],
+        "motion": {k: dataclasses.asdict(m) for k, m in result.motion.items()},
+        "second_texts": [t.name for t in result.second_texts],
+        "unit_formation": {
+            s.speaker: None
+            if s.profile.unit_formation is None
+            else s.profile.unit_formation.model_dump()
+            for s in result.splits
+        },
     }
 
 

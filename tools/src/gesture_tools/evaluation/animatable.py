@@ -43,3 +43,17 @@ def first_animatable_seeds(
         if is_animatable(generate(seed)):
             found.append(seed)
     return found
+
+
+def animatable_part(script: GestureScript) -> GestureScript | None:
+    """`script` without the gestures the animator does not model (a unit left empty goes too);
+    None when nothing animatable is left. Timing, positions and retractions are unchanged."""
+    animated = animated_lexemes()
+    units = []
+    for unit in script.units:
+        kept = tuple(g for g in unit.gestures if g.lexeme in animated)
+        if kept:
+            units.append(unit.model_copy(update={"gestures": kept}))
+    if not units:
+        return None
+    return GestureScript.model_validate({**script.model_dump(), "units": units})

@@ -13,25 +13,34 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Protocol
-
-from gesture_tools.evaluation.style_model import ScriptFeatures
+from typing import Generic, Protocol, TypeVar
 
 
-class StyleScorer(Protocol):
-    """Anything that scores a script's features for one speaker (profile model or observer)."""
+class Observed(Protocol):
+    """What the tests need of any observed features: whether anything was gestured at all."""
 
-    def log_likelihood(self, features: ScriptFeatures, /) -> float: ...
+    @property
+    def gesture_count(self) -> int: ...
+
+
+F = TypeVar("F", bound=Observed)
+F_contra = TypeVar("F_contra", contravariant=True)
+
+
+class StyleScorer(Protocol[F_contra]):
+    """Anything that scores features for one speaker (profile model, script or motion observer)."""
+
+    def log_likelihood(self, features: F_contra, /) -> float: ...
 
 
 @dataclass(frozen=True)
-class LabelledScript:
-    """A generated script's features, with the speaker and text/seed it was made for."""
+class LabelledScript(Generic[F]):
+    """A generated script's (or clip's) features, with the speaker and text/seed it was made for."""
 
     speaker: str
     trial: str
     """What pairs scripts side by side: the text name and seed, e.g. 'weather-report.en#3'."""
-    features: ScriptFeatures
+    features: F
 
 
 @dataclass(frozen=True)
@@ -55,7 +64,7 @@ def _score(correct: bool, tie: bool) -> float:
     return 0.5 if tie else float(correct)
 
 
-def single_score(script: LabelledScript, models: Mapping[str, StyleScorer]) -> float:
+def single_score(script: LabelledScript[F], models: Mapping[str, StyleScorer[F]]) -> float:
     """1 if the most likely speaker is the true one, 0.5 for a tie involving it, else 0."""
     scores = {name: m.log_likelihood(script.features) for name, m in models.items()}
     best = max(scores.values())
@@ -66,7 +75,7 @@ def single_score(script: LabelledScript, models: Mapping[str, StyleScorer]) -> f
 
 
 def pair_score(
-    first: LabelledScript, second: LabelledScript, models: Mapping[str, StyleScorer]
+    first: LabelledScript[F], second: LabelledScript[F], models: Mapping[str, StyleScorer[F]]
 ) -> float:
     """1 if assigning the two speakers the right way round is the more likely assignment."""
     a, b = models[first.speaker], models[second.speaker]
@@ -76,7 +85,7 @@ def pair_score(
 
 
 def recognizability(
-    scripts: Sequence[LabelledScript], models: Mapping[str, StyleScorer]
+    scripts: Sequence[LabelledScript[F]], models: Mapping[str, StyleScorer[F]]
 ) -> Recognizability:
     """Both tests over `scripts`; Test 2 pairs every two scripts of one trial (two speakers)."""
     if not scripts:
@@ -87,7 +96,7 @@ def recognizability(
         speaker: [score for s, score in zip(scripts, singles, strict=True) if s.speaker == speaker]
         for speaker in speakers
     }
-    trials: dict[str, dict[str, LabelledScript]] = {}
+    trials: dict[str, dict[str, LabelledScript[F]]] = {}
     for s in scripts:
         trials.setdefault(s.trial, {})[s.speaker] = s
     pairs = [

@@ -33,9 +33,11 @@ def render(result: EvaluationResult) -> str:
     lines = [
         f"Evaluation on {len(texts)} novel texts ({by_language}; {min(words)}-{max(words)} words, "
         f"{min(seconds):.0f}-{max(seconds):.0f} s), speakers {', '.join(speakers)}, "
-        f"{config.seeds} seeds each, selection '{config.selection}'",
+        f"{config.seeds} seeds each, selection '{config.selection}', tag_lexemes "
+        f"'{config.tag_lexemes}', θ_unit '{config.theta_unit_source}'",
         "",
         *_study_rows(result),
+        *_variant_rows(result),
         "",
         "Upper bound, not a study: each script scored with the profiles that generated it",
         f"  Test 1 ({r.single_count} scripts) {_num(r.single_accuracy)}, by speaker "
@@ -112,6 +114,13 @@ def _study_rows(result: EvaluationResult) -> list[str]:
             f"segments whole) re-created as {len(s.held_out)} scripts with "
             f"{sum(len(x.gestures()) for x in s.held_out)} gestures"
         )
+        fit = s.profile.unit_formation
+        if fit is not None:
+            lines.append(
+                f"      θ_unit fitted on the build part: {fit.theta_unit_s:.2f} s (unit sizes of "
+                f"its re-planned text vs its annotation: TV {fit.unit_size_tv:.2f}; at the "
+                f"paper's {s.profile.theta_unit:.1f} s: {fit.paper_unit_size_tv:.2f})"
+            )
     lines += [
         "",
         "Study (§7.1): an observer that learned each speaker from held-out re-created scripts",
@@ -126,8 +135,54 @@ def _study_rows(result: EvaluationResult) -> list[str]:
         f"  Test 2, side by side ({r.pair_count} pairs)".ljust(70)
         + f"{_num(r.pair_accuracy)}  {_interval(study.pair_interval)}   "
         + f"{paper.side_by_side_recognition:.2f}",
-        "  motion observer (joint positions of animated clips): not built yet",
     ]
+    for text_set, m in result.motion.items():
+        mr = m.figures.recognition
+        trained = ", ".join(f"{k} {v}" for k, v in m.figures.training_scripts.items())
+        left = ", ".join(f"{k} {v}" for k, v in m.training_gestures_left_out.items())
+        lines += [
+            "",
+            f"Motion observer, text set {text_set}: joint positions only (kinematic clips, "
+            f"{m.fps} fps, default character); learned from held-out re-creation clips "
+            f"({trained}; gestures of lexemes the animator does not model left out: {left})",
+            f"  Test 1, one clip ({mr.single_count} clips)".ljust(70)
+            + f"{_num(mr.single_accuracy)}  {_interval(m.figures.single_interval)}   "
+            + f"{paper.single_recognition:.2f}",
+            "    by true speaker: "
+            + ", ".join(f"{k} {_num(v)}" for k, v in mr.single_by_speaker.items()),
+            f"  Test 2, side by side ({mr.pair_count} pairs)".ljust(70)
+            + f"{_num(mr.pair_accuracy)}  {_interval(m.figures.pair_interval)}   "
+            + f"{paper.side_by_side_recognition:.2f}",
+        ]
+    return lines
+
+
+def _variant_rows(result: EvaluationResult) -> list[str]:
+    """Before/after of each style change, on both text sets (script observer, fidelity)."""
+    if not result.variants:
+        return []
+    speakers = [f.speaker for f in result.variants[0].fidelity]
+    sets = {"A": len(result.texts), "B": len(result.second_texts)}
+    lines = [
+        "",
+        "Style changes, each added to the row above (script observer; TV to the profile's",
+        "lexemes and to Table I's unit sizes, per speaker "
+        + "/".join(speakers)
+        + "); text set A: the "
+        + f"{sets['A']} texts above, B: {sets['B']} texts written after A was frozen",
+        "  set  planner".ljust(42)
+        + "scripts  Test 1 [95 % CI]      Test 2 [95 % CI]      lexeme TV   unit TV",
+    ]
+    for v in result.variants:
+        r = v.study.recognition
+        lex = "/".join(_num(f.lexeme_tv) for f in v.fidelity)
+        unit = "/".join(_num(f.unit_size_tv_table_i) for f in v.fidelity)
+        lines.append(
+            f"  {v.text_set:<4} {v.name}".ljust(42)
+            + f"{v.scripts:>7}  {_num(r.single_accuracy)} {_interval(v.study.single_interval)}"
+            + f"  {_num(r.pair_accuracy)} {_interval(v.study.pair_interval)}"
+            + f"  {lex:>9}  {unit:>8}"
+        )
     return lines
 
 

@@ -35,6 +35,7 @@ from gesture_tools.evaluation.recognizability import (
     Recognizability,
     recognizability,
 )
+from gesture_tools.evaluation.motion_study import MotionStudy, motion_study
 from gesture_tools.evaluation.stroke_timing import StrokeTimingErrors, stroke_end_errors
 from gesture_tools.evaluation.study import SpeakerSplit, StudyFigures, script_study, split_speakers
 from gesture_tools.evaluation.style_model import ScriptFeatures, StyleModel
@@ -67,6 +68,16 @@ class EvaluationConfig:
     """The dynamic clips' timing compensation (ClipRequest.dynamic_timing; "paper" is §6.6's)."""
     animator_url: str | None = None
     """A running animator; None starts both services with the launcher for the run."""
+    tag_lexemes: Literal["paper", "pooled"] = "pooled"
+    """The planner's tag-lexeme estimate of the main run (`nova.planner.tag_lexemes`)."""
+    theta_unit_source: Literal["fitted", "paper"] = "fitted"
+    """θ_unit of the main run: fitted per speaker on the build part, or the paper's 1.5 s."""
+    second_speech_dir: Path | None = Path("tests/data/evaluation/speech-b")
+    """The second, frozen text set (written after the first; never used for tuning)."""
+    motion_seeds: int = 2
+    """Seeds per text and speaker whose scripts are animated for the motion observer."""
+    motion_fps: int = 15
+    """Frame rate of the motion observer's kinematic clips."""
 
 
 @dataclass(frozen=True)
@@ -79,6 +90,27 @@ class GeneratedScript:
     @property
     def trial(self) -> str:
         return f"{self.text.name}#{self.seed}"
+
+
+@dataclass(frozen=True)
+class VariantFigures:
+    """One planner setting on one text set: the script observer's tests and the fidelity."""
+
+    name: str
+    text_set: str
+    tag_lexemes: str
+    theta_unit_source: str
+    scripts: int
+    study: StudyFigures
+    fidelity: tuple[Fidelity, ...]
+
+
+VARIANTS: tuple[tuple[str, Literal["paper", "pooled"], Literal["fitted", "paper"]], ...] = (
+    ("paper (P̂(l|s), θ_unit 1.5 s)", "paper", "paper"),
+    ("+ pooled P(l|s)", "pooled", "paper"),
+    ("+ fitted θ_unit", "pooled", "fitted"),
+)
+"""The style changes, each added to the one before (before/after rows of the report)."""
 
 
 @dataclass(frozen=True)
@@ -96,6 +128,11 @@ class EvaluationResult:
     """Mode -> why its timing could not be measured."""
     not_animatable: Mapping[str, int] = field(default_factory=dict)
     """Speaker -> how many of its scripts use a lexeme the animator does not model."""
+    variants: tuple[VariantFigures, ...] = ()
+    """Every style change on every text set (the before/after table)."""
+    second_texts: tuple[EvaluationText, ...] = ()
+    motion: Mapping[str, MotionStudy] = field(default_factory=dict)
+    """Text set -> the motion observer's study of the main run's clips."""
 
 
 def generate_all(
@@ -119,7 +156,7 @@ def generate_all(
     ]
 
 
-def labelled(generated: Sequence[GeneratedScript]) -> list[LabelledScript]:
+def labelled(generated: Sequence[GeneratedScript]) -> list[LabelledScript[ScriptFeatures]]:
     return [LabelledScript(g.speaker, g.trial, ScriptFeatures.of(g.script)) for g in generated]
 
 
@@ -230,6 +267,36 @@ def _animator(config: EvaluationConfig) -> Iterator[str]:
         yield services.animator_url
 
 
+def _options(
+    config: EvaluationConfig,
+    tag_lexemes: Literal["paper", "pooled"],
+    theta: Literal["fitted", "paper"],
+) -> GenerationOptions:
+    return GenerationOptions(
+        selection=config.selection, tag_lexemes=tag_lexemes, theta_unit_source=theta
+    )
+
+
+def variant_figures(
+    name: str,
+    text_set: str,
+    generated: Sequence[GeneratedScript],
+    splits: Sequence[SpeakerSplit],
+    options: GenerationOptions,
+) -> VariantFigures:
+    profiles = {s.speaker: s.profile for s in splits}
+    _upper, figures = style_figures(generated, profiles)
+    return VariantFigures(
+        name=name,
+        text_set=text_set,
+        tag_lexemes=options.tag_lexemes,
+        theta_unit_source=options.theta_unit_source,
+        scripts=len(generated),
+        study=script_study(splits, labelled(generated)),
+        fidelity=figures,
+    )
+
+
 def run(
     config: EvaluationConfig,
     analyzer: SpeechAnalyzer,
@@ -238,12 +305,40 @@ def run(
 ) -> EvaluationResult:
     """The whole evaluation (module docstring)."""
     texts = load_texts(config.speech_dir)
-    splits = split_speakers(config.speakers, analyzer)
+    second = load_texts(config.second_speech_dir) if config.second_speech_dir else ()
+    main_options = _options(config, config.tag_lexemes, config.theta_unit_source)
+    splits = split_speakers(config.speakers, analyzer, fit_options=main_options)
     profiles = {s.speaker: s.profile for s in splits}
-    options = GenerationOptions(selection=config.selection)
-    generated = generate_all(texts, profiles, analyzer, config.seeds, options)
+    generated = generate_all(texts, profiles, analyzer, config.seeds, main_options)
     study = script_study(splits, labelled(generated))
     recognition, figures = style_figures(generated, profiles)
+    variants = []
+    for text_set, set_texts in (("A", texts), ("B", second)):
+        for name, tag_lexemes, theta in VARIANTS:
+            options = _options(config, tag_lexemes, theta)
+            if not set_texts:
+                continue
+            same = text_set == "A" and options == main_options
+            scripts = (
+                generated
+                if same
+                else generate_all(set_texts, profiles, analyzer, config.seeds, options)
+            )
+            variants.append(variant_figures(name, text_set, scripts, splits, options))
+    motion: dict[str, MotionStudy] = {}
+    held_out = {s.speaker: s.held_out for s in splits}
+    for text_set, set_texts in (("A", texts), ("B", second)):
+        if not set_texts or config.motion_seeds < 1:
+            continue
+        scripts = (
+            generated
+            if text_set == "A"
+            else generate_all(set_texts, profiles, analyzer, config.seeds, main_options)
+        )
+        chosen = timing_scripts(scripts, config.motion_seeds)
+        motion[text_set] = motion_study(
+            held_out, [(g.speaker, g.trial, g.script) for g in chosen], config.motion_fps
+        )
     summaries: tuple[TimingSummary, ...] = ()
     unavailable: dict[str, str] = {}
     if timing:
@@ -265,4 +360,7 @@ def run(
         summaries,
         unavailable,
         not_animatable,
+        tuple(variants),
+        second,
+        motion,
     )

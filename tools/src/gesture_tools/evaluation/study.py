@@ -121,7 +121,9 @@ def split_speakers(
     return tuple(out)
 
 
-def script_study(splits: Sequence[SpeakerSplit], tested: Sequence[LabelledScript]) -> StudyFigures:
+def script_study(
+    splits: Sequence[SpeakerSplit], tested: Sequence[LabelledScript[ScriptFeatures]]
+) -> StudyFigures:
     """The script observer, trained on each speaker's held-out re-creations, judges `tested`."""
     observers = {
         s.speaker: ScriptObserver.learn([ScriptFeatures.of(x) for x in s.held_out]) for s in splits

@@ -24,6 +24,9 @@ from gesture_tools.evaluation.errors import EvaluationDataError
 
 TEXTS_DIRECTORY: Final = Path("tests/data/evaluation/texts")
 SPEECH_DIRECTORY: Final = Path("tests/data/evaluation/speech")
+SECOND_TEXTS_DIRECTORY: Final = Path("tests/data/evaluation/texts-b")
+SECOND_SPEECH_DIRECTORY: Final = Path("tests/data/evaluation/speech-b")
+"""Text set B: written after set A and the planner changes, frozen (texts-b/FROZEN.md)."""
 MIN_WORDS: Final = 60
 MAX_WORDS: Final = 150
 """Every evaluation text has 60-150 words (the issue's range)."""

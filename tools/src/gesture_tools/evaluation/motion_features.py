@@ -1,0 +1,126 @@
+"""What an onlooker sees of a clip, computed from joint positions only (the motion observer).
+
+Input: world joint positions of a rendered clip, (T, J, 3) in metres, Z up, the character facing
++X with its left at +Y (DESIGN §5), and the joint names. Everything is measured relative to the
+hips, and heights are scaled by the hips-to-shoulder height of the first frame so that a taller
+character does not look like another speaker. A wrist is *active* when it is raised above the
+hips by more than ACTIVE_HEIGHT of that height or reaches forward more than ACTIVE_FORWARD_M; a
+frame where neither is active is a rest frame (hands hanging, clasped low or in pockets).
+
+Features (`MOTION_FEATURES`, one value per clip):
+
+    rest_share          share of rest frames
+    height              mean scaled height of the active wrists (gesture space, up-down)
+    forward_m           mean forward reach of the active wrists, m
+    width_m             mean distance between the wrists when both are active, m (2H space)
+    amplitude_m         RMS distance of the active wrists from their mean position, m
+    both_share          share of active frames with both wrists active (handedness: 2H)
+    left_bias           (left-only − right-only) / (left-only + right-only) active frames
+    peaks_per_min       local maxima of the faster wrist's speed above PEAK_SPEED_M_S, per min
+    speed_m_s           mean speed of the active wrists, m/s
+    excursions_per_min  rest -> active transitions per minute (g-units as seen)
+    excursion_s         mean length of an excursion, s (g-unit length as seen)
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Final
+
+import numpy as np
+import numpy.typing as npt
+
+FloatArray = npt.NDArray[np.float64]
+
+ACTIVE_HEIGHT: Final = 0.35
+"""A wrist is active above hips + this share of the hips-to-shoulder height (ours)."""
+ACTIVE_FORWARD_M: Final = 0.3
+"""... or more than this far in front of the hips (ours)."""
+PEAK_SPEED_M_S: Final = 0.5
+"""A speed maximum counts as a movement peak above this wrist speed (ours)."""
+MOTION_FEATURES: Final = (
+    "rest_share",
+    "height",
+    "forward_m",
+    "width_m",
+    "amplitude_m",
+    "both_share",
+    "left_bias",
+    "peaks_per_min",
+    "speed_m_s",
+    "excursions_per_min",
+    "excursion_s",
+)
+
+
+@dataclass(frozen=True)
+class MotionFeatures:
+    """One clip's features (module docstring), in `MOTION_FEATURES` order, shape (F,)."""
+
+    values: tuple[float, ...]
+    duration_s: float
+
+    def as_array(self) -> FloatArray:
+        return np.asarray(self.values, dtype=np.float64)
+
+    @property
+    def gesture_count(self) -> int:
+        """1 when the clip leaves the rest pose at all, else 0 (such a clip can only be guessed)."""
+        return int(self.values[0] < 1.0)
+
+
+def _mean(values: FloatArray) -> float:
+    return float(values.mean()) if values.size else 0.0
+
+
+def motion_features(
+    positions_w: FloatArray, joint_names: Sequence[str], fps: float
+) -> MotionFeatures:
+    """The features of one clip; positions_w (T, J, 3) m, T >= 2."""
+    if positions_w.ndim != 3 or positions_w.shape[0] < 2 or positions_w.shape[2] != 3:
+        raise ValueError(f"positions_w must be (T >= 2, J, 3), got {positions_w.shape}")
+    index = {name: k for k, name in enumerate(joint_names)}
+    hips = positions_w[:, index["hips"]]
+    wrists = positions_w[:, [index["leftHand"], index["rightHand"]]] - hips[:, None, :]  # (T,2,3)
+    shoulder_z = float(positions_w[0, index["leftUpperArm"], 2] - hips[0, 2])
+    scale = max(shoulder_z, 1e-3)
+    height = wrists[..., 2] / scale  # (T, 2)
+    forward = wrists[..., 0]
+    active = (height > ACTIVE_HEIGHT) | (forward > ACTIVE_FORWARD_M)  # (T, 2)
+    any_active = active.any(axis=1)
+    both = active.all(axis=1)
+    left_only = int(np.sum(active[:, 0] & ~active[:, 1]))
+    right_only = int(np.sum(active[:, 1] & ~active[:, 0]))
+    duration_s = (positions_w.shape[0] - 1) / fps
+    minutes = max(duration_s / 60.0, 1e-9)
+
+    velocity = np.diff(wrists, axis=0) * fps  # (T-1, 2, 3)
+    speed = np.linalg.norm(velocity, axis=2)  # (T-1, 2)
+    fastest = speed.max(axis=1)
+    inner = fastest[1:-1]
+    peaks = int(
+        np.sum((inner > fastest[:-2]) & (inner >= fastest[2:]) & (inner > PEAK_SPEED_M_S))
+    )
+    active_points = wrists[active]  # (N, 3)
+    amplitude = (
+        float(np.sqrt(np.mean(np.sum((active_points - active_points.mean(0)) ** 2, axis=1))))
+        if len(active_points)
+        else 0.0
+    )
+    starts = int(np.sum(any_active[1:] & ~any_active[:-1])) + int(any_active[0])
+    values = (
+        float(1.0 - any_active.mean()),
+        _mean(height[active]),
+        _mean(forward[active]),
+        _mean(np.linalg.norm(wrists[both, 0] - wrists[both, 1], axis=1)),
+        amplitude,
+        float(both.sum() / any_active.sum()) if any_active.any() else 0.0,
+        (left_only - right_only) / (left_only + right_only) if left_only + right_only else 0.0,
+        peaks / minutes,
+        _mean(speed[active[1:]]),
+        starts / minutes,
+        float(any_active.sum() / fps / starts) if starts else 0.0,
+    )
+    return MotionFeatures(values=values, duration_s=duration_s)
+

@@ -1,0 +1,125 @@
+"""The motion observer: features of synthetic motions with a known answer, and its tests.
+
+Identical speakers give exactly 0.5, a speaker against a shuffled copy of itself is at chance,
+a planted difference in one feature is found, and the features of a real kinematic clip (the
+animator's core in this process) are finite and within their ranges.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from gesture_tools.evaluation.motion_features import MOTION_FEATURES, MotionFeatures, motion_features
+from gesture_tools.evaluation.motion_observer import learn_observers
+from gesture_tools.evaluation.motion_study import clip_features
+from gesture_tools.evaluation.recognizability import LabelledScript, recognizability
+from gesture_tools.synthetic.scripts import dense_script
+
+NAMES = ("hips", "leftUpperArm", "leftHand", "rightHand")
+FPS = 15
+SHOULDER_Z_M = 0.45
+
+
+def _motion(duration_s: float, left=None, right=None) -> np.ndarray:
+    """(T, 4, 3): hips at 1 m, shoulder 0.45 m above; wrists hang at the sides unless given a
+    function t -> (T, 3) offset from the hips."""
+    t = np.arange(int(duration_s * FPS) + 1) / FPS
+    out = np.zeros((len(t), 4, 3))
+    out[:, 0] = (0.0, 0.0, 1.0)
+    out[:, 1] = (0.0, 0.2, 1.0 + SHOULDER_Z_M)
+    rest_l, rest_r = np.array([0.0, 0.25, -0.1]), np.array([0.0, -0.25, -0.1])
+    out[:, 2] = out[:, 0] + (rest_l if left is None else left(t))
+    out[:, 3] = out[:, 0] + (rest_r if right is None else right(t))
+    return out
+
+
+def _beating(frequency_hz: float, side_m: float):
+    def f(t: np.ndarray) -> np.ndarray:
+        z = 0.3 + 0.1 * np.sin(2 * np.pi * frequency_hz * t)
+        return np.stack([np.full_like(t, 0.35), np.full_like(t, side_m), z], axis=1)
+
+    return f
+
+
+def test_a_still_clip_is_all_rest() -> None:
+    f = motion_features(_motion(10.0), NAMES, FPS)
+    values = dict(zip(MOTION_FEATURES, f.values, strict=True))
+    assert values["rest_share"] == 1.0
+    assert values["excursions_per_min"] == 0.0 and values["peaks_per_min"] == 0.0
+    assert f.gesture_count == 0
+
+
+def test_a_left_hand_beating_at_one_hertz() -> None:
+    f = motion_features(_motion(30.0, left=_beating(1.0, 0.2)), NAMES, FPS)
+    values = dict(zip(MOTION_FEATURES, f.values, strict=True))
+    assert values["rest_share"] == 0.0
+    assert values["left_bias"] == 1.0 and values["both_share"] == 0.0
+    # the speed of z = 0.1 sin(2π t) peaks twice a period: 120 per minute
+    assert values["peaks_per_min"] == pytest.approx(120.0, rel=0.05)
+    assert values["height"] == pytest.approx(0.3 / SHOULDER_Z_M, rel=0.05)
+    assert values["forward_m"] == pytest.approx(0.35)
+
+
+def test_both_hands_active_measure_the_width() -> None:
+    f = motion_features(
+        _motion(10.0, left=_beating(1.0, 0.3), right=_beating(1.0, -0.3)), NAMES, FPS
+    )
+    values = dict(zip(MOTION_FEATURES, f.values, strict=True))
+    assert values["both_share"] == 1.0 and values["left_bias"] == 0.0
+    assert values["width_m"] == pytest.approx(0.6)
+
+
+def _features(rng: np.random.Generator, n: int, shift: float = 0.0) -> list[MotionFeatures]:
+    base = np.linspace(0.2, 1.0, len(MOTION_FEATURES))
+    out = []
+    for _ in range(n):
+        x = base + 0.1 * rng.standard_normal(len(MOTION_FEATURES))
+        x[5] += shift  # both_share
+        out.append(MotionFeatures(values=tuple(float(v) for v in x), duration_s=30.0))
+    return out
+
+
+def _pairs(a: list[MotionFeatures], b: list[MotionFeatures]):
+    return [
+        item
+        for k, (x, y) in enumerate(zip(a, b, strict=True))
+        for item in (LabelledScript("a", f"t{k}", x), LabelledScript("b", f"t{k}", y))
+    ]
+
+
+def test_identical_speakers_give_exactly_one_half() -> None:
+    rng = np.random.default_rng(0)
+    training = _features(rng, 10)
+    observers = learn_observers({"a": training, "b": training})
+    result = recognizability(_pairs(_features(rng, 40), _features(rng, 40)), observers)
+    assert result.single_accuracy == 0.5 and result.pair_accuracy == 0.5
+
+
+def test_a_speaker_against_a_shuffled_copy_of_itself_is_at_chance() -> None:
+    rng = np.random.default_rng(1)
+    pool = _features(rng, 20)
+    order = rng.permutation(20)
+    observers = learn_observers(
+        {"a": [pool[k] for k in order[:10]], "b": [pool[k] for k in order[10:]]}
+    )
+    result = recognizability(_pairs(_features(rng, 200), _features(rng, 200)), observers)
+    assert 0.4 <= result.single_accuracy <= 0.6
+    assert 0.35 <= result.pair_accuracy <= 0.65
+
+
+def test_a_planted_difference_in_one_feature_is_found() -> None:
+    rng = np.random.default_rng(2)
+    observers = learn_observers({"a": _features(rng, 10), "b": _features(rng, 10, shift=0.3)})
+    result = recognizability(_pairs(_features(rng, 100), _features(rng, 100, 0.3)), observers)
+    assert result.single_accuracy > 0.8 and result.pair_accuracy > 0.9
+
+
+def test_the_features_of_a_real_kinematic_clip() -> None:
+    script = dense_script(20.0, 3, 8)
+    f = clip_features(script, FPS)
+    values = dict(zip(MOTION_FEATURES, f.values, strict=True))
+    assert all(np.isfinite(f.values))
+    assert 0.0 <= values["rest_share"] < 1.0
+    assert values["excursions_per_min"] > 0 and values["peaks_per_min"] > 0
+    assert f.duration_s == pytest.approx(script.duration, abs=1.0 / FPS + 1.0)
