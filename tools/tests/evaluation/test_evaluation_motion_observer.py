@@ -10,7 +10,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from gesture_tools.evaluation.motion_features import MOTION_FEATURES, MotionFeatures, motion_features
+from gesture_tools.evaluation.motion_features import (
+    MOTION_FEATURES,
+    MotionFeatures,
+    motion_features,
+)
 from gesture_tools.evaluation.motion_observer import learn_observers
 from gesture_tools.evaluation.motion_study import clip_features
 from gesture_tools.evaluation.recognizability import LabelledScript, recognizability

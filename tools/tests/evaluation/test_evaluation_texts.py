@@ -67,7 +67,9 @@ def test_set_b_is_frozen_apart_from_set_a() -> None:
     assert names == {f"{d}.{lang}" for d in DOMAINS_B for lang in ("en", "de")}
     assert not DOMAINS_B & DOMAINS
     assert "frozen" in (TEXTS_B / "FROZEN.md").read_text("utf-8").lower()
-    set_a = set().union(*(_runs(_words(p.read_text("utf-8")), SHARED_RUN) for p in TEXTS.glob("*.txt")))
+    set_a = set().union(
+        *(_runs(_words(p.read_text("utf-8")), SHARED_RUN) for p in TEXTS.glob("*.txt"))
+    )
     for path in TEXTS_B.glob("*.txt"):
         assert not _runs(_words(path.read_text("utf-8")), SHARED_RUN) & set_a, path.name
 

@@ -10,13 +10,13 @@ import pytest
 from gesture_schemas.speech import TaggedSpeech, Utterance, Word
 from nova.planner.generate import plan, theta_unit_s
 from nova.planner.options import GenerationOptions
-from nova.planner.units import segment_units, unit_gap_s
 from nova.planner.unit_threshold import (
     bucket_shares,
     fit_theta_unit,
     replanned_unit_sizes,
     with_fitted_theta,
 )
+from nova.planner.units import segment_units, unit_gap_s
 
 SENTENCES = ("you go and attack all", "not here you destroy", "and all you go now")
 PAUSES_S = (0.4, 1.1, 2.6, 0.8, 3.6, 1.9, 0.6, 4.4, 1.4, 2.2, 3.1, 0.5)
@@ -49,7 +49,11 @@ def test_the_fit_recovers_a_planted_theta(profile, analyzer, planted_s: float) -
     options = GenerationOptions(selection="map", rotations=False, face="none")
     speech = varied_speech()
     planted = plan(
-        speech, profile, analyzer, seed=0, options=options.model_copy(update={"theta_unit_s": planted_s})
+        speech,
+        profile,
+        analyzer,
+        seed=0,
+        options=options.model_copy(update={"theta_unit_s": planted_s}),
     )
     truth = Counter(len(u.gestures) for u in planted.units)
     grid = tuple(0.25 * k for k in range(0, 21))
@@ -85,4 +89,3 @@ def test_the_fitted_theta_is_used_unless_the_paper_is_asked_for(profile, analyze
     # the field is additive: a profile without it serializes without it
     assert "unit_formation" not in profile.model_dump_json()
     assert "unit_formation" in fitted.model_dump_json()
-

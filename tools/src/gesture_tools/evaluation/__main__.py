@@ -85,9 +85,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                     print(f"wrote {path}")
             return 0
         if args.seeds < 1 or args.timing_seeds < 0 or args.motion_seeds < 0:
-            raise EvaluationError(
-                "--seeds must be >= 1, --timing-seeds and --motion-seeds >= 0"
-            )
+            raise EvaluationError("--seeds must be >= 1, --timing-seeds and --motion-seeds >= 0")
         if args.motion_fps < 1:
             raise EvaluationError("--motion-fps must be >= 1")
         modes = tuple(m for m in args.modes.split(",") if m)

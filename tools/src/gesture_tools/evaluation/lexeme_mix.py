@@ -36,6 +36,7 @@ from nova.planner.options import GenerationOptions
 from nova.planner.tag_lexemes import pooled_tag_lexemes
 
 STAGES = ("model", "created", "selected", "planned")
+MODES: tuple[Literal["paper", "pooled"], ...] = ("paper", "pooled")
 
 
 @dataclass(frozen=True)
@@ -129,7 +130,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     traces = [
         trace(texts, s.profile, analyzer, mode=mode, seeds=args.seeds)
         for s in splits
-        for mode in ("paper", "pooled")
+        for mode in MODES
     ]
     print("stages: " + " -> ".join(STAGES) + " (shares in %)")
     print(render_trace(traces))

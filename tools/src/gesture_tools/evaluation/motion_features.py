@@ -20,6 +20,8 @@ Features (`MOTION_FEATURES`, one value per clip):
     speed_m_s           mean speed of the active wrists, m/s
     excursions_per_min  rest -> active transitions per minute (g-units as seen)
     excursion_s         mean length of an excursion, s (g-unit length as seen)
+    rest_height         mean scaled wrist height in rest frames (clasped vs at side vs pockets)
+    rest_width_m        mean distance between the wrists in rest frames, m
 """
 
 from __future__ import annotations
@@ -51,6 +53,8 @@ MOTION_FEATURES: Final = (
     "speed_m_s",
     "excursions_per_min",
     "excursion_s",
+    "rest_height",
+    "rest_width_m",
 )
 
 
@@ -88,8 +92,8 @@ def motion_features(
     height = wrists[..., 2] / scale  # (T, 2)
     forward = wrists[..., 0]
     active = (height > ACTIVE_HEIGHT) | (forward > ACTIVE_FORWARD_M)  # (T, 2)
-    any_active = active.any(axis=1)
-    both = active.all(axis=1)
+    any_active: npt.NDArray[np.bool_] = np.any(active, axis=1)  # (T,)
+    both: npt.NDArray[np.bool_] = np.all(active, axis=1)
     left_only = int(np.sum(active[:, 0] & ~active[:, 1]))
     right_only = int(np.sum(active[:, 1] & ~active[:, 0]))
     duration_s = (positions_w.shape[0] - 1) / fps
@@ -99,9 +103,7 @@ def motion_features(
     speed = np.linalg.norm(velocity, axis=2)  # (T-1, 2)
     fastest = speed.max(axis=1)
     inner = fastest[1:-1]
-    peaks = int(
-        np.sum((inner > fastest[:-2]) & (inner >= fastest[2:]) & (inner > PEAK_SPEED_M_S))
-    )
+    peaks = int(np.sum((inner > fastest[:-2]) & (inner >= fastest[2:]) & (inner > PEAK_SPEED_M_S)))
     active_points = wrists[active]  # (N, 3)
     amplitude = (
         float(np.sqrt(np.mean(np.sum((active_points - active_points.mean(0)) ** 2, axis=1))))
@@ -121,6 +123,7 @@ def motion_features(
         _mean(speed[active[1:]]),
         starts / minutes,
         float(any_active.sum() / fps / starts) if starts else 0.0,
+        _mean(height[~any_active].ravel()),
+        _mean(np.linalg.norm(wrists[~any_active, 0] - wrists[~any_active, 1], axis=1)),
     )
     return MotionFeatures(values=values, duration_s=duration_s)
-

@@ -1,4 +1,4 @@
-"""§7.1's study with the motion observer: clips of held-out re-creations in, clips of novel text out.
+"""§7.1's study by the motion observer: clips of held-out re-creations in, novel text out.
 
 Each script is realized by the animator's kinematic core in this process
 (`animator.planning.realize_kinematic`, the code behind `POST /v1/clips` with mode kinematic; no

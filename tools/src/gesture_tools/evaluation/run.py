@@ -30,12 +30,12 @@ from gesture_schemas.script import GestureScript
 from gesture_tools.evaluation.animatable import is_animatable
 from gesture_tools.evaluation.errors import EvaluationError
 from gesture_tools.evaluation.fidelity import Fidelity, fidelity
+from gesture_tools.evaluation.motion_study import MotionStudy, motion_study
 from gesture_tools.evaluation.recognizability import (
     LabelledScript,
     Recognizability,
     recognizability,
 )
-from gesture_tools.evaluation.motion_study import MotionStudy, motion_study
 from gesture_tools.evaluation.stroke_timing import StrokeTimingErrors, stroke_end_errors
 from gesture_tools.evaluation.study import SpeakerSplit, StudyFigures, script_study, split_speakers
 from gesture_tools.evaluation.style_model import ScriptFeatures, StyleModel

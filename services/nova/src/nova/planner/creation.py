@@ -112,9 +112,7 @@ def create_frames(
                 if not (drawn or share > threshold):
                     continue
                 on_tag = Arc(tag.start_word, tag.end_word, ArcKind.GESTURE, lexeme)
-                frames.append(
-                    CandidateFrame(lexeme, tag, on_tag, "lexical-affiliate", p, w, drawn)
-                )
+                frames.append(CandidateFrame(lexeme, tag, on_tag, "lexical-affiliate", p, w, drawn))
                 if focus is not None and not focus.same_words(tag):
                     on_focus = Arc(focus.start_word, focus.end_word, ArcKind.GESTURE, lexeme)
                     frames.append(CandidateFrame(lexeme, tag, on_focus, "focus", p, w, drawn))
@@ -124,10 +122,7 @@ def create_frames(
     return tuple(frames)
 
 
-
-def _drawn(
-    lexemes: Sequence[str], row: Mapping[str, float], rng: np.random.Generator
-) -> list[str]:
+def _drawn(lexemes: Sequence[str], row: Mapping[str, float], rng: np.random.Generator) -> list[str]:
     """One of `lexemes` drawn in proportion to `row[lexeme]` (P̃(l|s)); [] if none can be."""
     weights = np.array([row[lexeme] for lexeme in lexemes], dtype=np.float64)
     if len(lexemes) == 0 or not weights.sum() > 0:

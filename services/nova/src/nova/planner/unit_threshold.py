@@ -41,9 +41,10 @@ def size_bucket(size: int) -> str:
 
 def bucket_shares(sizes: Mapping[int, float]) -> dict[str, float]:
     """Unit-size counts {size: n} as shares of Table I's buckets (empty for no units)."""
-    out: Counter[str] = Counter()
+    out: dict[str, float] = {}
     for size, n in sizes.items():
-        out[size_bucket(int(size))] += float(n)
+        bucket = size_bucket(int(size))
+        out[bucket] = out.get(bucket, 0.0) + float(n)
     total = sum(out.values())
     return {k: v / total for k, v in out.items()} if total > 0 else {}
 
