@@ -47,6 +47,8 @@ class LexemeTrace:
     mode: str
     profile: Mapping[str, float]
     stages: Mapping[str, Mapping[str, float]]
+    prior_strength: float | None = None
+    """κ of the pooled estimate (None for the paper's)."""
 
     def tv(self, stage: str) -> float:
         return total_variation(self.stages[stage], self.profile)
@@ -92,6 +94,7 @@ def trace(
         mode=mode,
         profile=profile.lexeme_frequency,
         stages={"model": model, **{k: dict(v) for k, v in stages.items() if k != "model"}},
+        prior_strength=None if pooled is None else pooled.prior_strength,
     )
 
 
@@ -99,8 +102,9 @@ def render_trace(traces: Sequence[LexemeTrace], movers: int = 6) -> str:
     """TV per stage and the shares (%) of the lexemes that move most, profile -> planned."""
     lines = []
     for t in traces:
+        kappa = "" if t.prior_strength is None else f" (κ {t.prior_strength:.1f})"
         lines.append(
-            f"{t.speaker} tag_lexemes={t.mode}: TV to profile "
+            f"{t.speaker} tag_lexemes={t.mode}{kappa}: TV to profile "
             + ", ".join(f"{s} {t.tv(s):.2f}" for s in STAGES)
         )
         moved = sorted(

@@ -1,7 +1,10 @@
 """One evaluation run: scripts for every text, speaker and seed; style, fidelity and timing.
 
 The profiles are built from the build part of each demo corpus (`study`), never the shipped
-ones, and the study's observer learns each speaker from the held-out part. The
+ones, with θ_unit fitted on that part; the study's observers (scripts, and motion of kinematic
+clips) learn each speaker from the held-out part. The main run plans with the config's
+`tag_lexemes` and `theta_unit_source`; every style change (`VARIANTS`) is also measured on its
+own, on both text sets (set B written after set A and the planner changes, frozen). The
 profile-likelihood classifier (`style_model`) scores the same scripts with the profiles that
 generated them: an upper bound, printed apart from the study. Scripts are generated in this
 process with NOVA's planner (`generate_script`, the function `POST /v1/scripts` calls), with

@@ -16,9 +16,10 @@ With `pooled` (a `PooledTagLexemes`, beyond the paper) the rows are P̃(l|s) ins
 a tag the corpus never had gets the speaker's prior row, and lexeme l is created when its share
 P̃(l|s) / w̃(s) of the tag's gestures exceeds the threshold (`nova.planner.tag_lexemes`). With
 `pooled` and an `rng` (selection "sample") the gate is a draw instead: each tag occurrence gets
-one lexeme drawn in proportion to P̃(l|s) (over the lexemes it may create), so that a lexeme
-holding a quarter of a tag's gestures gets a quarter of its frames; a threshold would hand every
-rarely seen tag to the speaker's most frequent lexeme.
+one lexeme drawn in proportion to P̃(l|s) (over the lexemes with GestureDB samples), so that a
+lexeme holding a quarter of a tag's gestures gets a quarter of its frames; a threshold would hand
+every rarely seen tag to the speaker's most frequent lexeme. The draw comes before
+`allowed_lexemes`: a tag that draws a lexeme outside it makes no frame.
 """
 
 from __future__ import annotations
@@ -97,15 +98,15 @@ def create_frames(
             )
             w = None if pooled is None else pooled.gesture_probability(tag.label)
             focus = nearest_focus(graph, tag, rheme_foci) if focus_copies else None
-            eligible = [
-                lexeme
-                for lexeme in sorted(row)
-                if lexeme in sampled and (allowed_lexemes is None or lexeme in allowed_lexemes)
-            ]
+            eligible = [lexeme for lexeme in sorted(row) if lexeme in sampled]
             drawn = pooled is not None and rng is not None
             if drawn:
                 assert rng is not None
+                # Drawn before the animated-lexeme filter: a tag whose draw is a lexeme the
+                # animator lacks gets no gesture, instead of handing that share to the others.
                 eligible = _drawn(eligible, row, rng)
+            if allowed_lexemes is not None:
+                eligible = [lexeme for lexeme in eligible if lexeme in allowed_lexemes]
             for lexeme in eligible:
                 p = row[lexeme]
                 share = p if w is None else (p / w if w > 0 else 0.0)
