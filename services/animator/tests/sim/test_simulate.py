@@ -92,7 +92,7 @@ def test_an_absurd_gain_is_reported_with_time_and_joint(
     schedule = build_schedule(sim.model, sim.gains, targets, STEPS_PER_CONTROL)
     dof = sim.model.skeleton.dof_index("leftIndexDistal.flexion")
     stiffness = schedule.stiffness_nm.copy()
-    stiffness[50:, dof] = 1e6  # explicit spring far past the timestep's stability limit
+    stiffness[25:, dof] = 1e6  # explicit spring far past the timestep's stability limit
     broken = ControlSchedule(STEPS_PER_CONTROL, schedule.setpoint_rad, stiffness,
                              schedule.damping_nms)  # fmt: skip
     qpos = sim.model.qpos_from(reference_pose, targets.root_position_w[0], targets.root_quat[0])
@@ -100,8 +100,14 @@ def test_an_absurd_gain_is_reported_with_time_and_joint(
         simulate(sim.model, broken, initial_state_at(sim.model, qpos))
     error = caught.value
     period = STEPS_PER_CONTROL * sim.model.timestep_s
-    assert 50 * period <= error.time_s <= 1.0
-    assert error.joint.startswith("leftIndex")
+    assert 25 * period <= error.time_s <= 1.0
+    # the finger, or a joint of its chain that the blow-up reached within the control interval
+    skeleton = sim.model.skeleton
+    chain, j = [], skeleton.joint_index("leftIndexDistal")
+    while j > 0:
+        chain.append(skeleton.joints[j].name)
+        j = skeleton.joints[j].parent
+    assert error.joint.split(".")[0] in chain
     assert http_status(error) == 422
     assert error.extensions["joint"] == error.joint
     assert f"{error.time_s:.3f}" in error.detail

@@ -79,6 +79,16 @@ class GenerationOptions(BaseModel):
             "modelled 28 of its 39 lexemes and never met the rest (§3.1, footnote 7)."
         ),
     )
+    tag_lexemes: Literal["paper", "pooled"] = Field(
+        default="paper",
+        description=(
+            "'paper': P̂(l|s) as the profile has it, frames iff P̂(l|s) > the threshold (§5.2.1). "
+            "'pooled' (beyond the paper): P̂(l|s) pooled with the speaker's lexeme mix by how "
+            "often the corpus saw s (prior strength fitted leave-one-out on the profile), frames "
+            "iff l's share of s's gestures exceeds the threshold, and selection weighted by the "
+            "odds that s carries a gesture at all (nova.planner.tag_lexemes)."
+        ),
+    )
     selection: Literal["map", "sample"] = Field(
         default="map",
         description=(
@@ -100,6 +110,14 @@ class GenerationOptions(BaseModel):
         le=600.0,
         allow_inf_nan=False,
         description="θ_unit in s (§5.2.3): units closer than this merge; absent: the profile's.",
+    )
+    theta_unit_source: Literal["fitted", "paper"] = Field(
+        default="fitted",
+        description=(
+            "Where θ_unit comes from when theta_unit_s is absent. 'fitted' (beyond the paper): "
+            "the profile's per-speaker unit_formation.theta_unit_s when it has one, else its "
+            "theta_unit. 'paper': the profile's theta_unit (§5.2.3's 1.5 s as built)."
+        ),
     )
     rotations: bool = Field(default=True, description="Generate head and body rotations (§5.3).")
     face: Literal["plan", "none"] = Field(
