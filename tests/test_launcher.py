@@ -72,8 +72,17 @@ def launch(repo_root: Path) -> Iterator[Callable[..., Launched]]:
 
     def start(*args: str) -> Launched:
         env = {k: v for k, v in os.environ.items() if not k.endswith(("_PORT", "_URL"))}
+        env.update(NOVA_WORKERS="1", ANIMATOR_WORKERS="1")
         process = subprocess.Popen(
-            [sys.executable, "-m", "service_common.launcher", *args],
+            # The launcher waits as long for readiness as this test waits for its line.
+            [
+                sys.executable,
+                "-m",
+                "service_common.launcher",
+                "--ready-timeout",
+                str(READY_TIMEOUT_S),
+                *args,
+            ],
             cwd=repo_root,
             env=env,
             stdin=subprocess.DEVNULL,
@@ -120,6 +129,14 @@ def alive(pid: int) -> bool:
         return False
 
 
+def answers(get: Callable[[str], tuple[int, bytes]], url: str) -> bool:
+    """Whether `url` answers 200 (a port nobody listens on yet does not)."""
+    try:
+        return get(url)[0] == 200
+    except OSError:  # urllib's URLError: connection refused
+        return False
+
+
 def refuses_connections(port: int) -> bool:
     with socket.socket() as sock:
         sock.settimeout(1.0)
@@ -153,14 +170,31 @@ def test_serves_both_then_stops_both_on_sigterm(launch, get) -> None:
     assert all(refuses_connections(port) for port in ports.values())
 
 
-def test_a_child_that_dies_stops_the_other_and_fails(launch) -> None:
+def test_a_service_that_dies_is_restarted_and_the_other_keeps_serving(launch, get) -> None:
     launched = launch("--nova-port", "free", "--animator-port", "free")
-    launched.read_stdout_until("Press Ctrl-C to stop")
+    lines = launched.read_stdout_until("Press Ctrl-C to stop")
+    urls = {m[1]: m[2].removesuffix("/docs") for m in map(SWAGGER_LINE.match, lines) if m}
     pids = launched.child_pids()
     os.kill(pids["Animator"], signal.SIGKILL)
-    assert launched.process.wait(timeout=EXIT_TIMEOUT_S) == 1
-    assert not alive(pids["NOVA"]) and not alive(pids["Worker"])
-    assert any("Animator exited" in line["msg"] for line in launched.log())
+    deadline = time.monotonic() + READY_TIMEOUT_S
+    while launched.child_pids()["Animator"] == pids["Animator"]:
+        assert time.monotonic() < deadline and launched.process.poll() is None
+        assert get(urls["NOVA"] + "/healthz")[0] == 200  # NOVA goes on serving
+        time.sleep(0.2)
+    assert alive(pids["NOVA"]) and launched.child_pids()["NOVA"] == pids["NOVA"]
+    assert alive(pids["Worker"]) and launched.child_pids()["Worker"] == pids["Worker"]
+    while not answers(get, urls["Animator"] + "/readyz"):  # the new one binds, then serves
+        assert time.monotonic() < deadline
+        time.sleep(0.5)
+    assert any("restarting it in" in line["msg"] for line in launched.log())
+
+    os.kill(pids["Worker"], signal.SIGKILL)  # the batch-job worker is supervised the same way
+    while launched.child_pids()["Worker"] == pids["Worker"]:
+        assert time.monotonic() < deadline and launched.process.poll() is None
+        time.sleep(0.2)
+    assert alive(launched.child_pids()["Worker"])
+    assert launched.child_pids()["NOVA"] == pids["NOVA"] and alive(pids["NOVA"])
+    assert any("Worker exited" in line["msg"] for line in launched.log())
 
 
 def test_a_port_in_use_is_refused_with_what_to_change(launch) -> None:

@@ -7,8 +7,11 @@ FastAPI documents a 422 with its own `HTTPValidationError` body, which these ser
   schema and an example (the route's own when it gives one, see `problem_doc`; else one built
   from the status and the response's description), and the errors that the shared plumbing can
   produce are declared: 400/413/415/422 for operations with a body, 422 for operations with
-  parameters, 500 for all. A route that declares `responses={404: {"description": ...}}` gets
-  the problem body and an example for it without saying more;
+  parameters, 500 for all; what the defences answer (`service_common.app_factory`): 421 for a
+  foreign Host and 503 when the worker is at its in-flight limit on every API route, 401 for a
+  missing API key, and on writes 403 for a page of a foreign origin and 408 for a body that stops
+  arriving. A route that declares `responses={404: {"description": ...}}` gets the problem body
+  and an example for it without saying more;
 * 503 and 429 responses document their `Retry-After` header, every response its `X-Request-ID`;
 * JSON Schemas that a route put inline (`openapi_extra` with `Model.model_json_schema()`) keep
   no `#/$defs/...` reference, which would dangle in the document: their `$defs` move to
@@ -40,6 +43,18 @@ _BODY_ERRORS = {
 }
 _PARAMETER_ERRORS = {"422": _BODY_ERRORS["422"]}
 _ALWAYS = {"500": "Unexpected server error; the detail carries the request id to quote."}
+_API_ERRORS = {
+    "401": "An API key is required (setting api_keys) and the request has none or a wrong one.",
+    "421": "The Host header names a host this service does not answer to (allowed_hosts).",
+    "503": "The service is at its limit of requests or of this kind of work; the Retry-After "
+    "header says when to try again.",
+}
+_WRITE_ERRORS = {
+    "403": "A write from a web page of another origin (cors_origins), or a resource of "
+    "another API key.",
+    "408": "The request body stopped arriving (body_timeout_s).",
+}
+_OPEN_PATHS = frozenset({"/healthz", "/readyz", "/metrics"})
 _RETRY_AFTER_STATUSES = ("429", "503")
 
 
@@ -69,7 +84,12 @@ def document_problems(schema: dict[str, Any]) -> dict[str, Any]:
         for method in _METHODS:
             operation = path_item.get(method)
             if operation is not None:
-                _document_operation(operation, path)
+                _document_operation(
+                    operation,
+                    path,
+                    api=path not in _OPEN_PATHS,
+                    write=method not in ("get", "head", "options"),
+                )
     hoist_inline_defs(schema)
     if not _references(schema, _COMPONENTS_PREFIX + "HTTPValidationError"):
         for name in _FASTAPI_VALIDATION_SCHEMAS:
@@ -77,9 +97,13 @@ def document_problems(schema: dict[str, Any]) -> dict[str, Any]:
     return schema
 
 
-def _document_operation(operation: dict[str, Any], path: str) -> None:
+def _document_operation(operation: dict[str, Any], path: str, *, api: bool, write: bool) -> None:
     responses: dict[str, Any] = operation.setdefault("responses", {})
     added = dict(_ALWAYS)
+    if api:
+        added.update(_API_ERRORS)
+        if write:
+            added.update(_WRITE_ERRORS)
     if "requestBody" in operation:
         added.update(_BODY_ERRORS)
     elif operation.get("parameters"):

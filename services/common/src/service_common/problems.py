@@ -41,6 +41,7 @@ from starlette.types import ASGIApp, Message, Receive, Scope, Send
 from gesture_schemas.problem import PROBLEM_MEDIA_TYPE, FieldError, Problem
 from service_common.domain_errors import DomainError
 from service_common.errors import ServiceError
+from service_common.ownership import NotOwnerError, QuotaExceededError
 from service_common.request_id import current_request_id
 
 logger = logging.getLogger(__name__)
@@ -130,6 +131,13 @@ ProblemMap = Mapping[type[DomainError], ProblemKind]
 
 UNMAPPED_DOMAIN_ERROR = ProblemKind(500, "Internal Server Error")
 
+SHARED_PROBLEMS: ProblemMap = {
+    NotOwnerError: ProblemKind(403, "Not the owner"),
+    QuotaExceededError: ProblemKind(403, "Quota exceeded"),
+}
+"""The problems of the shared modules' core errors (`service_common.ownership`), which every
+service's `ProblemMap` extends (its own entries win)."""
+
 
 def problem_kind(error: DomainError, problem_map: ProblemMap) -> ProblemKind:
     """The entry of the nearest class in `type(error)`'s MRO that `problem_map` maps."""
@@ -175,7 +183,7 @@ def install_problem_handlers(app: FastAPI, problem_map: ProblemMap | None = None
 
     `problem_map` says which problem each of the service core's error classes becomes.
     """
-    mapping: ProblemMap = dict(problem_map or {})
+    mapping: ProblemMap = {**SHARED_PROBLEMS, **(problem_map or {})}
 
     async def domain_error_handler(request: Request, exc: DomainError) -> Response:
         kind = problem_kind(exc, mapping)
@@ -242,7 +250,10 @@ async def _last_resort_handler(request: Request, exc: Exception) -> Response:
 
 
 async def _service_error_handler(request: Request, exc: ServiceError) -> Response:
-    if exc.status >= 500:
+    if exc.status == 503:
+        # Busy or a dependency down: expected under load (the access log has the 503).
+        logger.info("Service unavailable: %s", exc.detail)
+    elif exc.status >= 500:
         logger.error("Service error %d: %s", exc.status, exc.detail, exc_info=exc)
     return service_error_response(exc, instance=request.url.path)
 

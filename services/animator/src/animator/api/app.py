@@ -77,13 +77,44 @@ TAGS: tuple[dict[str, str], ...] = (
 
 @asynccontextmanager
 async def lifespan(app: FastAPI) -> AsyncIterator[None]:
-    """Load the animator's data onto `app.state` before the first request (nothing yet)."""
-    yield
+    """Load the animator's data onto `app.state` before the first request (nothing yet); stop
+    the work lanes' threads at the end."""
+    try:
+        yield
+    finally:
+        app.state.work_lanes.shutdown()
 
 
 def not_ready(app: FastAPI) -> Iterable[str]:
     """What `/readyz` reports as missing, one phrase each; nothing when ready."""
     return ()
+
+
+PRELOAD_SCRIPT = {
+    "speaker": "preload",
+    "generator": {"name": "animator.preload", "version": "1", "seed": 0},
+    "duration": 1.0,
+}
+"""A second of rest: realizing and exporting it loads every module and table a clip needs."""
+
+
+def preload() -> None:
+    """Load what every clip needs (characters, the body mesh, the lexicon) and run one small
+    kinematic clip in this process: `service_common.serve` calls it before it forks the workers,
+    which then share it and answer their first request as fast as their hundredth."""
+    from animator.character.character import character_ids, load_character
+    from animator.character.mesh import body_mesh
+    from animator.export.clip_formats import encode_clip
+    from animator.planning import realize_kinematic
+    from gesture_schemas import ClipFormat, GestureScript, lexeme_registry
+
+    lexeme_registry()
+    body_mesh()
+    script = GestureScript.model_validate(PRELOAD_SCRIPT)
+    for character_id in character_ids():
+        motion = realize_kinematic(script, load_character(character_id), fps=30, seed=0)
+        for clip_format in (ClipFormat.GLB, ClipFormat.BVH):
+            encode_clip(motion, clip_format)
 
 
 def create_app(settings: AnimatorSettings | None = None) -> FastAPI:
@@ -94,6 +125,7 @@ def create_app(settings: AnimatorSettings | None = None) -> FastAPI:
         version=version("animator"),
         description=DESCRIPTION,
         settings=settings,
+        lanes=settings.lanes(),
         ready=not_ready,
         routers=ROUTERS,
         lifespan=lifespan,
@@ -111,5 +143,6 @@ def create_app(settings: AnimatorSettings | None = None) -> FastAPI:
             max_joints=settings.max_avatar_joints,
             max_accessors=settings.max_avatar_accessors,
         ),
+        settings.avatar_quota(),
     )
     return app

@@ -20,6 +20,7 @@ from starlette.responses import Response
 from animator.api.character_lookup import (
     AvatarStoreDep,
     FoundCharacter,
+    OwnerDep,
     all_character_ids,
     find_character,
 )
@@ -38,7 +39,7 @@ CHARACTER_ID: Final = Path(
 )
 UNKNOWN_CHARACTER_DOC: Final = problem_doc(
     404,
-    "Unknown character; `valid` lists the ids.",
+    "Unknown character; `valid` lists the shipped ids and the caller's own avatars.",
     "Unknown character 'robot'; valid values: 'default', 'jl', 'mr'.",
     valid=["default", "jl", "mr"],
 )
@@ -171,9 +172,11 @@ def _detail(character: Character) -> CharacterDetail:
 
 
 @router.get("/characters", summary="The characters clips can be animated on")
-async def list_characters(store: AvatarStoreDep) -> CharacterList:
+async def list_characters(store: AvatarStoreDep, owner: OwnerDep) -> CharacterList:
+    """The shipped characters and the avatars the caller's API key uploaded."""
     found = [
-        await run_in_threadpool(find_character, store, cid) for cid in all_character_ids(store)
+        await run_in_threadpool(find_character, store, cid, owner)
+        for cid in all_character_ids(store, owner)
     ]
     return CharacterList(characters=tuple(_summary(f) for f in found))
 
@@ -190,6 +193,7 @@ async def list_characters(store: AvatarStoreDep) -> CharacterList:
 async def get_character(
     character_id: Annotated[str, CHARACTER_ID],
     store: AvatarStoreDep,
+    owner: OwnerDep,
     format: Annotated[
         Literal["json", "vrm"] | None,
         Query(description="`vrm`: the character as a VRM 1.0 avatar (as `/vrm`)."),
@@ -197,5 +201,5 @@ async def get_character(
 ) -> CharacterDetail | Response:
     if format == "vrm":
         return await get_character_vrm(character_id, store)
-    found = await run_in_threadpool(find_character, store, character_id)
+    found = await run_in_threadpool(find_character, store, character_id, owner)
     return _detail(found.character)

@@ -15,6 +15,7 @@ from animator.export.json_clip import encode_json_clip
 from animator.export.vrma import encode_vrma
 from animator.motion.sampled import SampledMotion
 from gesture_schemas import ClipFormat
+from service_common.cancellation import raise_if_cancelled
 
 FILE_EXTENSIONS: dict[ClipFormat, str] = {f: f.value for f in ClipFormat}
 """File name extension of each format (the format's own name)."""
@@ -32,6 +33,7 @@ def encode_clip(
     For an uploaded `avatar`, .glb is the avatar's own file animated and .vrma writes only the
     bones it has; the other formats depend on the skeleton alone.
     """
+    raise_if_cancelled()  # realizing took a while: is anyone still waiting?
     if clip_format is ClipFormat.GLB:
         if avatar is not None:
             from animator.export.avatar_glb import encode_avatar_glb

@@ -24,6 +24,7 @@ from animator.character.skinning import skin_vertices
 from animator.motion.sampled import SampledMotion
 from animator.preview.osmesa import offscreen_renderer
 from animator.quaternion import FloatArray
+from service_common.cancellation import raise_if_cancelled
 
 _CAMERA_FROM_WORLD_AXES = np.array(
     [
@@ -146,6 +147,7 @@ def render_frames(
                 rest[:, targets.vertex_indices] += targets.offsets_at(motion.face.weights[batch])
             vertices, normals = skin_vertices(mesh, skeleton, positions, rotations, rest)
             for i in range(len(batch)):
+                raise_if_cancelled()  # a frame takes milliseconds: stop soon after the client left
                 if close_up:
                     look = positions[i, head] + np.array([0.0, 0.0, view.face_above_head_joint_m])
                     eye_i = look + np.array([view.face_distance_m, 0.0, 0.0])

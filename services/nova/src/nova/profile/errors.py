@@ -6,7 +6,7 @@ them onto problems with the status shown, in `nova.api.problem_map`)::
     ProfileError                        root
     ├── ProfileBuildError          422  the corpus cannot become a profile (a phrase without a
     │                                   stroke or hold, a gesture outside every unit, …)
-    ├── UnknownSpeakerError        404  no profile with this id; lists the known ids
+    ├── UnknownSpeakerError        404  no profile with this id (points at GET /v1/speakers)
     ├── InvalidSpeakerIdError      422  an id that does not match SPEAKER_ID_PATTERN
     ├── SpeakerExistsError         409  create() of an existing id without a matching If-Match
     ├── ShippedProfileError        409  a shipped (packaged) profile cannot be overwritten
@@ -15,8 +15,6 @@ them onto problems with the status shown, in `nova.api.problem_map`)::
 """
 
 from __future__ import annotations
-
-from collections.abc import Iterable
 
 from service_common.domain_errors import DomainError
 
@@ -30,13 +28,15 @@ class ProfileBuildError(ProfileError):
 
 
 class UnknownSpeakerError(ProfileError):
-    """No profile has this id; `valid` lists the known ids."""
+    """No profile has this id (the detail points at GET /v1/speakers, it lists no ids)."""
 
     @classmethod
-    def of(cls, speaker: str, known: Iterable[str]) -> UnknownSpeakerError:
-        names = sorted(known)
-        listed = ", ".join(names) if names else "none yet"
-        return cls(f"Unknown speaker {speaker!r}; known speakers: {listed}.", valid=names)
+    def of(cls, speaker: str) -> UnknownSpeakerError:
+        """The error for `speaker`. The known ids are not listed: user profiles are other
+        people's data, and a listing would grow without bound; `GET /v1/speakers` pages them."""
+        return cls(
+            f"Unknown speaker {speaker!r}; GET /v1/speakers lists the known speakers (paginated)."
+        )
 
 
 class InvalidSpeakerIdError(ProfileError):

@@ -1,0 +1,110 @@
+"""A bound on the requests one worker process serves at once: beyond it, 503 + Retry-After.
+
+The work lanes (`service_common.work_lanes`) bound each kind of CPU-bound work; this bounds
+everything else a request can hold (its connection's task, its body, an upstream call), so a
+flood of cheap requests cannot pile up without limit either. The probes and `/metrics` are not
+counted, so an orchestrator still sees the service while it is saturated. `RequestGate` bounds
+one kind of request end to end.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+from collections.abc import Iterator, Mapping
+
+from starlette.types import ASGIApp, Receive, Scope, Send
+
+from service_common.errors import ServiceUnavailableError
+from service_common.problems import problem_response, service_error_response
+
+UNCOUNTED_PATHS = frozenset({"/healthz", "/readyz", "/metrics"})
+
+
+RouteGates = Mapping[tuple[str, str], "RequestGate"]
+"""Gates by (method, path), e.g. `{("POST", "/v1/animate"): RequestGate("animate", 2)}`."""
+
+
+class InFlightLimitMiddleware:
+    """Pure ASGI middleware: at most `max_in_flight` requests in this process, and at most each
+    gate's bound of the requests of its route. A refused request costs no body parsing, so a
+    flood of refusals leaves the CPU to the requests that were accepted."""
+
+    def __init__(
+        self,
+        app: ASGIApp,
+        max_in_flight: int,
+        retry_after_s: float = 1.0,
+        route_gates: RouteGates | None = None,
+    ) -> None:
+        if max_in_flight < 1:
+            raise ValueError(f"max_in_flight must be >= 1, got {max_in_flight}")
+        self.app = app
+        self.max_in_flight = max_in_flight
+        self.retry_after_s = retry_after_s
+        self.route_gates = dict(route_gates or {})
+        self.in_flight = 0
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        if scope["type"] != "http" or scope["path"] in UNCOUNTED_PATHS:
+            await self.app(scope, receive, send)
+            return
+        gate = self.route_gates.get((scope["method"], scope["path"]))
+        if gate is not None:
+            try:
+                with gate.admitted():
+                    await self._limited(scope, receive, send)
+            except ServiceUnavailableError as error:
+                await service_error_response(error, instance=scope["path"])(scope, receive, send)
+            return
+        await self._limited(scope, receive, send)
+
+    async def _limited(self, scope: Scope, receive: Receive, send: Send) -> None:
+        if self.in_flight >= self.max_in_flight:
+            response = problem_response(
+                503,
+                f"The server is serving {self.in_flight} requests, the most one worker takes "
+                f"(setting max_in_flight); try again after {self.retry_after_s:g} s.",
+                title="Busy",
+                instance=scope["path"],
+                headers={"Retry-After": str(math.ceil(self.retry_after_s))},
+            )
+            await response(scope, receive, send)
+            return
+        self.in_flight += 1
+        try:
+            await self.app(scope, receive, send)
+        finally:
+            self.in_flight -= 1
+
+
+class RequestGate:
+    """At most `max_in_flight` requests of one kind in this process, for work that spans more
+    than one lane or waits on another service (NOVA's `/v1/animate`: a plan, then the animator).
+    A lane bounds only its own part; without this, requests that have left the plan lane to wait
+    for the animator would make room for ever more."""
+
+    def __init__(self, name: str, max_in_flight: int, retry_after_s: float = 1.0) -> None:
+        if max_in_flight < 1:
+            raise ValueError(f"max_in_flight must be >= 1, got {max_in_flight}")
+        self.name = name
+        self.max_in_flight = max_in_flight
+        self.retry_after_s = retry_after_s
+        self.in_flight = 0
+
+    @contextlib.contextmanager
+    def admitted(self) -> Iterator[None]:
+        """Hold a place for the enclosed request; a 503 error when none is free."""
+        if self.in_flight >= self.max_in_flight:
+            raise ServiceUnavailableError(
+                f"The server is serving {self.in_flight} {self.name} requests, the most one "
+                f"worker takes; try again after {self.retry_after_s:g} s.",
+                title="Busy",
+                retry_after_s=self.retry_after_s,
+                lane=self.name,
+            )
+        self.in_flight += 1
+        try:
+            yield
+        finally:
+            self.in_flight -= 1
