@@ -30,6 +30,7 @@ from nova.jobs.errors import (
     JobLimitError,
     JobNotFoundError,
     QueueUnavailableError,
+    ResultStoreError,
 )
 from nova.jobs.resource import JobResource, job_resource
 from nova.jobs.service import JobService, SubmittedItem
@@ -181,6 +182,10 @@ def _problem_for(error: JobError) -> ServiceError:
         return ConflictError(error.detail, state=error.state, headers={"Retry-After": "2"})
     if isinstance(error, QueueUnavailableError):
         return ServiceUnavailableError(error.detail, retry_after_s=5)
+    if isinstance(error, ResultStoreError):
+        return ServiceUnavailableError(
+            f"The result store did not answer ({error.detail}); try again.", retry_after_s=5
+        )
     return ServiceError(error.detail)
 
 
@@ -319,6 +324,7 @@ async def cancel_job(request: Request, job_id: Annotated[str, JOB_ID]) -> JobRes
         404: {"description": "No such job of yours, or no such item."},
         409: {"description": "The item has not finished; Retry-After."},
         422: {"description": "The item failed: its own problem (status as it failed)."},
+        503: {"description": "The result store (folder or bucket) did not answer; Retry-After."},
     },
     summary="One item's result, or its problem",
 )
@@ -351,6 +357,7 @@ async def get_item(
             "content": {ZIP_MEDIA_TYPE: {"schema": {"type": "string", "format": "binary"}}},
         },
         **_PROBLEMS,
+        503: {"description": "The result store (folder or bucket) did not answer; Retry-After."},
     },
     summary="All results as a zip, with a manifest",
 )

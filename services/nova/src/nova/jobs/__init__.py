@@ -7,7 +7,8 @@ The pieces, one idea a module:
 * `store`      the job store (SQLAlchemy Core: SQLite embedded, PostgreSQL at scale): jobs, their
                items, idempotency keys; every state change is one conditional UPDATE, so an item
                is claimed by one worker at a time and counted once however often it is delivered.
-* `results`    result bytes, keyed by job and item (files in the data dir, written atomically).
+* `results`    result bytes, keyed by job and item, written atomically: files in the data dir
+               (`results_files`) or objects in an S3-compatible bucket (`results_s3`).
 * `queue`      the Celery app (acks late, reject on worker lost, prefetch 1) and publishing.
 * `execute`    one item run: the worker asks NOVA's public API for it over HTTP, so an item is
                validated, planned and animated exactly as a direct request is (same bytes).

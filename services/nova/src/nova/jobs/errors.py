@@ -7,7 +7,8 @@ JobError
 ├── ItemNotFinishedError   the item's result is not there yet
 ├── CallbackRefusedError   (nova.jobs.webhook) a callback URL that may not be called
 ├── IdempotencyConflictError / IdempotencyInProgressError   (nova.jobs.store)
-└── QueueUnavailableError  the broker did not take the job's messages
+├── QueueUnavailableError  the broker did not take the job's messages
+└── ResultStoreError       the result store (folder or bucket) did not take or give bytes
 """
 
 from __future__ import annotations
@@ -44,3 +45,7 @@ class ItemNotFinishedError(JobError):
 
 class QueueUnavailableError(JobError):
     pass
+
+
+class ResultStoreError(JobError):
+    """The result store could not be reached or refused the bytes; trying later may work."""

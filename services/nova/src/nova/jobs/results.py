@@ -1,48 +1,57 @@
-"""Result bytes of job items, as files keyed by job and item, written atomically.
+"""Result bytes of job items, keyed by job and item: the interface and the choice of store.
 
-A redelivered item writes the same bytes to the same key (clips are deterministic), so a
-retry never leaves two results behind; a reader sees the old file or the new one, never half.
+Two stores stand behind `ResultStore`, chosen by `NOVA_RESULTS_URL` alone:
+
+* `results_files.FileResultStore`  files in a folder NOVA and the workers share (the default,
+                                   `<data_dir>/job-results`, or `file:///path`);
+* `results_s3.S3ResultStore`       objects in an S3-compatible bucket (`s3://bucket/prefix`).
+
+What both promise: a key names one job's one item (`result_key`); `put` is atomic from a
+reader's view (the old bytes or the new, never part), and a redelivered item writes the same
+bytes to the same key (clips are deterministic), so a retry never leaves two results behind;
+a failed `put` leaves nothing of its own behind (no temporary file, no partial object).
+Cancelling a job stops its queued items, which then never write a result; the results of items
+that finished stay readable, in both stores alike.
 """
 
 from __future__ import annotations
 
-import os
-import tempfile
-from pathlib import Path
+from contextlib import AbstractContextManager
+from typing import Protocol
+
+from nova.jobs.results_files import FileResultStore
+from nova.jobs.settings import JobSettings, ResultsInFiles
 
 
-class ResultStore:
-    """Files under `root`: `<job id>/<n>.<extension>`."""
+class Readable(Protocol):
+    def read(self, size: int = -1, /) -> bytes:
+        """Up to `size` bytes (all that is left when negative); b"" at the end."""
 
-    def __init__(self, root: Path) -> None:
-        self.root = root
 
-    @staticmethod
-    def key(job_id: str, n: int, extension: str) -> str:
-        return f"{job_id}/{n:05d}.{extension}"
-
-    def _path(self, key: str) -> Path:
-        path = (self.root / key).resolve()
-        if self.root.resolve() not in path.parents:
-            raise ValueError(f"result key {key!r} leaves the results folder")
-        return path
-
+class ResultStore(Protocol):
     def put(self, key: str, content: bytes) -> None:
-        path = self._path(key)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        descriptor, temporary = tempfile.mkstemp(dir=path.parent, prefix=".part-")
-        try:
-            with os.fdopen(descriptor, "wb") as file:
-                file.write(content)
-                file.flush()
-                os.fsync(file.fileno())
-            os.replace(temporary, path)
-        except BaseException:
-            Path(temporary).unlink(missing_ok=True)
-            raise
+        """Store `content` under `key`, replacing what was there, atomically."""
 
     def get(self, key: str) -> bytes:
-        return self._path(key).read_bytes()
+        """The bytes under `key`."""
 
-    def path(self, key: str) -> Path:
-        return self._path(key)
+    def open(self, key: str) -> AbstractContextManager[Readable]:
+        """The bytes under `key` as a stream (read in chunks; nothing held whole)."""
+
+    def ping(self) -> None:
+        """Raise `ResultStoreError` when the store cannot be reached (readiness)."""
+
+
+def result_key(job_id: str, n: int, extension: str) -> str:
+    """The key of item `n` of a job: `<job id>/<n, 5 digits>.<extension>`."""
+    return f"{job_id}/{n:05d}.{extension}"
+
+
+def open_result_store(settings: JobSettings) -> ResultStore:
+    """The store `NOVA_RESULTS_URL` names (boto3 is imported only for a bucket)."""
+    location = settings.results_location
+    if isinstance(location, ResultsInFiles):
+        return FileResultStore(location.root)
+    from nova.jobs.results_s3 import S3ResultStore
+
+    return S3ResultStore.for_location(location, settings)

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import secrets
+import shutil
 import tempfile
 import zipfile
 from collections.abc import Sequence
@@ -25,13 +26,14 @@ from nova.jobs.errors import (
 )
 from nova.jobs.execute import EXTENSIONS
 from nova.jobs.queue import publish_items
-from nova.jobs.results import ResultStore
+from nova.jobs.results import open_result_store
 from nova.jobs.settings import JobSettings
 from nova.jobs.store import ItemView, JobStore, JobView, NewItem
 from nova.jobs.webhook import check_callback_url, owner_secret
 
 ZIP_TIMESTAMP = (2008, 3, 1, 0, 0, 0)
 """Every zip entry's time: the archive's bytes depend on the results only."""
+ZIP_CHUNK_BYTES = 1 << 20
 
 
 @dataclass(frozen=True)
@@ -53,7 +55,7 @@ class JobService:
         self.settings = settings
         self.store = store
         self.celery = celery
-        self.results = ResultStore(settings.results_dir)
+        self.results = open_result_store(settings)
 
     def submit(
         self,
@@ -176,7 +178,12 @@ class JobService:
                     extension = EXTENSIONS.get(item.content_type or "", "bin")
                     name = f"items/{item.n:05d}.{extension}"
                     info = zipfile.ZipInfo(name, date_time=ZIP_TIMESTAMP)
-                    bundle.writestr(info, self.results.get(item.result_key))
+                    # Copied in chunks from the store: no result is ever held whole.
+                    with (
+                        self.results.open(item.result_key) as source,
+                        bundle.open(info, "w") as target,
+                    ):
+                        shutil.copyfileobj(source, target, ZIP_CHUNK_BYTES)
                     entry |= {"file": name, "content_type": item.content_type}
                 if item.problem is not None:
                     entry["problem"] = item.problem

@@ -3,14 +3,18 @@
 Embedded defaults (nothing to install): the broker is kombu's SQLAlchemy transport on a SQLite
 file, the job store another SQLite file, the results files, all in `NOVA_DATA_DIR`. At scale, set
 `NOVA_BROKER_URL` (e.g. `redis://host:6379/0`), `NOVA_JOB_STORE_URL` (e.g.
-`postgresql://user:pass@host/db`) and `NOVA_RESULTS_URL` (`file:///shared/path`); nothing else
-changes.
+`postgresql://user:pass@host/db`) and `NOVA_RESULTS_URL` (`file:///shared/path`, or
+`s3://bucket/prefix` for an S3-compatible bucket, with `NOVA_S3_ENDPOINT_URL` for one that is not
+AWS and the credentials in the standard `AWS_ACCESS_KEY_ID` / `AWS_SECRET_ACCESS_KEY` variables
+or any other source of boto3's chain); nothing else changes.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Literal
+from urllib.parse import urlsplit
 
 from pydantic import Field, field_validator
 from pydantic_settings import BaseSettings, NoDecode, SettingsConfigDict
@@ -35,7 +39,25 @@ class JobSettings(BaseSettings):
     )
     results_url: str | None = Field(
         default=None,
-        description="Where result bytes go: `file:///path`; default `<data_dir>/job-results`.",
+        description="Where result bytes go: `file:///path` (a folder NOVA and the workers "
+        "share) or `s3://bucket/prefix` (an S3-compatible bucket); default "
+        "`<data_dir>/job-results`.",
+    )
+    s3_endpoint_url: str | None = Field(
+        default=None,
+        description="The S3 API's base URL for a bucket that is not on AWS (MinIO, Ceph RGW, "
+        "Garage, ...), e.g. `http://minio:9000`; unset: AWS's endpoint for `s3_region`.",
+    )
+    s3_region: str = Field(
+        default="us-east-1",
+        min_length=1,
+        description="The bucket's region (signatures name it; most S3-compatible servers accept "
+        "us-east-1).",
+    )
+    s3_addressing_style: Literal["path", "virtual", "auto"] | None = Field(
+        default=None,
+        description="`path` (`endpoint/bucket/key`) or `virtual` (`bucket.endpoint/key`); unset: "
+        "path with an s3_endpoint_url (what self-hosted servers answer), else botocore's auto.",
     )
     url: str = Field(
         default="http://127.0.0.1:8001",
@@ -107,14 +129,40 @@ class JobSettings(BaseSettings):
     def effective_job_store_url(self) -> str:
         return self.job_store_url or f"sqlite:///{self.data_dir / 'jobs.sqlite'}"
 
+    @field_validator("results_url", mode="after")
+    @classmethod
+    def _results_url_form(cls, value: str | None) -> str | None:
+        if value:
+            _results_location(value, Path())  # refuses a URL of another form, naming the forms
+        return value or None  # compose passes an unset variable as ""
+
     @property
-    def results_dir(self) -> Path:
-        """The folder of result files (`results_url` must be a file: URL)."""
-        if self.results_url is None:
-            return self.data_dir / "job-results"
-        if not self.results_url.startswith("file://"):
-            raise ValueError(
-                f"NOVA_RESULTS_URL {self.results_url!r} is not a file:// URL; only files are "
-                "supported as result storage."
-            )
-        return Path(self.results_url.removeprefix("file://"))
+    def results_location(self) -> ResultsInFiles | ResultsInBucket:
+        """Where result bytes go, parsed from `results_url`."""
+        return _results_location(self.results_url, self.data_dir)
+
+
+@dataclass(frozen=True)
+class ResultsInFiles:
+    root: Path
+
+
+@dataclass(frozen=True)
+class ResultsInBucket:
+    bucket: str
+    prefix: str
+    """Object keys start with it: empty, or ends with `/`."""
+
+
+def _results_location(url: str | None, data_dir: Path) -> ResultsInFiles | ResultsInBucket:
+    if not url:
+        return ResultsInFiles(data_dir / "job-results")
+    parts = urlsplit(url)
+    if parts.scheme == "file" and parts.path.startswith("/") and not parts.netloc:
+        return ResultsInFiles(Path(parts.path))
+    if parts.scheme == "s3" and parts.netloc and not (parts.query or parts.fragment):
+        prefix = parts.path.strip("/")
+        return ResultsInBucket(parts.netloc, f"{prefix}/" if prefix else "")
+    raise ValueError(
+        f"NOVA_RESULTS_URL {url!r} is neither `file:///absolute/folder` nor `s3://bucket[/prefix]`."
+    )

@@ -2,9 +2,10 @@
 
 `run_item(job_id, n)` claims the item (a lease in the store; a duplicate delivery or a finished
 item does nothing), keeps the lease alive while it works, runs it through NOVA's API
-(`execute`), writes the result under its key and records the outcome. A transient failure
-puts the item back and retries the message with doubling delays, up to `max_attempts`; then the
-item fails with the last error as its problem. The call that finishes a job's last item sends
+(`execute`), writes the result under its key (`results`: files or a bucket) and records the
+outcome. A transient failure (of NOVA, the animator or the result store) puts the item back
+and retries the message with doubling delays, up to `max_attempts`; then the item fails with
+the last error as its problem. The call that finishes a job's last item sends
 the job's webhook (its own task, retried).
 """
 
@@ -20,10 +21,11 @@ from typing import Any
 
 from celery import Celery, Task
 
+from nova.jobs.errors import ResultStoreError
 from nova.jobs.execute import ItemExecutor, Succeeded, TransientError
 from nova.jobs.queue import DELIVER_WEBHOOK_TASK, RUN_ITEM_TASK
 from nova.jobs.resource import job_resource
-from nova.jobs.results import ResultStore
+from nova.jobs.results import ResultStore, open_result_store, result_key
 from nova.jobs.settings import JobSettings
 from nova.jobs.store import JobStore
 from nova.jobs.webhook import deliver, owner_secret
@@ -46,7 +48,7 @@ def worker_context() -> WorkerContext:
     return WorkerContext(
         settings=settings,
         store=JobStore(settings.effective_job_store_url),
-        results=ResultStore(settings.results_dir),
+        results=open_result_store(settings),
         executor=ItemExecutor(settings.url, settings.worker_api_key, settings.item_timeout_s),
     )
 
@@ -76,10 +78,15 @@ def run_item(task: Task, job_id: str, n: int) -> str:
     claimed = store.claim(job_id, n, settings.lease_s)
     if claimed is None:
         return "skipped"
+    key = None
     try:
         with _leased(store, job_id, n, settings.lease_s):
             outcome = context.executor.run(claimed.kind, claimed.body_json, f"job-{job_id}-{n}")
-    except TransientError as error:
+            if isinstance(outcome, Succeeded):
+                # Under the lease: a slow upload keeps the item this worker's.
+                key = result_key(job_id, n, outcome.extension)
+                context.results.put(key, outcome.content)
+    except (TransientError, ResultStoreError) as error:
         if claimed.attempts >= settings.max_attempts:
             store.fail(
                 job_id,
@@ -96,8 +103,7 @@ def run_item(task: Task, job_id: str, n: int) -> str:
             raise task.retry(countdown=countdown, max_retries=None) from error
     else:
         if isinstance(outcome, Succeeded):
-            key = ResultStore.key(job_id, n, outcome.extension)
-            context.results.put(key, outcome.content)
+            assert key is not None
             store.succeed(
                 job_id,
                 n,

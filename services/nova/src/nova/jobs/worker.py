@@ -7,7 +7,8 @@ the process runs:
   and published again; items that were never published (NOVA stopped between storing a job and
   publishing it) are published;
 * health endpoints on `NOVA_WORKER_HEALTH_PORT` (0: a free port, printed on stderr):
-  `/healthz` 200 while the process runs, `/readyz` 200 when the job store and the broker answer.
+  `/healthz` 200 while the process runs, `/readyz` 200 when the job store, the result store
+  and the broker answer.
 
 Several such processes, on one machine or many, share the work through the broker.
 """
@@ -58,11 +59,15 @@ def _reaper(app: Celery, stop: threading.Event, interval_s: float) -> None:
 
 
 def _ready(app: Celery) -> str | None:
-    """None when the store and the broker answer, else what does not."""
+    """None when the job store, the result store and the broker answer, else what does not."""
     try:
         worker_context().store.ping()
     except Exception as error:
         return f"job store: {error!r}"
+    try:
+        worker_context().results.ping()
+    except Exception as error:
+        return f"result store: {error}"
     try:
         with app.connection_for_read() as connection:
             connection.ensure_connection(max_retries=1, timeout=2)
