@@ -1,7 +1,8 @@
 """Batch-job tests over real processes: both services (the launcher), Celery workers
 (`python -m nova.jobs.worker`), and for the scale-out set a real `redis-server` and a real
 PostgreSQL (Debian's packages), each started here in a temporary directory on a free port and
-stopped after.
+stopped after, and an S3 endpoint: moto's standalone server (`python -m moto.server`) in its
+own process, which stands in for a real bucket (see `s3_server`).
 """
 
 from __future__ import annotations
@@ -180,6 +181,84 @@ def postgres_server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Postgr
         shutil.rmtree(directory, ignore_errors=True)
 
 
+S3_BUCKET = "nova-job-results"
+S3_PREFIX = "results/"
+S3_CREDENTIALS = {"AWS_ACCESS_KEY_ID": "nova-test", "AWS_SECRET_ACCESS_KEY": "nova-test-secret"}
+
+
+@dataclass
+class S3Server:
+    """An S3 endpoint on loopback with one empty bucket, and the settings that select it."""
+
+    endpoint_url: str
+    process: subprocess.Popen[bytes]
+
+    @property
+    def settings(self) -> dict[str, str]:
+        return {
+            "NOVA_RESULTS_URL": f"s3://{S3_BUCKET}/{S3_PREFIX}",
+            "NOVA_S3_ENDPOINT_URL": self.endpoint_url,
+            **S3_CREDENTIALS,
+        }
+
+    def client(self) -> Any:
+        """A boto3 client of our own, to look into the bucket independently of NOVA's."""
+        import boto3
+
+        return boto3.session.Session(
+            aws_access_key_id=S3_CREDENTIALS["AWS_ACCESS_KEY_ID"],
+            aws_secret_access_key=S3_CREDENTIALS["AWS_SECRET_ACCESS_KEY"],
+        ).client("s3", endpoint_url=self.endpoint_url, region_name="us-east-1")
+
+    def objects(self, job_id: str) -> dict[str, bytes]:
+        """Every object stored for the job: key (without the prefix) -> bytes."""
+        client = self.client()
+        listed = client.list_objects_v2(Bucket=S3_BUCKET, Prefix=f"{S3_PREFIX}{job_id}/")
+        return {
+            entry["Key"].removeprefix(S3_PREFIX): client.get_object(
+                Bucket=S3_BUCKET, Key=entry["Key"]
+            )["Body"].read()
+            for entry in listed.get("Contents", [])
+        }
+
+
+@pytest.fixture(scope="module")
+def s3_server() -> Iterator[S3Server]:
+    """moto's standalone S3 server as a separate process on a free port, with one bucket.
+
+    It stands in for a real bucket: no real S3-compatible server installs here offline (Debian
+    12 packages no MinIO, SeaweedFS or Garage, and its radosgw 16.2 serves only from a running
+    Ceph cluster; PyPI ships none as a server). moto's server speaks the S3 REST API over HTTP
+    (signatures, PutObject with Content-MD5, GetObject, ListObjectsV2, HeadBucket), so NOVA and
+    the workers talk to it through boto3 exactly as to a bucket; what it does not show is a real
+    server's durability (it keeps objects in memory) or its behaviour under load.
+    """
+    port = free_port()
+    process = subprocess.Popen(
+        [sys.executable, "-m", "moto.server", "-H", "127.0.0.1", "-p", str(port)],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    server = S3Server(f"http://127.0.0.1:{port}", process)
+
+    def answers() -> bool:
+        if process.poll() is not None:
+            raise AssertionError(f"moto.server exited with {process.returncode}")
+        try:
+            server.client().list_buckets()
+        except Exception:  # not listening yet
+            return False
+        return True
+
+    try:
+        wait_for(answers, 60, "moto's S3 server")
+        server.client().create_bucket(Bucket=S3_BUCKET)
+        yield server
+    finally:
+        process.terminate()
+        process.wait(timeout=20)
+
+
 class ChildProcess:
     """A child process the test may SIGKILL (a crash) or stop (SIGTERM, then SIGKILL)."""
 
@@ -334,8 +413,9 @@ def until() -> Callable[[Callable[[], bool], float, str], None]:
     return wait_for
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture(scope="session")
 def embedded(tmp_path_factory: pytest.TempPathFactory) -> Iterator[JobStack]:
-    """The default stack: SQLite broker and job store in the data dir, one worker."""
+    """The default stack: SQLite broker and job store in the data dir, results as files there,
+    one worker (one for the session: the S3 tests compare their bytes with its files)."""
     with job_stack(tmp_path_factory.mktemp("embedded"), {}) as stack:
         yield stack

@@ -19,44 +19,10 @@ import pytest
 
 from nova.jobs.webhook import SIGNATURE_HEADER, TIMESTAMP_HEADER, owner_secret, signature
 
+from .bodies import LINES, animate_body, direct, script_body
+
 # Real processes on a shared machine: far more than the suite-wide 300 s where it is loaded.
 pytestmark = [pytest.mark.slow, pytest.mark.timeout(900)]
-
-LINES = (
-    "Good evening, everybody.",
-    "What a show we have for you tonight.",
-    "The weather will be sunny, with a little rain at the weekend.",
-    "Our next guest needs no introduction.",
-    "Stir the sauce slowly until it thickens.",
-    "And that is the end of the first half.",
-)
-
-
-def animate_body(text: str, seed: int, mode: str = "kinematic") -> dict[str, Any]:
-    return {
-        "speaker": "jl" if seed % 2 else "mr",
-        "seed": seed,
-        "speech": {"format": "text", "language": "en", "document": text},
-        "animation": {"mode": mode, "format": "glb", "fps": 30},
-    }
-
-
-def script_body(text: str, seed: int) -> dict[str, Any]:
-    return {
-        "output": "script",
-        "speaker": "jl",
-        "seed": seed,
-        "speech": {"format": "text", "language": "en", "document": text},
-    }
-
-
-def direct(stack: Any, body: dict[str, Any]) -> bytes:
-    """The same request straight to /v1/animate or /v1/scripts: the bytes a job must give."""
-    body = dict(body)
-    path = "/v1/scripts" if body.pop("output", "clip") == "script" else "/v1/animate"
-    response = stack.client.post(path, json=body)
-    assert response.status_code == 200, response.text
-    return response.content
 
 
 def test_a_job_runs_every_item_once_with_the_bytes_of_a_direct_request(
