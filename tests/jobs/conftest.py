@@ -183,7 +183,7 @@ def postgres_server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Postgr
 
 S3_BUCKET = "nova-job-results"
 S3_PREFIX = "results/"
-S3_CREDENTIALS = {"AWS_ACCESS_KEY_ID": "nova-test", "AWS_SECRET_ACCESS_KEY": "nova-test-secret"}
+S3_KEY_ID, S3_SECRET = "nova-test", "nova-test-secret"
 
 
 @dataclass
@@ -198,7 +198,8 @@ class S3Server:
         return {
             "NOVA_RESULTS_URL": f"s3://{S3_BUCKET}/{S3_PREFIX}",
             "NOVA_S3_ENDPOINT_URL": self.endpoint_url,
-            **S3_CREDENTIALS,
+            "NOVA_S3_ACCESS_KEY_ID": S3_KEY_ID,
+            "NOVA_S3_SECRET_ACCESS_KEY": S3_SECRET,
         }
 
     def client(self) -> Any:
@@ -206,8 +207,7 @@ class S3Server:
         import boto3
 
         return boto3.session.Session(
-            aws_access_key_id=S3_CREDENTIALS["AWS_ACCESS_KEY_ID"],
-            aws_secret_access_key=S3_CREDENTIALS["AWS_SECRET_ACCESS_KEY"],
+            aws_access_key_id=S3_KEY_ID, aws_secret_access_key=S3_SECRET
         ).client("s3", endpoint_url=self.endpoint_url, region_name="us-east-1")
 
     def objects(self, job_id: str) -> dict[str, bytes]:

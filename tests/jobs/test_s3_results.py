@@ -104,7 +104,8 @@ def test_a_worker_killed_mid_item_writes_each_object_once(
     """SIGKILL the worker while it runs an item and start another: every item is counted once,
     the killed item ran twice, the bucket holds one object per item with the bytes of a run
     without the kill (a direct request), and the zip downloads them."""
-    items = [animate_body(LINES[n], n, mode="dynamic") for n in range(3)]
+    # The first item simulated (slow enough to be caught running), the others kinematic.
+    items = [animate_body(LINES[n], n, mode="dynamic" if n == 0 else "kinematic") for n in range(3)]
     job = s3_stack.submit({"items": items}).json()
 
     def running() -> int | None:

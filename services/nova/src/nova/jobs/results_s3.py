@@ -1,8 +1,9 @@
 """Result bytes as objects in an S3-compatible bucket: `s3://<bucket>/<prefix><job id>/<n>.<ext>`.
 
 The client is boto3 (botocore): AWS's own SDK, which every S3-compatible server (MinIO, Ceph
-RGW, Garage, SeaweedFS, ...) is tested against, and which finds credentials the standard way
-(`AWS_ACCESS_KEY_ID` / `AWS_SECRET_ACCESS_KEY`, a profile, or a pod's web identity).
+RGW, Garage, SeaweedFS, ...) is tested against. Credentials: `NOVA_S3_ACCESS_KEY_ID` /
+`NOVA_S3_SECRET_ACCESS_KEY` when set, else boto3's chain (`AWS_*` variables, a profile, a pod's
+web identity).
 
 Atomic from a reader's view: an object is written by one `PutObject` of the whole body, which
 S3 makes visible only complete (a reader sees the previous object or the new one; an upload cut
@@ -66,10 +67,13 @@ class S3ResultStore:
             # the worker's threads share one client (botocore clients are thread-safe)
             max_pool_connections=32,
         )
+        secret = settings.s3_secret_access_key
         # A session of our own: boto3's default session is not thread-safe to create clients on.
-        client = boto3.session.Session().client(
-            "s3", endpoint_url=settings.s3_endpoint_url, config=config
+        session = boto3.session.Session(
+            aws_access_key_id=settings.s3_access_key_id,
+            aws_secret_access_key=None if secret is None else secret.get_secret_value(),
         )
+        client = session.client("s3", endpoint_url=settings.s3_endpoint_url, config=config)
         return cls(client, location.bucket, location.prefix)
 
     def _object_key(self, key: str) -> str:

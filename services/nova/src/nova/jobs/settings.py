@@ -5,8 +5,8 @@ file, the job store another SQLite file, the results files, all in `NOVA_DATA_DI
 `NOVA_BROKER_URL` (e.g. `redis://host:6379/0`), `NOVA_JOB_STORE_URL` (e.g.
 `postgresql://user:pass@host/db`) and `NOVA_RESULTS_URL` (`file:///shared/path`, or
 `s3://bucket/prefix` for an S3-compatible bucket, with `NOVA_S3_ENDPOINT_URL` for one that is not
-AWS and the credentials in the standard `AWS_ACCESS_KEY_ID` / `AWS_SECRET_ACCESS_KEY` variables
-or any other source of boto3's chain); nothing else changes.
+AWS, and `NOVA_S3_ACCESS_KEY_ID` / `NOVA_S3_SECRET_ACCESS_KEY`, or else any source of boto3's
+credential chain: `AWS_*` variables, a profile, a pod's web identity); nothing else changes.
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Annotated, Literal
 from urllib.parse import urlsplit
 
-from pydantic import Field, field_validator
+from pydantic import Field, SecretStr, field_validator, model_validator
 from pydantic_settings import BaseSettings, NoDecode, SettingsConfigDict
 
 from nova.settings import default_data_dir
@@ -53,6 +53,12 @@ class JobSettings(BaseSettings):
         min_length=1,
         description="The bucket's region (signatures name it; most S3-compatible servers accept "
         "us-east-1).",
+    )
+    s3_access_key_id: str | None = Field(
+        default=None, description="The bucket's access key; unset: boto3's credential chain."
+    )
+    s3_secret_access_key: SecretStr | None = Field(
+        default=None, description="The secret of `s3_access_key_id`."
     )
     s3_addressing_style: Literal["path", "virtual", "auto"] | None = Field(
         default=None,
@@ -128,6 +134,26 @@ class JobSettings(BaseSettings):
     @property
     def effective_job_store_url(self) -> str:
         return self.job_store_url or f"sqlite:///{self.data_dir / 'jobs.sqlite'}"
+
+    @field_validator(
+        "s3_endpoint_url",
+        "s3_access_key_id",
+        "s3_secret_access_key",
+        "s3_addressing_style",
+        mode="before",
+    )
+    @classmethod
+    def _unset_when_empty(cls, value: object) -> object:
+        return None if value == "" else value  # compose passes an unset variable as ""
+
+    @model_validator(mode="after")
+    def _both_s3_keys_or_neither(self) -> JobSettings:
+        if (self.s3_access_key_id is None) != (self.s3_secret_access_key is None):
+            raise ValueError(
+                "NOVA_S3_ACCESS_KEY_ID and NOVA_S3_SECRET_ACCESS_KEY go together: set both, or "
+                "neither (then boto3's credential chain applies)."
+            )
+        return self
 
     @field_validator("results_url", mode="after")
     @classmethod
