@@ -13,6 +13,12 @@
 #                        on the nova-data volume); with `--profile scale`, Redis and PostgreSQL
 #                        run here too: NOVA_BROKER_URL=redis://redis:6379/0
 #                        NOVA_JOB_STORE_URL=postgresql+psycopg://gesture:gesture@postgres/gesture
+#   NOVA_RESULTS_URL, NOVA_S3_ENDPOINT_URL, NOVA_S3_ACCESS_KEY_ID, NOVA_S3_SECRET_ACCESS_KEY
+#                        job results in an S3-compatible bucket you run elsewhere, e.g.
+#                        NOVA_RESULTS_URL=s3://gesture-results/jobs
+#                        NOVA_S3_ENDPOINT_URL=http://minio.internal:9000 (unset: result files on
+#                        the nova-data volume); no bucket server runs here: none installs
+#                        offline from the registries this project builds from
 # The project name is the folder's; set COMPOSE_PROJECT_NAME (or -p) for another.
 
 x-build-args: &build-args
@@ -73,6 +79,10 @@ services:
       NOVA_DATA_DIR: /data
       NOVA_BROKER_URL: "${NOVA_BROKER_URL:-}"
       NOVA_JOB_STORE_URL: "${NOVA_JOB_STORE_URL:-}"
+      NOVA_RESULTS_URL: "${NOVA_RESULTS_URL:-}"
+      NOVA_S3_ENDPOINT_URL: "${NOVA_S3_ENDPOINT_URL:-}"
+      NOVA_S3_ACCESS_KEY_ID: "${NOVA_S3_ACCESS_KEY_ID:-}"
+      NOVA_S3_SECRET_ACCESS_KEY: "${NOVA_S3_SECRET_ACCESS_KEY:-}"
       ANIMATOR_URL: http://animator:8002
     ports:
       - "127.0.0.1:${NOVA_PUBLISH_PORT:-8001}:8001"
@@ -107,6 +117,10 @@ services:
       NOVA_WORKER_HEALTH_PORT: "8003"
       NOVA_BROKER_URL: "${NOVA_BROKER_URL:-}"
       NOVA_JOB_STORE_URL: "${NOVA_JOB_STORE_URL:-}"
+      NOVA_RESULTS_URL: "${NOVA_RESULTS_URL:-}"
+      NOVA_S3_ENDPOINT_URL: "${NOVA_S3_ENDPOINT_URL:-}"
+      NOVA_S3_ACCESS_KEY_ID: "${NOVA_S3_ACCESS_KEY_ID:-}"
+      NOVA_S3_SECRET_ACCESS_KEY: "${NOVA_S3_SECRET_ACCESS_KEY:-}"
     volumes:
       - nova-data:/data
     read_only: true

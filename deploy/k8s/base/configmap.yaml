@@ -1,7 +1,8 @@
 # Settings every pod reads (environment variables named as in the services' settings classes).
 # URLs with credentials and secrets are not here: they come from the Secret `gesture-secrets`
-# (keys `broker-url`, `job-store-url`, `webhook-secret`, `worker-api-key`), which an overlay or
-# the cluster's secret manager provides.
+# (keys `broker-url`, `job-store-url`, `webhook-secret`, `worker-api-key`, and optionally
+# `s3-access-key-id`, `s3-secret-access-key` for a results bucket), which an overlay or the
+# cluster's secret manager provides.
 apiVersion: v1
 kind: ConfigMap
 metadata:

@@ -51,6 +51,20 @@ spec:
                 secretKeyRef:
                   name: gesture-secrets
                   key: job-store-url
+            # The results bucket's keys (NOVA_RESULTS_URL=s3://...), optional: without them
+            # boto3's credential chain applies (e.g. the pod's web identity).
+            - name: NOVA_S3_ACCESS_KEY_ID
+              valueFrom:
+                secretKeyRef:
+                  name: gesture-secrets
+                  key: s3-access-key-id
+                  optional: true
+            - name: NOVA_S3_SECRET_ACCESS_KEY
+              valueFrom:
+                secretKeyRef:
+                  name: gesture-secrets
+                  key: s3-secret-access-key
+                  optional: true
           readinessProbe:
             httpGet:
               path: /readyz

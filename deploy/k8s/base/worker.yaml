@@ -1,8 +1,9 @@
 # The batch worker: Celery tasks (one per job item) that plan with NOVA's core and ask the
 # animator for each clip through NOVA's API (NOVA_URL). It runs from the NOVA image. The
-# broker and the job store come from the Secret `gesture-secrets`; results go to the shared
-# volume `nova-data` (NOVA_RESULTS_URL), where NOVA serves them from. Its health endpoints
-# (/healthz alive, /readyz connected to broker and store) are on NOVA_WORKER_HEALTH_PORT. Scaled
+# broker and the job store come from the Secret `gesture-secrets`; results go where
+# NOVA_RESULTS_URL says (the shared volume `nova-data` here, a bucket in production), where NOVA
+# serves them from. Its health endpoints (/healthz alive, /readyz connected to broker, job
+# store and result store) are on NOVA_WORKER_HEALTH_PORT. Scaled
 # on CPU; items are leased and acknowledged late, so a pod that is drained or killed loses no
 # item.
 apiVersion: apps/v1
@@ -64,6 +65,20 @@ spec:
                 secretKeyRef:
                   name: gesture-secrets
                   key: job-store-url
+            # The results bucket's keys (NOVA_RESULTS_URL=s3://...), optional: without them
+            # boto3's credential chain applies (e.g. the pod's web identity).
+            - name: NOVA_S3_ACCESS_KEY_ID
+              valueFrom:
+                secretKeyRef:
+                  name: gesture-secrets
+                  key: s3-access-key-id
+                  optional: true
+            - name: NOVA_S3_SECRET_ACCESS_KEY
+              valueFrom:
+                secretKeyRef:
+                  name: gesture-secrets
+                  key: s3-secret-access-key
+                  optional: true
           readinessProbe:
             httpGet:
               path: /readyz
