@@ -1,4 +1,5 @@
-"""`python -m bench [--smoke] [--json PATH]`: the benchmark table on stdout (`make bench`).
+"""`python -m bench [--smoke] [--json PATH] [--job-items N]`: the benchmark table on stdout
+(`make bench`).
 
 Run from the repository root. `--smoke` measures one iteration of each figure (for the test
 that checks the table prints); the numbers of a smoke run mean nothing.
@@ -18,6 +19,7 @@ from bench.avatars import avatar_figures
 from bench.figures import Figure, Missing, Row, render_table
 from bench.http_latency import latency_figures
 from bench.in_process import dynamic_figures, kinematic_figures, planning_figures
+from bench.jobs import ITEMS as JOB_ITEMS
 from bench.jobs import job_figures
 from bench.machine import Machine, pinned_to_one_core
 
@@ -27,6 +29,13 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("--smoke", action="store_true", help="one iteration of each figure")
     parser.add_argument("--json", type=Path, default=None, help="also write the figures here")
     parser.add_argument("--no-http", action="store_true", help="skip the /v1/animate figures")
+    parser.add_argument(
+        "--job-items",
+        type=int,
+        default=JOB_ITEMS,
+        help=f"items of the batch-job figures' job (default {JOB_ITEMS}; `python -m bench.jobs` "
+        "runs those figures alone)",
+    )
     return parser
 
 
@@ -66,7 +75,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         ]
     if not args.no_http:
         rows += _http_rows(1 if smoke else 20)
-        rows += _guarded("batch jobs", job_figures, 2 if smoke else 200)
+        rows += _guarded("batch jobs", job_figures, 2 if smoke else max(1, args.job_items))
     title = (
         f"{machine.header()}\n"
         f"in-process figures marked (1 core) ran pinned to CPU {core} (os.sched_setaffinity); "

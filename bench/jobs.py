@@ -1,13 +1,26 @@
-"""Batch-job throughput: a job of `items` 10 s kinematic `.glb` items, run by one and by two
+"""Batch-job throughput: a job of `items` 10 s kinematic `.glb` items (the `/v1/animate`
+figure's request, `bench.http_latency.request_body`, one seed each), run by one and by two
 worker processes, with the embedded broker (SQLite) and with a real redis-server, beside the
 direct `POST /v1/animate` throughput with as many concurrent clients as workers, in one run.
 
-Items per second is items over the wall time from submission to the job's `finished_at`; the
-queueing overhead is job throughput ÷ direct throughput at the same concurrency (1.0: free).
+The animator and NOVA run as `python -m service_common.serve` processes on free ports, and the
+workers as `python -m nova.jobs.worker` (one item at a time each), all unpinned on the
+machine's cores; the launcher is not used because it starts a worker of its own. Before each
+timed run the services (a few direct requests) and the workers (a job of one item per worker)
+are warmed up, so that start-up is not timed.
+
+Items per second is items over the wall time from sending `POST /v1/jobs` to seeing the job
+finished (polled every 0.2 s); the queueing overhead is job throughput ÷ direct throughput at
+the same concurrency (1.0: the queue costs nothing). The 1-minute load average before and after
+is printed beside the figures: on a machine shared with other work they mean little without it.
+
+`python -m bench.jobs [--items N]` prints these rows alone; `python -m bench` (`make bench`)
+includes them with 200 items.
 """
 
 from __future__ import annotations
 
+import argparse
 import asyncio
 import contextlib
 import os
@@ -17,16 +30,21 @@ import subprocess
 import sys
 import tempfile
 import time
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from pathlib import Path
 
 import httpx
 
-from bench.figures import Figure, Missing, Row
+from bench.figures import Figure, Missing, Row, render_table
 from bench.http_latency import _run, animatable_seeds, request_body
+from bench.machine import Machine
 
+ITEMS = 200
 WORKER_COUNTS = (1, 2)
 POLL_S = 0.2
+DIRECT_WARMUP = 4
+READY_TIMEOUT_S = 180.0
+JOB_TIMEOUT_S = 1800.0
 
 
 def _free_port() -> int:
@@ -34,6 +52,11 @@ def _free_port() -> int:
         probe.bind(("127.0.0.1", 0))
         port: int = probe.getsockname()[1]
         return port
+
+
+def _base_env() -> dict[str, str]:
+    # Ports and URLs named in this environment belong to whatever else runs here.
+    return {k: v for k, v in os.environ.items() if not k.endswith(("_PORT", "_URL"))}
 
 
 @contextlib.contextmanager
@@ -71,6 +94,58 @@ def _redis(directory: Path) -> Iterator[str]:
         process.wait(timeout=20)
 
 
+def _stop(processes: Sequence[subprocess.Popen[bytes]]) -> None:
+    for process in processes:
+        process.terminate()
+    for process in processes:
+        try:
+            process.wait(timeout=30)
+        except subprocess.TimeoutExpired:
+            process.kill()
+            process.wait(timeout=10)
+
+
+def _wait_ready(url: str, process: subprocess.Popen[bytes], what: str) -> None:
+    deadline = time.monotonic() + READY_TIMEOUT_S
+    while time.monotonic() < deadline:
+        if process.poll() is not None:
+            raise RuntimeError(f"{what} exited with {process.returncode}")
+        with contextlib.suppress(httpx.TransportError):
+            if httpx.get(f"{url}/readyz", timeout=2, trust_env=False).status_code == 200:
+                return
+        time.sleep(0.2)
+    raise RuntimeError(f"{what} was not ready within {READY_TIMEOUT_S:g} s")
+
+
+@contextlib.contextmanager
+def _services(env: dict[str, str]) -> Iterator[str]:
+    """The animator and NOVA (no worker) sharing `env`; yields NOVA's URL."""
+    animator_port, nova_port = _free_port(), _free_port()
+    env = {
+        **env,
+        "ANIMATOR_PORT": str(animator_port),
+        "NOVA_PORT": str(nova_port),
+        "ANIMATOR_URL": f"http://127.0.0.1:{animator_port}",
+    }
+    started: list[subprocess.Popen[bytes]] = []
+    try:
+        for factory, port in (
+            ("animator.api.app:create_app", animator_port),
+            ("nova.api.app:create_app", nova_port),
+        ):
+            process = subprocess.Popen(
+                [sys.executable, "-m", "service_common.serve", factory],
+                env=env,
+                stdout=subprocess.DEVNULL,
+                stderr=subprocess.DEVNULL,
+            )
+            started.append(process)
+            _wait_ready(f"http://127.0.0.1:{port}", process, factory)
+        yield f"http://127.0.0.1:{nova_port}"
+    finally:
+        _stop(started[::-1])
+
+
 @contextlib.contextmanager
 def _workers(count: int, env: dict[str, str]) -> Iterator[None]:
     processes = [
@@ -85,50 +160,55 @@ def _workers(count: int, env: dict[str, str]) -> Iterator[None]:
     try:
         yield
     finally:
-        for process in processes:
-            process.terminate()
-        for process in processes:
-            process.wait(timeout=30)
+        _stop(processes)
 
 
-def _job_items_per_s(client: httpx.Client, seeds: list[int]) -> float:
+def _run_job(client: httpx.Client, seeds: Sequence[int]) -> float:
+    """Submit one job of one item per seed and wait for it; the wall time (s)."""
+    started = time.monotonic()
     response = client.post("/v1/jobs", json={"items": [request_body(seed) for seed in seeds]})
     if response.status_code != 202:
         raise RuntimeError(f"POST /v1/jobs answered {response.status_code}: {response.text[:300]}")
-    job_id, started = response.json()["id"], time.monotonic()
+    job_id = response.json()["id"]
     while True:
         job = client.get(f"/v1/jobs/{job_id}").json()
-        if job["state"] != "queued" and job["state"] != "running":
+        if job["state"] not in ("queued", "running"):
             break
-        if time.monotonic() - started > 1800:
-            raise RuntimeError("the job did not finish within 30 minutes")
+        if time.monotonic() - started > JOB_TIMEOUT_S:
+            raise RuntimeError(f"the job did not finish within {JOB_TIMEOUT_S:g} s")
         time.sleep(POLL_S)
     if job["state"] != "succeeded":
         raise RuntimeError(f"the job ended {job['state']}: {job['counts']}")
-    return len(seeds) / (time.monotonic() - started)
+    return time.monotonic() - started
+
+
+def _load_1min() -> float:
+    return os.getloadavg()[0]
 
 
 def job_figures(items: int) -> list[Row]:
-    from gesture_tools.launch.launched import launched_services
-
     has_redis = shutil.which("redis-server") is not None
     brokers = ("embedded", "redis") if has_redis else ("embedded",)
-    seeds = animatable_seeds(items)
-    rows: list[Row] = []
+    all_seeds = animatable_seeds(DIRECT_WARMUP + items)
+    warmup_seeds, seeds = all_seeds[:DIRECT_WARMUP], all_seeds[DIRECT_WARMUP:]
+    rows: list[Row] = [
+        Figure("jobs_load_1min_before", "load average (1 min) before the job figures",
+               _load_1min(), ""),
+    ]  # fmt: skip
     with tempfile.TemporaryDirectory(prefix="bench-jobs-") as scratch:
         direct: dict[int, float] = {}
         for broker in brokers:
-            data_dir = Path(scratch) / broker
             with contextlib.ExitStack() as stack:
-                env = {"NOVA_DATA_DIR": str(data_dir)}
+                env = {**_base_env(), "NOVA_DATA_DIR": str(Path(scratch) / broker)}
                 if broker == "redis":
                     redis_dir = Path(scratch) / "redis"
                     redis_dir.mkdir()
                     env["NOVA_BROKER_URL"] = stack.enter_context(_redis(redis_dir))
-                services = stack.enter_context(launched_services(env=env))
+                nova_url = stack.enter_context(_services(env))
                 if not direct:
+                    asyncio.run(_run(nova_url, warmup_seeds, 1))
                     for clients in WORKER_COUNTS:
-                        _, wall_s = asyncio.run(_run(services.nova_url, seeds, clients))
+                        _, wall_s = asyncio.run(_run(nova_url, seeds, clients))
                         direct[clients] = len(seeds) / wall_s
                         rows.append(
                             Figure(
@@ -139,17 +219,13 @@ def job_figures(items: int) -> list[Row]:
                                 better="higher",
                             )
                         )
-                worker_env = {
-                    **{k: v for k, v in os.environ.items() if not k.endswith(("_PORT", "_URL"))},
-                    **env,
-                    "NOVA_URL": services.nova_url,
-                    "NOVA_WORKER_HEALTH_PORT": "0",
-                }
+                worker_env = {**env, "NOVA_URL": nova_url, "NOVA_WORKER_HEALTH_PORT": "0"}
                 per_s: dict[int, float] = {}
-                with httpx.Client(base_url=services.nova_url, timeout=60, trust_env=False) as c:
+                with httpx.Client(base_url=nova_url, timeout=120, trust_env=False) as client:
                     for count in WORKER_COUNTS:
                         with _workers(count, worker_env):
-                            per_s[count] = _job_items_per_s(c, seeds)
+                            _run_job(client, warmup_seeds[:count])  # every worker started
+                            per_s[count] = len(seeds) / _run_job(client, seeds)
                         rows.append(
                             Figure(
                                 f"jobs_{broker}_{count}w",
@@ -181,4 +257,28 @@ def job_figures(items: int) -> list[Row]:
                 )
     if len(brokers) == 1:
         rows.append(Missing("job throughput, redis broker", "redis-server is not installed"))
+    rows.append(
+        Figure("jobs_load_1min_after", "load average (1 min) after the job figures",
+               _load_1min(), ""),
+    )  # fmt: skip
     return rows
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m bench.jobs", description=__doc__)
+    parser.add_argument("--items", type=int, default=ITEMS, help=f"items a job (default {ITEMS})")
+    args = parser.parse_args(argv)
+    if args.items < 1:
+        parser.error("--items must be at least 1")
+    started = time.monotonic()
+    rows = job_figures(args.items)
+    title = (
+        f"{Machine.here().header()}\n"
+        f"batch jobs: services and workers unpinned; {time.monotonic() - started:.0f} s in all\n"
+    )
+    print(render_table(title, rows))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
