@@ -54,4 +54,4 @@ def open_result_store(settings: JobSettings) -> ResultStore:
         return FileResultStore(location.root)
     from nova.jobs.results_s3 import S3ResultStore
 
-    return S3ResultStore.for_location(location, settings)
+    return S3ResultStore(location, settings)

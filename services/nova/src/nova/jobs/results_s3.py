@@ -33,8 +33,6 @@ from nova.jobs.errors import ResultStoreError
 from nova.jobs.settings import JobSettings, ResultsInBucket
 
 if TYPE_CHECKING:
-    from mypy_boto3_s3 import S3Client
-
     from nova.jobs.results import Readable
 
 KEY_PATTERN: Final = re.compile(r"[A-Za-z0-9_-]+/[0-9]+\.[a-z0-9]+")
@@ -46,13 +44,7 @@ ATTEMPTS: Final = 4
 
 
 class S3ResultStore:
-    def __init__(self, client: S3Client, bucket: str, prefix: str) -> None:
-        self.client = client
-        self.bucket = bucket
-        self.prefix = prefix
-
-    @classmethod
-    def for_location(cls, location: ResultsInBucket, settings: JobSettings) -> S3ResultStore:
+    def __init__(self, location: ResultsInBucket, settings: JobSettings) -> None:
         addressing = settings.s3_addressing_style or (
             "path" if settings.s3_endpoint_url else "auto"
         )
@@ -73,8 +65,9 @@ class S3ResultStore:
             aws_access_key_id=settings.s3_access_key_id,
             aws_secret_access_key=None if secret is None else secret.get_secret_value(),
         )
-        client = session.client("s3", endpoint_url=settings.s3_endpoint_url, config=config)
-        return cls(client, location.bucket, location.prefix)
+        self.client = session.client("s3", endpoint_url=settings.s3_endpoint_url, config=config)
+        self.bucket = location.bucket
+        self.prefix = location.prefix
 
     def _object_key(self, key: str) -> str:
         if KEY_PATTERN.fullmatch(key) is None:
