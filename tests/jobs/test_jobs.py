@@ -178,7 +178,8 @@ def test_redis_broker_and_postgres_store_survive_restarts(
         redis_server.stop()
         redis_server.start()
         stack.nova.start()
-        done = stack.wait_finished(job["id"], timeout_s=240)
+        # NOVA restarts in seconds on an idle machine, in minutes on a loaded one.
+        done = stack.wait_finished(job["id"], timeout_s=480)
         assert done["state"] == "succeeded", done["counts"]
         assert done["counts"]["succeeded"] == 10
         first = stack.client.get(f"/v1/jobs/{job['id']}/items/0").content

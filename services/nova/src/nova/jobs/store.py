@@ -139,6 +139,16 @@ class ClaimedItem:
     attempts: int
 
 
+@dataclass(frozen=True)
+class Recorded:
+    """What recording an item's outcome did."""
+
+    item: bool
+    """The item was running and is now finished (False: counted already, nothing changed)."""
+    job_finished: bool
+    """It was the job's last unfinished item: this call stamped the job finished."""
+
+
 class IdempotencyConflictError(Exception):
     """The key was used with another request body (422)."""
 
@@ -388,8 +398,8 @@ class JobStore:
         result_key: str,
         content_type: str,
         content_disposition: str | None,
-    ) -> bool:
-        """Record the result; False when the item was not running (counted already)."""
+    ) -> Recorded:
+        """Record the result; `item` False when the item was not running (counted already)."""
         return self._finish(
             job_id,
             n,
@@ -400,7 +410,7 @@ class JobStore:
             problem=None,
         )
 
-    def fail(self, job_id: str, n: int, problem: dict[str, Any]) -> bool:
+    def fail(self, job_id: str, n: int, problem: dict[str, Any]) -> Recorded:
         return self._finish(
             job_id,
             n,
@@ -411,14 +421,18 @@ class JobStore:
             problem=json.dumps(problem, sort_keys=True),
         )
 
-    def _finish(self, job_id: str, n: int, *, state: ItemState, **values: Any) -> bool:
+    def _finish(self, job_id: str, n: int, *, state: ItemState, **values: Any) -> Recorded:
+        # The job is stamped finished in the transaction that finishes its last item, so no
+        # reader sees every item finished and the job not (nor a job left unstamped when the
+        # worker dies between two transactions).
         with self._transaction() as connection:
             updated = connection.execute(
                 items.update()
                 .where(items.c.job_id == job_id, items.c.n == n, items.c.state == "running")
                 .values(state=state, finished_at=_now(), lease_until=None, **values)
             ).rowcount
-        return bool(updated == 1)
+            stamped = updated == 1 and _stamp_if_done(connection, job_id)
+        return Recorded(item=bool(updated == 1), job_finished=stamped)
 
     def release(self, job_id: str, n: int) -> None:
         """Put a running item back in the queue (a transient error; it will be tried again)."""
@@ -458,19 +472,23 @@ class JobStore:
         """Stamp the job finished when no item is queued or running; True for the one call
         that stamped it (so its webhook goes out once)."""
         with self._transaction() as connection:
-            unfinished = connection.execute(
-                sa.select(sa.func.count())
-                .select_from(items)
-                .where(items.c.job_id == job_id, items.c.state.in_(("queued", "running")))
-            ).scalar_one()
-            if unfinished:
-                return False
-            stamped = connection.execute(
-                jobs.update()
-                .where(jobs.c.id == job_id, jobs.c.finished_at.is_(None))
-                .values(finished_at=_now())
-            ).rowcount
-        return bool(stamped == 1)
+            return _stamp_if_done(connection, job_id)
+
+
+def _stamp_if_done(connection: Connection, job_id: str) -> bool:
+    unfinished = connection.execute(
+        sa.select(sa.func.count())
+        .select_from(items)
+        .where(items.c.job_id == job_id, items.c.state.in_(("queued", "running")))
+    ).scalar_one()
+    if unfinished:
+        return False
+    stamped = connection.execute(
+        jobs.update()
+        .where(jobs.c.id == job_id, jobs.c.finished_at.is_(None))
+        .values(finished_at=_now())
+    ).rowcount
+    return bool(stamped == 1)
 
 
 def _sqlite_pragmas(dbapi_connection: Any, _record: Any) -> None:

@@ -88,7 +88,7 @@ def run_item(task: Task, job_id: str, n: int) -> str:
                 context.results.put(key, outcome.content)
     except (TransientError, ResultStoreError) as error:
         if claimed.attempts >= settings.max_attempts:
-            store.fail(
+            recorded = store.fail(
                 job_id,
                 n,
                 {
@@ -104,7 +104,7 @@ def run_item(task: Task, job_id: str, n: int) -> str:
     else:
         if isinstance(outcome, Succeeded):
             assert key is not None
-            store.succeed(
+            recorded = store.succeed(
                 job_id,
                 n,
                 result_key=key,
@@ -112,8 +112,9 @@ def run_item(task: Task, job_id: str, n: int) -> str:
                 content_disposition=outcome.content_disposition,
             )
         else:
-            store.fail(job_id, n, outcome.problem)
-    if store.finish_job_if_done(job_id):
+            recorded = store.fail(job_id, n, outcome.problem)
+    # Stamped with the last item (`recorded`), or by this call after a cancel emptied the queue.
+    if recorded.job_finished or store.finish_job_if_done(job_id):
         view = store.job(job_id)
         if view is not None and view.callback_url and settings.webhook_secret:
             task.app.send_task(DELIVER_WEBHOOK_TASK, args=[job_id])
