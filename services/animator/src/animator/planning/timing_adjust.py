@@ -12,6 +12,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Final
 
+from animator.planning.phase_reach import PhaseReach
+
 DYNAMIC_POSE_LEAD_S: Final = 0.12
 """§6.6: "we moved the start time of all poses earlier in dynamic simulation ... -0.12 s"."""
 
@@ -43,6 +45,11 @@ class TimingAdjust:
     """The paper prints the prep rule as max(.1, d_s - .15) with the *stroke's* d_s; the text
     around it ("a shorter offset being used for preparations as they normally have shorter base
     durations") reads as the prep's own duration, our default. True follows the print."""
+    reach: PhaseReach | None = None
+    """Where `shorten_phases` is off: shorten by §6.6's prep rule only the preparations this
+    arm model cannot complete in their time (`animator.planning.phase_reach`), so that the
+    stroke starts from its pose; strokes keep their durations (a shortened stroke ends early
+    by the cut once a lead already times it). None: never."""
 
     def __post_init__(self) -> None:
         if not 0.0 <= self.pose_lead_s <= 1.0:
@@ -58,9 +65,15 @@ class TimingAdjust:
             return d_s
         return min(d_s, max(STROKE_MIN_S, d_s - STROKE_CUT_S))
 
-    def prep_duration(self, d_p: float, d_s: float) -> float:
-        """Shortened prep duration; d_s is the following stroke's (unshortened) duration."""
-        if not self.shorten_phases:
+    def prep_duration(self, d_p: float, d_s: float, distance_m: float | None = None) -> float:
+        """Shortened prep duration; d_s is the following stroke's (unshortened) duration,
+        `distance_m` the wrist's travel in the prep (for the `reach` test)."""
+        unreachable = (
+            self.reach is not None
+            and distance_m is not None
+            and not self.reach.reaches(d_p, distance_m)
+        )
+        if not (self.shorten_phases or unreachable):
             return d_p
         basis = d_s if self.prep_rule_uses_stroke_duration else d_p
         return min(d_p, max(PREP_MIN_S, basis - PREP_CUT_S))
@@ -79,7 +92,7 @@ PAPER_DYNAMIC_TIMING: Final = DYNAMIC_TIMING
 """The paper's compensation under the name the MuJoCo realization's `compensation="paper"` uses."""
 
 
-def lag_matched_timing(tracking_lag_s: float) -> TimingAdjust:
+def lag_matched_timing(tracking_lag_s: float, reach: PhaseReach | None = None) -> TimingAdjust:
     """Compensation for PD joints that lag their set point by `tracking_lag_s` (beyond §6.6).
 
     A DOF with stiffness k_p and damping k_d following a set point that moves at a steady speed
@@ -87,11 +100,14 @@ def lag_matched_timing(tracking_lag_s: float) -> TimingAdjust:
     joints (ω₀ ≈ 12 rad/s, ζ ≈ 0.7). Poses start that much earlier. With stiff enough joints
     the extent of a movement is no longer lost (a second-order system with ω₀ ≈ 24 rad/s passes
     gesture-rate motion at full amplitude), so strokes and preps keep their scripted durations
-    and progressives their span: shortening them would make strokes end early instead.
+    and progressives their span: shortening them would make strokes end early instead —
+    except for the preparations that `reach` says the arm cannot complete in their time: those
+    are shortened by §6.6's rule, so that the stroke starts from its pose.
     """
     return TimingAdjust(
         pose_lead_s=tracking_lag_s,
         shorten_phases=False,
         progressive_span_gain=1.0,
         limit_after_stroke_velocity=False,
+        reach=reach,
     )
