@@ -23,6 +23,7 @@ DESTRUCTIVE = frozenset(
     {
         ("post", "/v1/speakers"),
         ("post", "/v1/characters"),
+        ("delete", "/v1/characters/{character_id}"),
         ("post", "/v1/jobs"),
         ("delete", "/v1/jobs/{job_id}"),
     }

@@ -194,7 +194,8 @@ class Load:
         async def main() -> None:
             tasks = [asyncio.create_task(client()) for _ in range(self.clients)]
             await asyncio.to_thread(self._stop.wait)
-            await asyncio.sleep(self.drain_s)
+            if self.drain_s > 0:  # each client ends its loop once its request in flight is done
+                await asyncio.wait(tasks, timeout=self.drain_s)
             for task in tasks:  # what is still waiting is abandoned: its connection closes
                 task.cancel()
             await asyncio.gather(*tasks, return_exceptions=True)
@@ -254,7 +255,10 @@ def test_half_sent_headers_are_dropped_after_the_header_timeout(stack: Stack) ->
 
 def test_64_clients_get_their_latency_or_a_503_with_retry_after(stack: Stack) -> None:
     url = stack.nova + "/v1/animate"
-    warm_up = Load(url, animate_body(), clients=4)  # every worker and connection in use once
+    # Every worker and connection in use once. Its requests in flight finish before the single
+    # client starts: an abandoned one would still hold a lane (work stops at its next check),
+    # and the single client's request could meet a full lane.
+    warm_up = Load(url, animate_body(), clients=4, drain_s=60.0)
     with warm_up.running():
         wait_until(lambda: len(warm_up.statuses) >= 8, 60)
     with httpx.Client(timeout=60, trust_env=False, headers=AUTH) as client:
