@@ -266,20 +266,7 @@ class AnimatorClient:
                 "(it follows the clip's length, mode, format and fps). A shorter clip, or "
                 "kinematic mode, is faster."
             ) from None
-        if response.is_success:
-            return Clip(
-                content=response.content,
-                media_type=response.headers.get("content-type", "application/octet-stream"),
-                content_disposition=response.headers.get("content-disposition"),
-                attempts=attempts,
-            )
-        problem = _problem_of(response)
-        raise AnimatorRejectedError(
-            str(problem["detail"]),
-            status=response.status_code,
-            problem=problem,
-            retry_after=response.headers.get("retry-after"),
-        )
+        return _clip_of(response, attempts)
 
     async def _send_with_retries(
         self, content: bytes, headers: Mapping[str, str], deadline_s: float
@@ -372,20 +359,25 @@ class AnimatorClient:
                     f"The connection to the animator failed during GET {path} "
                     f"({type(error).__name__})."
                 ) from error
-        if response.is_success:
-            return Clip(
-                content=response.content,
-                media_type=response.headers.get("content-type", "application/octet-stream"),
-                content_disposition=response.headers.get("content-disposition"),
-                attempts=attempt,
-            )
-        problem = _problem_of(response)
-        raise AnimatorRejectedError(
-            str(problem["detail"]),
-            status=response.status_code,
-            problem=problem,
-            retry_after=response.headers.get("retry-after"),
+        return _clip_of(response, attempt)
+
+
+def _clip_of(response: httpx.Response, attempts: int) -> Clip:
+    """The animator's answer as a Clip, or its problem raised as AnimatorRejectedError."""
+    if response.is_success:
+        return Clip(
+            content=response.content,
+            media_type=response.headers.get("content-type", "application/octet-stream"),
+            content_disposition=response.headers.get("content-disposition"),
+            attempts=attempts,
         )
+    problem = _problem_of(response)
+    raise AnimatorRejectedError(
+        str(problem["detail"]),
+        status=response.status_code,
+        problem=problem,
+        retry_after=response.headers.get("retry-after"),
+    )
 
 
 @asynccontextmanager
