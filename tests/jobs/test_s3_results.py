@@ -114,9 +114,10 @@ def test_a_worker_killed_mid_item_writes_each_object_once(
                 return int(item["n"])
         return None
 
-    until(lambda: running() is not None, 60, "an item to run")
-    killed = running()
-    assert killed is not None
+    # Kill during item 0, the simulated one: a kinematic item may finish between the poll and
+    # the kill, and would then have run only once.
+    until(lambda: running() == 0, 60, "the simulated item to run")
+    killed = 0
     (alive,) = [worker for worker in s3_stack.workers if worker.process is not None]
     alive.kill()
     s3_stack.worker()
