@@ -127,3 +127,31 @@ def test_the_features_of_a_real_kinematic_clip() -> None:
     assert 0.0 <= values["rest_share"] < 1.0
     assert values["excursions_per_min"] > 0 and values["peaks_per_min"] > 0
     assert f.duration_s == pytest.approx(script.duration, abs=1.0 / FPS + 1.0)
+
+
+def test_the_rest_shares_tell_clasped_hands_from_hands_at_the_sides() -> None:
+    clasped = motion_features(
+        _motion(10.0, left=lambda t: np.tile((0.2, 0.04, 0.0), (len(t), 1)),
+                right=lambda t: np.tile((0.2, -0.04, 0.0), (len(t), 1))),
+        NAMES, FPS,
+    )  # fmt: skip
+    at_sides = motion_features(_motion(10.0), NAMES, FPS)  # wrists 0.5 m apart
+    c = dict(zip(MOTION_FEATURES, clasped.values, strict=True))
+    s = dict(zip(MOTION_FEATURES, at_sides.values, strict=True))
+    assert c["rest_share"] == 1.0 and s["rest_share"] == 1.0
+    assert (c["rest_together_share"], c["rest_apart_share"]) == (1.0, 0.0)
+    assert (s["rest_together_share"], s["rest_apart_share"]) == (0.0, 1.0)
+
+
+def test_two_hands_that_rise_one_frame_apart_have_no_hand_bias() -> None:
+    """A 2H clip is not left-handed because its left wrist crosses the activity line a frame
+    before the right one (the bias is over all active frames)."""
+    late = 1.0 / FPS
+    f = motion_features(
+        _motion(10.0, left=_beating(1.0, 0.3),
+                right=lambda t: np.where((t >= late)[:, None], _beating(1.0, -0.3)(t),
+                                         np.array([0.0, -0.25, -0.1]))),
+        NAMES, FPS,
+    )  # fmt: skip
+    values = dict(zip(MOTION_FEATURES, f.values, strict=True))
+    assert abs(values["left_bias"]) < 0.02

@@ -15,13 +15,24 @@ Features (`MOTION_FEATURES`, one value per clip):
     width_m             mean distance between the wrists when both are active, m (2H space)
     amplitude_m         RMS distance of the active wrists from their mean position, m
     both_share          share of active frames with both wrists active (handedness: 2H)
-    left_bias           (left-only − right-only) / (left-only + right-only) active frames
+    left_bias           (left-only − right-only active frames) / active frames
     peaks_per_min       local maxima of the faster wrist's speed above PEAK_SPEED_M_S, per min
     speed_m_s           mean speed of the active wrists, m/s
     excursions_per_min  rest -> active transitions per minute (g-units as seen)
     excursion_s         mean length of an excursion, s (g-unit length as seen)
     rest_height         mean scaled wrist height in rest frames (clasped vs at side vs pockets)
     rest_width_m        mean distance between the wrists in rest frames, m
+    rest_together_share share of rest frames with the wrists closer than HANDS_TOGETHER_M
+                        (hands clasped)
+    rest_apart_share    share of rest frames with the wrists farther apart than HANDS_APART_M
+                        (hands hanging at the sides)
+
+The two rest shares tell the rest poses apart, as §7.1's reviewers did ("others paid more
+attention to rest pose"): a mean width over the rest frames mixes them (on the default
+character the wrists are 0.09 m apart clasped, 0.32 m in the pockets, 0.47 m at the sides, so
+more clasping and fewer pockets can leave the mean unchanged). `left_bias` is taken over all
+active frames: over the one-hand frames only, a clip of 2H gestures scored ±1 from the few
+frames where one wrist crossed the activity line before the other.
 """
 
 from __future__ import annotations
@@ -39,6 +50,10 @@ ACTIVE_HEIGHT: Final = 0.35
 """A wrist is active above hips + this share of the hips-to-shoulder height (ours)."""
 ACTIVE_FORWARD_M: Final = 0.3
 """... or more than this far in front of the hips (ours)."""
+HANDS_TOGETHER_M: Final = 0.2
+"""Rest wrists closer than this are together (clasped; ours)."""
+HANDS_APART_M: Final = 0.4
+"""Rest wrists farther apart than this hang at the sides (ours)."""
 PEAK_SPEED_M_S: Final = 0.5
 """A speed maximum counts as a movement peak above this wrist speed (ours)."""
 MOTION_FEATURES: Final = (
@@ -55,6 +70,8 @@ MOTION_FEATURES: Final = (
     "excursion_s",
     "rest_height",
     "rest_width_m",
+    "rest_together_share",
+    "rest_apart_share",
 )
 
 
@@ -110,6 +127,7 @@ def motion_features(
         if len(active_points)
         else 0.0
     )
+    rest_widths = np.linalg.norm(wrists[~any_active, 0] - wrists[~any_active, 1], axis=1)
     starts = int(np.sum(any_active[1:] & ~any_active[:-1])) + int(any_active[0])
     values = (
         float(1.0 - any_active.mean()),
@@ -118,12 +136,14 @@ def motion_features(
         _mean(np.linalg.norm(wrists[both, 0] - wrists[both, 1], axis=1)),
         amplitude,
         float(both.sum() / any_active.sum()) if any_active.any() else 0.0,
-        (left_only - right_only) / (left_only + right_only) if left_only + right_only else 0.0,
+        (left_only - right_only) / int(any_active.sum()) if any_active.any() else 0.0,
         peaks / minutes,
         _mean(speed[active[1:]]),
         starts / minutes,
         float(any_active.sum() / fps / starts) if starts else 0.0,
         _mean(height[~any_active].ravel()),
-        _mean(np.linalg.norm(wrists[~any_active, 0] - wrists[~any_active, 1], axis=1)),
+        _mean(rest_widths),
+        _mean((rest_widths < HANDS_TOGETHER_M).astype(np.float64)),
+        _mean((rest_widths > HANDS_APART_M).astype(np.float64)),
     )
     return MotionFeatures(values=values, duration_s=duration_s)
