@@ -7,6 +7,8 @@ import itertools
 import numpy as np
 import pytest
 
+from gesture_schemas.enums import RestPose
+from gesture_schemas.profile import RetractionSample
 from gesture_tools.evaluation.fidelity import (
     distribution,
     fidelity,
@@ -70,3 +72,26 @@ def test_fidelity_pools_scripts_and_compares_with_table_i_for_jl() -> None:
     assert result.profile_handedness_shares == profile.handedness
     assert distribution(["1", "2"]) == {"1": 0.5, "2": 0.5}
     assert sum(profile_unit_sizes(profile).values()) == pytest.approx(1.0)
+
+
+def test_gesture_space_and_rest_poses_are_compared_with_the_profile() -> None:
+    retractions = tuple(
+        RetractionSample(pose=pose, gap_to_next_unit=1.0)
+        for pose in (RestPose.AT_SIDE, RestPose.AT_SIDE, RestPose.CLASPED, RestPose.IN_POCKETS)
+    )
+    profile = synthetic_profile().model_copy(update={"retractions": retractions})
+    heights = tuple(g.start_position.height.value for g in profile.gesture_db)
+    poses = tuple(r.pose.value for r in profile.retractions)
+    same = ScriptFeatures(("Cup",), ("RH",), (1,), heights=heights, rest_poses=poses)
+    result = fidelity([same], [60.0], profile)
+    assert result.height_tv == pytest.approx(0.0, abs=1e-12)
+    assert result.rest_pose_tv == pytest.approx(0.0, abs=1e-12)
+    # every unit to the pockets, every gesture at head height: the distance is 1 minus the
+    # profile's own share of that value
+    planted = ScriptFeatures(("Cup",), ("RH",), (1,), heights=("head",), rest_poses=("in-pockets",))
+    result = fidelity([planted], [60.0], profile)
+    assert result.height_tv == pytest.approx(1.0 - distribution(heights).get("head", 0.0))
+    assert result.rest_pose_tv == pytest.approx(1.0 - distribution(poses).get("in-pockets", 0.0))
+    assert result.rest_pose_shares == {"in-pockets": 1.0}
+    assert ScriptFeatures(("Cup",), ("RH",), (1,)).heights == ()
+    assert fidelity([ScriptFeatures(("Cup",), ("RH",), (1,))], [60.0], profile).height_tv is None

@@ -13,7 +13,7 @@ import numpy as np
 
 from gesture_tools.evaluation.bootstrap import bootstrap_interval
 from gesture_tools.evaluation.recognizability import LabelledScript, recognizability
-from gesture_tools.evaluation.script_observer import ScriptObserver
+from gesture_tools.evaluation.script_observer import DISTANCES, HEIGHTS, ScriptObserver
 from gesture_tools.evaluation.style_model import HANDS, ScriptFeatures
 
 LEXEMES = ("Cup", "Beat", "Frame", "Wipe", "Calm", "PointingAbstract")
@@ -28,6 +28,7 @@ def _scripts(
     unit_size_mean: float = 2.0,
     rate_per_s: float = 0.4,
     duration_s: float = 30.0,
+    height_p: Sequence[float] = (0.0, 0.1, 0.2, 0.4, 0.2, 0.1, 0.0),
 ) -> list[ScriptFeatures]:
     """`count` random scripts: Poisson gesture count, i.i.d. lexemes/hands, units of ~mean."""
     out = []
@@ -42,6 +43,8 @@ def _scripts(
                 hands=tuple(str(x) for x in rng.choice(HANDS, size=n, p=hand_p)),
                 unit_sizes=tuple(sizes),
                 duration_s=duration_s,
+                heights=tuple(str(x) for x in rng.choice(HEIGHTS, size=n, p=height_p)),
+                distances=tuple(str(x) for x in rng.choice(DISTANCES, size=n)),
             )
         )
     return out
@@ -108,6 +111,12 @@ def test_a_planted_unit_size_difference_is_found() -> None:
 def test_a_planted_rate_difference_is_found() -> None:
     single, pair = _planted(rate_per_s=1.0)
     assert single > 0.9 and pair > 0.95
+
+
+def test_a_planted_gesture_space_difference_is_found() -> None:
+    # higher gestures: shoulder and chest instead of chest and abdomen
+    single, pair = _planted(height_p=(0.0, 0.1, 0.4, 0.4, 0.1, 0.0, 0.0))
+    assert single > 0.8 and pair > 0.9
 
 
 def test_bootstrap_interval_brackets_the_mean_and_repeats() -> None:

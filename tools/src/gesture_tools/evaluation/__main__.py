@@ -11,7 +11,7 @@ Run from the repository root (the texts are in `tests/data/evaluation`). Options
     --json PATH         also write the figures as JSON
     --tag-lexemes MODE  'pooled' (default) or 'paper' P(l|s) for the main run
     --theta-unit SRC    'fitted' (default: per speaker, on the build part) or 'paper' (1.5 s)
-    --motion-seeds N    seeds per text and speaker animated for the motion observer (default 2)
+    --motion-seeds N    seeds per text and speaker animated for the motion observer (default 4)
     --motion-fps N      frame rate of the motion observer's clips (default 15)
     --no-second-set     skip text set B (tests/data/evaluation/speech-b)
     --write-speech      regenerate both sets' speech from the .txt files and exit
@@ -67,7 +67,7 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("--no-second-set", action="store_true")
     parser.add_argument("--tag-lexemes", choices=("pooled", "paper"), default="pooled")
     parser.add_argument("--theta-unit", choices=("fitted", "paper"), default="fitted")
-    parser.add_argument("--motion-seeds", type=int, default=2)
+    parser.add_argument("--motion-seeds", type=int, default=4)
     parser.add_argument("--motion-fps", type=int, default=15)
     parser.add_argument("--write-speech", action="store_true")
     return parser

@@ -8,7 +8,10 @@ the profile's by the total-variation distance
 
 and the unit sizes also with Table I's row of the speaker. The gesture rate is gestures per
 minute of speech (all scripts' gestures over all their durations) against the profile's rate
-(§4.2, used by selection in §5.2.2).
+(§4.2, used by selection in §5.2.2). Gesture space: the heights of the gestures' start
+positions (Table III) against those of the profile's GestureDB samples, which unit planning
+draws from (§5.2.4). Rest poses: the units' retraction poses against the corpus units' (the
+profile's `retractions`; §5.2.4 chooses them by the gap to the next unit).
 """
 
 from __future__ import annotations
@@ -88,6 +91,12 @@ class Fidelity:
     """Share of LH, RH and 2H among the generated gestures."""
     profile_lexeme_shares: Mapping[str, float]
     profile_handedness_shares: Mapping[str, float]
+    height_tv: float | None = None
+    """Start-position heights against the profile's GestureDB samples' (None: no positions)."""
+    rest_pose_tv: float | None = None
+    """Retraction poses against the corpus units' (None: no units or no retractions)."""
+    rest_pose_shares: Mapping[str, float] | None = None
+    profile_rest_pose_shares: Mapping[str, float] | None = None
 
 
 def fidelity(
@@ -113,6 +122,10 @@ def fidelity(
     generated_sizes = unit_size_distribution(sizes)
     table_i = paper_results().unit_size_shares.get(profile.speaker)
     minutes = sum(durations_s) / 60.0
+    heights = distribution(h for s in speaker_scripts for h in s.heights)
+    profile_heights = distribution(g.start_position.height.value for g in profile.gesture_db)
+    rests = distribution(r for s in speaker_scripts for r in s.rest_poses)
+    profile_rests = distribution(r.pose.value for r in profile.retractions)
     return Fidelity(
         speaker=profile.speaker,
         scripts=len(speaker_scripts),
@@ -134,4 +147,10 @@ def fidelity(
         handedness_shares=generated_hands,
         profile_lexeme_shares=profile.lexeme_frequency,
         profile_handedness_shares=profile.handedness,
+        height_tv=total_variation(heights, profile_heights)
+        if heights and profile_heights
+        else None,
+        rest_pose_tv=total_variation(rests, profile_rests) if rests and profile_rests else None,
+        rest_pose_shares=rests or None,
+        profile_rest_pose_shares=profile_rests or None,
     )

@@ -62,6 +62,11 @@ def render(result: EvaluationResult) -> str:
         row("handedness (Fig. 9) vs own profile", [_num(f.handedness_tv) for f in figures]),
         row("g-unit sizes vs own profile", [_num(f.unit_size_tv) for f in figures]),
         row("g-unit sizes vs Table I", [_num(f.unit_size_tv_table_i) for f in figures]),
+        row(
+            "gesture space: start heights (Table III) vs GestureDB",
+            [_num(f.height_tv) for f in figures],
+        ),
+        row("rest poses (§5.2.4) vs the corpus's units", [_num(f.rest_pose_tv) for f in figures]),
         row("gesture rate per min, generated", [_num(f.gesture_rate_per_min, 1) for f in figures]),
         row(
             "gesture rate per min, profile",
@@ -165,23 +170,34 @@ def _variant_rows(result: EvaluationResult) -> list[str]:
     sets = {"A": len(result.texts), "B": len(result.second_texts)}
     lines = [
         "",
-        "Style changes, each added to the row above (script observer; TV to the profile's",
-        "lexemes and to Table I's unit sizes, per speaker "
-        + "/".join(speakers)
-        + "); text set A: the "
-        + f"{sets['A']} texts above, B: {sets['B']} texts written after A was frozen",
+        "Style changes, each added to the row above (script observer on the scripts, motion",
+        "observer on the clips; TV to the profile's lexemes and to Table I's unit sizes, per "
+        "speaker " + "/".join(speakers) + "); text set A: the "
+        f"{sets['A']} texts above, B: {sets['B']} texts written after A was frozen",
+        "                                                 script observer"
+        "                         motion observer",
         "  set  planner".ljust(42)
-        + "scripts  Test 1 [95 % CI]      Test 2 [95 % CI]      lexeme TV   unit TV",
+        + "scripts  Test 1 [95 % CI]   Test 2 [95 % CI]    clips  Test 1 [95 % CI]"
+        "   Test 2 [95 % CI]   lexeme TV  unit TV",
     ]
     for v in result.variants:
         r = v.study.recognition
         lex = "/".join(_num(f.lexeme_tv) for f in v.fidelity)
         unit = "/".join(_num(f.unit_size_tv_table_i) for f in v.fidelity)
+        if v.motion is None:
+            motion = f"{'—':>5}  {'—':<18} {'—':<18}"
+        else:
+            m = v.motion.figures
+            motion = (
+                f"{v.motion.tested_clips:>5}  {_num(m.recognition.single_accuracy)} "
+                f"{_interval(m.single_interval)}  {_num(m.recognition.pair_accuracy)} "
+                f"{_interval(m.pair_interval)}"
+            )
         lines.append(
             f"  {v.text_set:<4} {v.name}".ljust(42)
             + f"{v.scripts:>7}  {_num(r.single_accuracy)} {_interval(v.study.single_interval)}"
             + f"  {_num(r.pair_accuracy)} {_interval(v.study.pair_interval)}"
-            + f"  {lex:>9}  {unit:>8}"
+            + f"  {motion}  {lex:>9}  {unit:>8}"
         )
     return lines
 
@@ -206,4 +222,11 @@ def _distribution_rows(result: EvaluationResult) -> list[str]:
             for h in ("LH", "RH", "2H")
         ]
         lines.append(f"  {f.speaker} handedness: " + ", ".join(hands))
+        if f.rest_pose_shares is not None and f.profile_rest_pose_shares is not None:
+            generated, corpus = f.rest_pose_shares, f.profile_rest_pose_shares
+            rests = [
+                f"{pose} {100 * generated.get(pose, 0.0):.1f}/{100 * corpus.get(pose, 0.0):.1f}"
+                for pose in ("at-side", "clasped", "in-pockets")
+            ]
+            lines.append(f"  {f.speaker} rest poses: " + ", ".join(rests))
     return lines

@@ -77,7 +77,7 @@ class EvaluationConfig:
     """θ_unit of the main run: fitted per speaker on the build part, or the paper's 1.5 s."""
     second_speech_dir: Path | None = Path("tests/data/evaluation/speech-b")
     """The second, frozen text set (written after the first; never used for tuning)."""
-    motion_seeds: int = 2
+    motion_seeds: int = 4
     """Seeds per text and speaker whose scripts are animated for the motion observer."""
     motion_fps: int = 15
     """Frame rate of the motion observer's kinematic clips."""
@@ -106,6 +106,8 @@ class VariantFigures:
     scripts: int
     study: StudyFigures
     fidelity: tuple[Fidelity, ...]
+    motion: MotionStudy | None = None
+    """The motion observer on the clips of the first `motion_seeds` animatable seeds."""
 
 
 VARIANTS: tuple[tuple[str, Literal["paper", "pooled"], Literal["fitted", "paper"]], ...] = (
@@ -280,12 +282,28 @@ def _options(
     )
 
 
+def motion_figures(
+    generated: Sequence[GeneratedScript], splits: Sequence[SpeakerSplit], config: EvaluationConfig
+) -> MotionStudy | None:
+    """The motion observer's study of the clips of the first `motion_seeds` animatable seeds
+    per text and speaker (None when `motion_seeds` is 0)."""
+    if config.motion_seeds < 1:
+        return None
+    chosen = timing_scripts(generated, config.motion_seeds)
+    return motion_study(
+        {s.speaker: s.held_out for s in splits},
+        [(g.speaker, g.trial, g.script) for g in chosen],
+        config.motion_fps,
+    )
+
+
 def variant_figures(
     name: str,
     text_set: str,
     generated: Sequence[GeneratedScript],
     splits: Sequence[SpeakerSplit],
     options: GenerationOptions,
+    config: EvaluationConfig,
 ) -> VariantFigures:
     profiles = {s.speaker: s.profile for s in splits}
     _upper, figures = style_figures(generated, profiles)
@@ -297,6 +315,7 @@ def variant_figures(
         scripts=len(generated),
         study=script_study(splits, labelled(generated)),
         fidelity=figures,
+        motion=motion_figures(generated, splits, config),
     )
 
 
@@ -316,6 +335,7 @@ def run(
     study = script_study(splits, labelled(generated))
     recognition, figures = style_figures(generated, profiles)
     variants = []
+    motion: dict[str, MotionStudy] = {}
     for text_set, set_texts in (("A", texts), ("B", second)):
         for name, tag_lexemes, theta in VARIANTS:
             options = _options(config, tag_lexemes, theta)
@@ -327,21 +347,10 @@ def run(
                 if same
                 else generate_all(set_texts, profiles, analyzer, config.seeds, options)
             )
-            variants.append(variant_figures(name, text_set, scripts, splits, options))
-    motion: dict[str, MotionStudy] = {}
-    held_out = {s.speaker: s.held_out for s in splits}
-    for text_set, set_texts in (("A", texts), ("B", second)):
-        if not set_texts or config.motion_seeds < 1:
-            continue
-        scripts = (
-            generated
-            if text_set == "A"
-            else generate_all(set_texts, profiles, analyzer, config.seeds, main_options)
-        )
-        chosen = timing_scripts(scripts, config.motion_seeds)
-        motion[text_set] = motion_study(
-            held_out, [(g.speaker, g.trial, g.script) for g in chosen], config.motion_fps
-        )
+            figures_of = variant_figures(name, text_set, scripts, splits, options, config)
+            variants.append(figures_of)
+            if options == main_options and figures_of.motion is not None:
+                motion[text_set] = figures_of.motion
     summaries: tuple[TimingSummary, ...] = ()
     unavailable: dict[str, str] = {}
     if timing:

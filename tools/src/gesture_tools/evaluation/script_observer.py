@@ -2,13 +2,16 @@
 
 The automatic analog of §7.1's reviewers: it is trained on re-creations of held-out corpus
 material (`corpus_split`) and then names the speaker of novel-text scripts. It sees what a script
-shows: the lexeme sequence, the handedness sequence, the g-unit sizes and the gesture rate.
+shows: the lexeme sequence, the handedness sequence, the g-unit sizes, the gesture rate and the
+gesture space (height and hand-body distance of each gesture's start position, Table III).
 
     log L(script | observer) =   lexeme bigram + handedness bigram + Σ_u log P(size_u)
                                + log Poisson(n_gestures; rate · duration)
+                               + Σ_g log P(height_g) + Σ_g log P(distance_g)
 
 The first three factors are `style_model`'s interpolated tables, estimated here from counts in
-the training scripts; the rate is the training scripts' gestures per second.
+the training scripts; the rate is the training scripts' gestures per second; the two space
+factors are the training gestures' shares with SPACE_PSEUDO_COUNT added to every bucket.
 """
 
 from __future__ import annotations
@@ -19,6 +22,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from types import MappingProxyType
 
+from gesture_schemas.enums import Distance, Height
 from gesture_schemas.lexemes import lexeme_registry
 from gesture_schemas.profile import SEQUENCE_START
 from gesture_tools.evaluation.paper_results import UNIT_SIZE_BUCKETS, unit_size_bucket
@@ -31,6 +35,16 @@ from gesture_tools.evaluation.style_model import (
 
 MIN_RATE_PER_S = 1e-3
 """Floor of the learned rate, so that a speaker seen without gestures still scores finitely."""
+SPACE_PSEUDO_COUNT = 0.5
+"""Added to the count of every height and distance bucket (ours, as for the unit sizes)."""
+HEIGHTS = tuple(h.value for h in Height)
+DISTANCES = tuple(d.value for d in Distance)
+
+
+def _shares(values: Sequence[str], support: Sequence[str]) -> MappingProxyType[str, float]:
+    counts = Counter(values)
+    denominator = len(values) + SPACE_PSEUDO_COUNT * len(support)
+    return MappingProxyType({v: (counts[v] + SPACE_PSEUDO_COUNT) / denominator for v in support})
 
 
 def _bigram_counts(sequences: Sequence[Sequence[str]]) -> dict[str, dict[str, float]]:
@@ -52,6 +66,8 @@ class ScriptObserver:
     hands: InterpolatedBigram
     unit_size_probability: MappingProxyType[str, float]
     rate_per_s: float
+    height_probability: MappingProxyType[str, float]
+    distance_probability: MappingProxyType[str, float]
 
     @classmethod
     def learn(cls, training: Sequence[ScriptFeatures]) -> ScriptObserver:
@@ -81,6 +97,8 @@ class ScriptObserver:
                 }
             ),
             rate_per_s=max(gestures / duration_s if duration_s > 0 else 0.0, MIN_RATE_PER_S),
+            height_probability=_shares([h for f in training for h in f.heights], HEIGHTS),
+            distance_probability=_shares([d for f in training for d in f.distances], DISTANCES),
         )
 
     def log_likelihood(self, features: ScriptFeatures) -> float:
@@ -91,9 +109,13 @@ class ScriptObserver:
         mean = self.rate_per_s * features.duration_s
         n = features.gesture_count
         rate = n * math.log(mean) - mean - math.lgamma(n + 1) if mean > 0 else 0.0
+        space = sum(math.log(self.height_probability[h]) for h in features.heights) + sum(
+            math.log(self.distance_probability[d]) for d in features.distances
+        )
         return (
             self.lexemes.log_likelihood(features.lexemes)
             + self.hands.log_likelihood(features.hands)
             + sizes
             + rate
+            + space
         )

@@ -50,15 +50,31 @@ class ScriptFeatures:
     unit_sizes: tuple[int, ...]
     duration_s: float = 0.0
     """The script's duration (the observer's gesture rate; the profile model ignores it)."""
+    heights: tuple[str, ...] = ()
+    """Per gesture, the height of its start position (Table III; the observer's gesture space,
+    which the profile model ignores)."""
+    distances: tuple[str, ...] = ()
+    """Per gesture, the hand-body distance of its start position (Table III)."""
+    rest_poses: tuple[str, ...] = ()
+    """Per g-unit, the rest pose it retracts to (§5.2.4; fidelity only)."""
 
     @classmethod
     def of(cls, script: GestureScript) -> ScriptFeatures:
         gestures = script.gestures()
+        starts = [
+            g.stroke.start_position
+            if g.stroke is not None
+            else (g.hold.position if g.hold is not None else None)
+            for g in gestures
+        ]
         return cls(
             lexemes=tuple(g.lexeme for g in gestures),
             hands=tuple(g.handedness.value for g in gestures),
             unit_sizes=tuple(len(u.gestures) for u in script.units),
             duration_s=script.duration,
+            heights=tuple(p.height.value for p in starts if p is not None),
+            distances=tuple(p.distance.value for p in starts if p is not None),
+            rest_poses=tuple(u.retraction.pose.value for u in script.units),
         )
 
     @property
