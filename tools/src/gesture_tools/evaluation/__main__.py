@@ -139,6 +139,7 @@ def _jsonable(result: EvaluationResult) -> dict[str, Any]:
         "timing_unavailable": dict(result.timing_unavailable),
         "variants": [dataclasses.asdict(v) for v in result.variants],
         "motion": {k: dataclasses.asdict(m) for k, m in result.motion.items()},
+        "held_out_separation": [dataclasses.asdict(p) for p in result.separation],
         "second_texts": [t.name for t in result.second_texts],
         "unit_formation": {
             s.speaker: None

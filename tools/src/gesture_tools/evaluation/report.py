@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 
 from gesture_tools.evaluation.paper_results import paper_results
 from gesture_tools.evaluation.run import EvaluationResult
@@ -37,6 +38,7 @@ def render(result: EvaluationResult) -> str:
         f"'{config.tag_lexemes}', θ_unit '{config.theta_unit_source}'",
         "",
         *_study_rows(result),
+        *_separation_rows(result),
         *_variant_rows(result),
         "",
         "Upper bound, not a study: each script scored with the profiles that generated it",
@@ -159,6 +161,30 @@ def _study_rows(result: EvaluationResult) -> list[str]:
             + f"{_num(mr.pair_accuracy)}  {_interval(m.figures.pair_interval)}   "
             + f"{paper.side_by_side_recognition:.2f}",
         ]
+    return lines
+
+
+def _separation_rows(result: EvaluationResult) -> list[str]:
+    """What separates the held-out parts, and whether set A's scripts carry it."""
+    if not result.separation:
+        return []
+    speakers = list(result.separation[0].profile_to_own)
+    both = "/".join(speakers)
+    lines = [
+        "",
+        "What separates the speakers in the held-out parts, and whether set A's scripts carry it",
+        f"(TV; per speaker {both}; carried where generated -> own < generated -> other)",
+        "  property        between held-out  profile -> own  generated -> own  generated -> other",
+    ]
+
+    def cells(table: Mapping[str, float]) -> str:
+        return "/".join(_num(table[s]) for s in speakers)
+
+    for p in result.separation:
+        lines.append(
+            f"  {p.name:<16}{_num(p.between_held_out):>16}  {cells(p.profile_to_own):>14}"
+            f"  {cells(p.generated_to_own):>16}  {cells(p.generated_to_other):>18}"
+        )
     return lines
 
 

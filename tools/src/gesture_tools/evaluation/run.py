@@ -33,6 +33,7 @@ from gesture_schemas.script import GestureScript
 from gesture_tools.evaluation.animatable import is_animatable
 from gesture_tools.evaluation.errors import EvaluationError
 from gesture_tools.evaluation.fidelity import Fidelity, fidelity
+from gesture_tools.evaluation.held_out_separation import PropertySeparation, separation
 from gesture_tools.evaluation.motion_study import MotionStudy, motion_study
 from gesture_tools.evaluation.recognizability import (
     LabelledScript,
@@ -138,6 +139,8 @@ class EvaluationResult:
     second_texts: tuple[EvaluationText, ...] = ()
     motion: Mapping[str, MotionStudy] = field(default_factory=dict)
     """Text set -> the motion observer's study of the main run's clips."""
+    separation: tuple[PropertySeparation, ...] = ()
+    """What separates the speakers' held-out parts, and whether set A's scripts carry it."""
 
 
 def generate_all(
@@ -362,6 +365,14 @@ def run(
         speaker: sum(1 for g in generated if g.speaker == speaker and not is_animatable(g.script))
         for speaker in profiles
     }
+    separated = separation(
+        {s.speaker: [ScriptFeatures.of(x) for x in s.held_out] for s in splits},
+        profiles,
+        {
+            speaker: [ScriptFeatures.of(g.script) for g in generated if g.speaker == speaker]
+            for speaker in profiles
+        },
+    )
     return EvaluationResult(
         config,
         texts,
@@ -375,4 +386,5 @@ def run(
         tuple(variants),
         second,
         motion,
+        separated,
     )
