@@ -15,11 +15,11 @@ def _script(lexemes: str, hands: str) -> ScriptFeatures:
 
 def test_a_carried_difference_is_nearer_its_own_speaker() -> None:
     profile = synthetic_profile()
-    held = {"a": [_script("Cup Cup Cup Beat", "RH RH RH RH")], "b": [_script("Beat", "LH")]}
+    held = {"a": [_script("Cup Cup Cup Beat", "RH RH RH RH")], "b": [_script("Beat Beat", "LH LH")]}
     made = {"a": [_script("Cup Beat", "RH LH")], "b": [_script("Beat Beat", "LH LH")]}
     rows = {r.name: r for r in separation(held, {"a": profile, "b": profile}, made)}
     # no gesture space and no rest poses in these features: those rows are left out
-    assert set(rows) == {"lexemes", "handedness"}
+    assert set(rows) == {"lexemes", "handedness", "hand kept"}
     lexemes = rows["lexemes"]
     assert lexemes.between_held_out == pytest.approx(0.75)
     assert lexemes.generated_to_own == pytest.approx({"a": 0.25, "b": 0.0})
@@ -29,6 +29,9 @@ def test_a_carried_difference_is_nearer_its_own_speaker() -> None:
     assert hands.generated_to_own["a"] == pytest.approx(0.5)
     assert hands.generated_to_other["a"] == pytest.approx(0.5)
     assert set(lexemes.profile_to_own) == {"a", "b"}
+    # a: RH RH RH RH keeps the hand 3 of 3 times; generated RH LH changes it once of once
+    kept = rows["hand kept"]
+    assert kept.generated_to_own["a"] == pytest.approx(1.0)
 
 
 def test_one_speaker_is_refused() -> None:

@@ -1,7 +1,8 @@
 """What separates the speakers where the observers learn them, and whether generation carries it.
 
-Per property a script shows (lexemes, handedness, start heights, rest poses), total-variation
-distances (`fidelity.total_variation`) between pooled distributions:
+Per property a script shows (lexemes, handedness, whether a gesture keeps the previous one's
+hand(s), start heights, rest poses), total-variation distances (`fidelity.total_variation`)
+between pooled distributions:
 
     between held-out    the speakers' held-out re-creations, one against the other: what an
                         observer can learn to tell apart at most
@@ -17,6 +18,7 @@ held-out part does not separate, or one the generator does not carry).
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
@@ -39,9 +41,26 @@ class PropertySeparation:
 _Values = Callable[[ScriptFeatures], Sequence[str]]
 _ProfileShares = Callable[[GestureProfile], Mapping[str, float]]
 
+
+def _hand_kept(features: ScriptFeatures) -> tuple[str, ...]:
+    """Per pair of consecutive gestures, 'kept' if the second uses the same hand(s), else
+    'changed'."""
+    h = features.hands
+    return tuple("kept" if a == b else "changed" for a, b in itertools.pairwise(h))
+
+
+def _profile_hand_kept(profile: GestureProfile) -> dict[str, float]:
+    """Σ_h P̂(h) P̂(h | h): the profile's share of consecutive gestures with the same hand(s)."""
+    kept = sum(
+        p * profile.handedness_bigram.get(h, {}).get(h, 0.0) for h, p in profile.handedness.items()
+    )
+    return {"kept": kept, "changed": 1.0 - kept}
+
+
 PROPERTIES: tuple[tuple[str, _Values, _ProfileShares], ...] = (
     ("lexemes", lambda f: f.lexemes, lambda p: p.lexeme_frequency),
     ("handedness", lambda f: f.hands, lambda p: p.handedness),
+    ("hand kept", _hand_kept, _profile_hand_kept),
     (
         "start heights",
         lambda f: f.heights,

@@ -52,6 +52,8 @@ from nova.planner.options import GenerationOptions
 from nova.speech import SpeechAnalyzer
 
 MODES = ("kinematic", "dynamic")
+Hands = Literal["paper", "bayes"]
+"""Handedness combination (`GenerationOptions.handedness_combination`)."""
 CLIP_TIMEOUT_S = 600.0
 TIMING_CHARACTER = "default"
 """Every timing clip uses the default character, so that speakers differ only in the script."""
@@ -76,6 +78,8 @@ class EvaluationConfig:
     """The planner's tag-lexeme estimate of the main run (`nova.planner.tag_lexemes`)."""
     theta_unit_source: Literal["fitted", "paper"] = "fitted"
     """θ_unit of the main run: fitted per speaker on the build part, or the paper's 1.5 s."""
+    handedness_combination: Hands = "paper"
+    """Handedness of the main run: §5.2.2's mixture, or "bayes" (`nova.planner.handedness`)."""
     second_speech_dir: Path | None = Path("tests/data/evaluation/speech-b")
     """The second, frozen text set (written after the first; never used for tuning)."""
     motion_seeds: int = 4
@@ -111,10 +115,11 @@ class VariantFigures:
     """The motion observer on the clips of the first `motion_seeds` animatable seeds."""
 
 
-VARIANTS: tuple[tuple[str, Literal["paper", "pooled"], Literal["fitted", "paper"]], ...] = (
-    ("paper (P̂(l|s), θ_unit 1.5 s)", "paper", "paper"),
-    ("+ pooled P(l|s)", "pooled", "paper"),
-    ("+ fitted θ_unit", "pooled", "fitted"),
+VARIANTS: tuple[tuple[str, Literal["paper", "pooled"], Literal["fitted", "paper"], Hands], ...] = (
+    ("paper (P̂(l|s), θ_unit 1.5 s)", "paper", "paper", "paper"),
+    ("+ pooled P(l|s)", "pooled", "paper", "paper"),
+    ("+ fitted θ_unit", "pooled", "fitted", "paper"),
+    ("+ hands as evidence", "pooled", "fitted", "bayes"),
 )
 """The style changes, each added to the one before (before/after rows of the report)."""
 
@@ -279,9 +284,13 @@ def _options(
     config: EvaluationConfig,
     tag_lexemes: Literal["paper", "pooled"],
     theta: Literal["fitted", "paper"],
+    hands: Hands = "paper",
 ) -> GenerationOptions:
     return GenerationOptions(
-        selection=config.selection, tag_lexemes=tag_lexemes, theta_unit_source=theta
+        selection=config.selection,
+        tag_lexemes=tag_lexemes,
+        theta_unit_source=theta,
+        handedness_combination=hands,
     )
 
 
@@ -331,7 +340,9 @@ def run(
     """The whole evaluation (module docstring)."""
     texts = load_texts(config.speech_dir)
     second = load_texts(config.second_speech_dir) if config.second_speech_dir else ()
-    main_options = _options(config, config.tag_lexemes, config.theta_unit_source)
+    main_options = _options(
+        config, config.tag_lexemes, config.theta_unit_source, config.handedness_combination
+    )
     splits = split_speakers(config.speakers, analyzer, fit_options=main_options)
     profiles = {s.speaker: s.profile for s in splits}
     generated = generate_all(texts, profiles, analyzer, config.seeds, main_options)
@@ -340,8 +351,8 @@ def run(
     variants = []
     motion: dict[str, MotionStudy] = {}
     for text_set, set_texts in (("A", texts), ("B", second)):
-        for name, tag_lexemes, theta in VARIANTS:
-            options = _options(config, tag_lexemes, theta)
+        for name, tag_lexemes, theta, hands in VARIANTS:
+            options = _options(config, tag_lexemes, theta, hands)
             if not set_texts:
                 continue
             same = text_set == "A" and options == main_options

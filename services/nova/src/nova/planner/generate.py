@@ -82,7 +82,7 @@ def specify(
         options.handedness_prior_weight,
         options.handedness_bigram_weight,
     )
-    hands = assign_handedness(lexemes, profile, weights, rng)
+    hands = assign_handedness(lexemes, profile, weights, rng, options.handedness_combination)
     shapes = economical_handshapes(lexemes, lexicon)
     return tuple(
         SpecifiedFrame(frame, hand, shape)

@@ -10,12 +10,23 @@ With the paper's weights the factor of gesture i is
 (h_{-1} = '^', the profile's start row; without one P̂(h) stands in), and the sequence
 maximizing the product is found exactly by Viterbi over the three states. Missing table
 entries are 0. Ties go to the state listed first in `HANDS`.
+
+With `combination="bayes"` (beyond the paper) the factor combines the two conditionals as
+evidence about h_i instead of mixing them,
+
+    P̄(h_i | h_{i-1}, g_i) ∝ P̂(h_i | h_{i-1}) · P̂(h_i | g_i) / P̂(h_i)
+
+(the lexeme and the previous hand independent given h_i; each table floored at
+`BAYES_FLOOR` so that no hand is ruled out by a missing count). The paper's mixture gives the
+bigram a weight of 0.3, so a speaker's habit of keeping the same hand(s) from one gesture to
+the next is diluted (the "hand kept" row of `make eval`'s held-out separation table).
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Final, Literal
 
 import numpy as np
 import numpy.typing as npt
@@ -28,6 +39,9 @@ HANDS: tuple[Handedness, ...] = (Handedness.LH, Handedness.RH, Handedness.BOTH)
 """State order of the handedness model."""
 
 FloatArray = npt.NDArray[np.float64]
+Combination = Literal["paper", "bayes"]
+BAYES_FLOOR: Final = 1e-3
+"""Smallest probability a table entry gets under `combination="bayes"` (ours)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -39,7 +53,8 @@ class HandednessModel:
         p_prior: (3,) P̂(h).
         p_start: (3,) P̂(h|^).
         p_bigram: (3, 3) P̂(h_i = column | h_{i-1} = row).
-        weights: (lexeme, prior, bigram) weights.
+        weights: (lexeme, prior, bigram) weights (the paper's mixture only).
+        combination: "paper" (the weighted mixture) or "bayes" (module docstring).
     """
 
     p_given_lexeme: FloatArray
@@ -47,9 +62,17 @@ class HandednessModel:
     p_start: FloatArray
     p_bigram: FloatArray
     weights: tuple[float, float, float]
+    combination: Combination = "paper"
 
     def factors(self) -> tuple[FloatArray, FloatArray]:
         """(first (3,), rest (n, 3, 3)): factor of h_0, and of h_i = column after h_{i-1} = row."""
+        if self.combination == "bayes":
+            lexeme = np.maximum(self.p_given_lexeme, BAYES_FLOOR)
+            evidence = lexeme / np.maximum(self.p_prior, BAYES_FLOOR)[None, :]  # (n, 3)
+            first = np.maximum(self.p_start, BAYES_FLOOR) * evidence[0]
+            rest = np.maximum(self.p_bigram, BAYES_FLOOR)[None, :, :] * evidence[:, None, :]
+            # normalized per condition: a proper P(h_i | h_{i-1}, g_i)
+            return first / first.sum(), rest / rest.sum(axis=2, keepdims=True)
         w_lex, w_prior, w_bigram = self.weights
         unary = w_lex * self.p_given_lexeme + w_prior * self.p_prior[None, :]
         first = unary[0] + w_bigram * self.p_start
@@ -71,7 +94,10 @@ def _row(table: dict[str, float] | None) -> FloatArray:
 
 
 def handedness_model(
-    lexemes: Sequence[str], profile: GestureProfile, weights: tuple[float, float, float]
+    lexemes: Sequence[str],
+    profile: GestureProfile,
+    weights: tuple[float, float, float],
+    combination: Combination = "paper",
 ) -> HandednessModel:
     """The §5.2.2 handedness terms for gestures of `lexemes` under `profile`."""
     prior = _row(profile.handedness)
@@ -87,6 +113,7 @@ def handedness_model(
             [_row(profile.handedness_bigram.get(h.value)) for h in HANDS], dtype=np.float64
         ),
         weights=weights,
+        combination=combination,
     )
 
 
@@ -137,6 +164,7 @@ def assign_handedness(
     profile: GestureProfile,
     weights: tuple[float, float, float],
     rng: np.random.Generator | None = None,
+    combination: Combination = "paper",
 ) -> tuple[HandednessChoice, ...]:
     """The handedness of each gesture with the terms that scored it.
 
@@ -145,7 +173,7 @@ def assign_handedness(
     """
     if not lexemes:
         return ()
-    model = handedness_model(lexemes, profile, weights)
+    model = handedness_model(lexemes, profile, weights, combination)
     states = viterbi(model) if rng is None else sample_states(model, rng)
     first, rest = model.factors()
     choices: list[HandednessChoice] = []

@@ -70,6 +70,16 @@ class GenerationOptions(BaseModel):
         allow_inf_nan=False,
         description="§5.2.2: weight of P̂(h_i|h_{i-1}).",
     )
+    handedness_combination: Literal["paper", "bayes"] = Field(
+        default="paper",
+        description=(
+            "'paper': §5.2.2's weighted mixture of P̂(h|g), P̂(h) and P̂(h_i|h_{i-1}) (the three "
+            "weights above). 'bayes' (beyond the paper): the two conditionals combined as "
+            "evidence, P(h_i|h_{i-1}, g_i) ∝ P̂(h_i|h_{i-1}) P̂(h_i|g_i) / P̂(h_i), which keeps a "
+            "speaker's habit of staying with the same hand(s); the weights are not used "
+            "(nova.planner.handedness)."
+        ),
+    )
     lexemes: Literal["animated", "all"] = Field(
         default="animated",
         description=(
