@@ -21,14 +21,14 @@ import httpx
 import pytest
 import yaml
 from fastapi import FastAPI
-from pydantic import AliasChoices
-from pydantic_settings import BaseSettings
 
 from animator.settings import AnimatorSettings
 from nova.jobs.settings import JobSettings
 from nova.settings import NovaSettings
 from service_common import launcher
 from service_common.settings import ServiceSettings
+
+from .settings_env import env_names
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 HEALTH_URL = re.compile(r"http://127\.0\.0\.1:(\d+)(/[\w/]*)")
@@ -69,21 +69,6 @@ def compose() -> dict[str, Any]:
 @pytest.fixture
 def anyio_backend() -> str:
     return "asyncio"
-
-
-def env_names(settings: type[BaseSettings]) -> set[str]:
-    """Every environment variable the settings class reads."""
-    prefix = str(settings.model_config.get("env_prefix", ""))
-    names: set[str] = set()
-    for name, field in settings.model_fields.items():
-        alias = field.validation_alias
-        if isinstance(alias, AliasChoices):
-            names.update(choice.upper() for choice in alias.choices if isinstance(choice, str))
-        elif isinstance(alias, str):
-            names.add(alias.upper())
-        else:
-            names.add(f"{prefix}{name}".upper())
-    return names
 
 
 def settings_from(

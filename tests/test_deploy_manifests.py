@@ -20,12 +20,12 @@ from urllib.parse import urlsplit
 import kubernetes_validate
 import pytest
 import yaml
-from pydantic import AliasChoices
-from pydantic_settings import BaseSettings
 
 from animator.settings import AnimatorSettings
 from nova.jobs.settings import JobSettings
 from nova.settings import NovaSettings
+
+from .settings_env import env_names
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 K8S = REPO_ROOT / "deploy" / "k8s"
@@ -138,20 +138,6 @@ def test_services_route_to_the_ports_the_containers_serve(rendered: list[dict[st
         named_ports = {port["name"]: port["containerPort"] for port in container["ports"]}
         for port in service["spec"]["ports"]:
             assert port["targetPort"] in named_ports, (name, port)
-
-
-def env_names(settings: type[BaseSettings]) -> set[str]:
-    prefix = str(settings.model_config.get("env_prefix", ""))
-    names: set[str] = set()
-    for name, field in settings.model_fields.items():
-        alias = field.validation_alias
-        if isinstance(alias, AliasChoices):
-            names.update(choice.upper() for choice in alias.choices if isinstance(choice, str))
-        elif isinstance(alias, str):
-            names.add(alias.upper())
-        else:
-            names.add(f"{prefix}{name}".upper())
-    return names
 
 
 def test_every_setting_named_is_one_the_services_read(rendered: list[dict[str, Any]]) -> None:
