@@ -7,11 +7,12 @@ Modules, one idea each:
     texts            the novel texts (tests/data/evaluation; set B in texts-b, frozen)
     corpus_split     a demo corpus split into a build part and a held-out part
     study            §7.1's study: build-part profiles, observer learned from held-out scripts
-    script_observer  a speaker learned from scripts: lexemes, handedness, unit sizes, rate
+    script_observer  a speaker learned from scripts: lexemes, hands, unit sizes, rate, space
     motion_features  what an onlooker sees of a clip: wrists' space, amplitude, hands, rate, rest
     motion_observer  a speaker learned from clips' motion features (per-feature Gaussians)
     motion_study     the study by the motion observer (kinematic clips from the animator core)
     lexeme_mix       the lexeme mix traced through the planner's stages (a diagnosis)
+    held_out_separation  what separates the speakers' held-out parts; carried by generation?
     bootstrap        seeded percentile bootstrap interval of an accuracy
     style_model      log L(script | profile): the upper-bound classifier
     recognizability  §7.1's Test 1 (one script) and Test 2 (side by side) by either scorer
