@@ -11,6 +11,7 @@ import argparse
 import json
 import sys
 import tempfile
+import time
 from collections.abc import Callable, Sequence
 from dataclasses import asdict
 from pathlib import Path
@@ -44,11 +45,15 @@ def _parser() -> argparse.ArgumentParser:
 def _guarded(label: str, measure: Callable[[int], list[Row]], repeats: int) -> list[Row]:
     """`measure(repeats)`, or one Missing row saying how a component failed: one broken part
     of the build must not hide the other figures."""
+    started_s = time.perf_counter()
     try:
         return measure(repeats)
     except Exception as error:  # any failure of the measured code is reported, not raised
         first_line = (str(error).splitlines() or [""])[0][:240]
         return [Missing(label, f"failed: {type(error).__name__}: {first_line}")]
+    finally:
+        # Progress on stderr: a full run takes minutes, and this says where they went.
+        print(f"bench: {label}: {time.perf_counter() - started_s:.1f} s", file=sys.stderr)
 
 
 def _http_rows(requests: int, clicks: int) -> list[Row]:

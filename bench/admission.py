@@ -33,6 +33,10 @@ LOAD_S = 10.0
 CLIENTS = 64
 RENDER_CLIENTS = 48
 RATIO_TARGET = 3.0
+# A smoke run (`--smoke`, for the test that checks the table prints) only has to exercise the
+# code: a few clients, so that the suite does not wait for dozens of renders to drain.
+SMOKE_CLIENTS = 4
+SMOKE_RENDER_CLIENTS = 2
 SPEECH = {
     "format": "markup",
     "language": "en",
@@ -114,11 +118,13 @@ def admission_figures(nova_url: str, animator_url: str, smoke: bool) -> list[Row
         script = client.post(
             nova_url + "/v1/scripts", json={k: v for k, v in body.items() if k != "animation"}
         ).json()
-    accepted = asyncio.run(_load(url, body, CLIENTS, 2.0 if smoke else LOAD_S))
+    clients = SMOKE_CLIENTS if smoke else CLIENTS
+    render_clients = SMOKE_RENDER_CLIENTS if smoke else RENDER_CLIENTS
+    accepted = asyncio.run(_load(url, body, clients, 1.0 if smoke else LOAD_S))
     rows: list[Row] = [
         Figure(
             "admission_p99_64c_over_1c",
-            f"/v1/animate p99 of accepted requests, {CLIENTS} clients over 1 client "
+            f"/v1/animate p99 of accepted requests, {clients} clients over 1 client "
             f"({len(accepted)} accepted)",
             float(np.percentile(accepted, 99)) / float(np.percentile(single, 99)),
             "×",
@@ -132,18 +138,18 @@ def admission_figures(nova_url: str, animator_url: str, smoke: bool) -> list[Row
         stop = threading.Event()
 
         def renders() -> None:
-            asyncio.run(_load(clips, mp4, RENDER_CLIENTS, 4.0 if smoke else 20.0))
+            asyncio.run(_load(clips, mp4, render_clients, 2.0 if smoke else 20.0))
             stop.set()
 
         thread = threading.Thread(target=renders, daemon=True)
         thread.start()
-        time.sleep(2.0)  # the renders are running and queued
+        time.sleep(0.5 if smoke else 2.0)  # the renders are running and queued
         loaded = [_timed(client, clips, glb) for _ in range(3 if smoke else 10)]
         thread.join()
     rows.append(
         Figure(
             "admission_glb_under_48_mp4_over_alone",
-            f".glb median latency while {RENDER_CLIENTS} clients post mp4s, over alone",
+            f".glb median latency while {render_clients} clients post mp4s, over alone",
             float(np.median(loaded)) / alone,
             "×",
             target=RATIO_TARGET,
