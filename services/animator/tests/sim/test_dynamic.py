@@ -19,7 +19,6 @@ from gesture_tools.sim.report import (
     angle_rms_deg_by_part,
     foot_drift_m,
     movement_end_errors_s,
-    stroke_end_times_s,
 )
 from gesture_tools.synthetic.scripts import dense_script
 from service_common.domain_errors import DomainError
@@ -65,35 +64,43 @@ def test_realization_is_deterministic(appendix_script: GestureScript) -> None:
     assert runs[0].root_position_w.tobytes() == runs[1].root_position_w.tobytes()
 
 
-def _stroke_errors(script: GestureScript) -> tuple[np.ndarray, np.ndarray]:
-    """Per gesture: (dynamic − script, dynamic − kinematic) stroke arrival times, seconds."""
+def _stroke_errors(script: GestureScript) -> tuple[np.ndarray, np.ndarray, int]:
+    """(dynamic, kinematic) signed stroke-end errors, seconds, measured as issue 14 asks (the
+    wrist-speed minima of NOVA's evaluation, `report.movement_end_errors_s`), and how many
+    stroke ends the script has."""
     character = load_character("jl")
     kinematic = plan_tracks(script, character, seed=1).sample(100)
     result = simulate_tracks(plan_dynamic(script, character, seed=1, max_duration_s=60.0),
                              character_sim("jl"), 100)  # fmt: skip
-    kin = stroke_end_times_s(kinematic, kinematic, script)
-    dyn = stroke_end_times_s(result.motion, kinematic, script)
-    assert all(m is not None for _, m in kin + dyn), "a stroke never reached its end target"
-    vs_script = np.array([m - s for s, m in dyn])  # type: ignore[operator]
-    vs_kinematic = np.array([d[1] - k[1] for d, k in zip(dyn, kin, strict=True)])  # type: ignore[operator]
-    return vs_script, vs_kinematic
+    scripted = sum(1 + len(g.stroke.after_stroke_ends) for g in script.gestures() if g.stroke)
+    return (
+        movement_end_errors_s(result.motion, script),
+        movement_end_errors_s(kinematic, script),
+        scripted,
+    )
 
 
 def test_short_strokes_end_on_time(build_script: ScriptBuilder) -> None:
-    """The lag-matched compensation (poses earlier by the arms' k_d / k_p) against the PD
-    lag: the wrist arrives at each stroke's end target within 80 ms (median) of when the
-    script says, measured the same way in the kinematic clip."""
-    vs_script, vs_kinematic = _stroke_errors(build_script([0.2, 0.25, 0.3]))
-    assert np.median(np.abs(vs_kinematic)) <= STROKE_END_LIMIT_S
-    assert np.median(np.abs(vs_script)) <= STROKE_END_LIMIT_S
+    """The lag compensation against the PD lag (`animator.sim.lead_warp`): each of these short
+    strokes (0.2-0.3 s, a hold or the retraction after each) comes to rest within 60 ms
+    (median) and 120 ms (each) of when the script says, every one found.
+
+    (This test used to time the wrist's first entry into a band around the end target; the
+    lead of a stroke before a stop brings the underdamped wrist into that band 70-180 ms early
+    so that it comes to rest on time, and issue 14 measures the rest.)"""
+    dynamic, kinematic, scripted = _stroke_errors(build_script([0.2, 0.25, 0.3]))
+    assert dynamic.size == kinematic.size == scripted
+    assert np.median(np.abs(dynamic)) <= 0.060
+    assert np.all(np.abs(dynamic) <= 0.120)
 
 
 def test_long_strokes_end_on_time(appendix_script: GestureScript) -> None:
-    """The appendix's strokes last up to 0.69 s; with the lag-matched lead they keep their
-    durations, so the wrist arrives when the kinematic clip's does (§6.6's shortening by
-    0.3 s made them arrive ~0.3 s early)."""
-    _, vs_kinematic = _stroke_errors(appendix_script)
-    assert np.median(np.abs(vs_kinematic)) <= STROKE_END_LIMIT_S
+    """The appendix's strokes last up to 0.69 s; with the lag compensation they keep their
+    durations and come to rest within 60 ms (median) of the script, as the kinematic clip's
+    do (§6.6's shortening by 0.3 s made them arrive ~0.3 s early)."""
+    dynamic, kinematic, scripted = _stroke_errors(appendix_script)
+    assert dynamic.size == kinematic.size == scripted
+    assert np.median(np.abs(dynamic)) <= 0.060
 
 
 def _generated_like_scripts() -> list[GestureScript]:

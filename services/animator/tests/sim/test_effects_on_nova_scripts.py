@@ -31,11 +31,11 @@ def test_arms_dropped_to_the_side_swing_past_rest_where_the_kinematic_arm_stops_
     assert np.median([d.overshoot_m for d in kinematic]) < 0.002
     # ...and the swing dies down: where the rest lasts 2 s, by its end the wrist moves less
     # than half as far as it first swung past rest (a pendulum period is about a second) in
-    # most of them (at the low working tension the relaxed arm is softer and some swings
-    # outlast 2 s: 4 of the 6 here, 45 of 65 over the evaluation texts)
+    # three quarters of them (at the low working tension the relaxed arm is softer and some
+    # swings outlast 2 s: 5 of the 6 here, 52 of 62 drops settle over the evaluation texts)
     long_rests = [d for d in drops if d.rest_end_s - d.retraction_s >= 2.0]
     assert len(long_rests) >= 3
-    assert sum(d.settled for d in long_rests) >= 0.6 * len(long_rests)
+    assert sum(d.settled for d in long_rests) >= 0.75 * len(long_rests)
 
 
 def test_stroke_ends_overshoot_at_the_elbow(
@@ -43,8 +43,8 @@ def test_stroke_ends_overshoot_at_the_elbow(
 ) -> None:
     """Table X: 'small oscillations/overshoot at the end of movements'; §6.6's tuning target
     is a two-degree elbow overshoot of the prototypical movement at the working tension. NOVA's
-    strokes are gentler than the prototype: over all 24 evaluation scripts the median is 1.0°
-    (`effects_report`), on these two 0.7°, so this test asks for at least 0.5°."""
+    strokes are gentler than the prototype: over all 24 evaluation scripts the median is 0.93°
+    (`effects_report`), on these two 0.64°, so this test asks for at least 0.5°."""
     assert len(measured.elbow_dynamic_deg) >= 8
     assert 0.5 <= np.median(measured.elbow_dynamic_deg) <= 3.0
     assert np.median(measured.elbow_kinematic_deg) < 0.1

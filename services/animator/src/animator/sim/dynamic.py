@@ -7,12 +7,12 @@
    tension is shortened by §6.6's rule (`arm_reach`, `animator.planning.phase_reach`); its lead is
    per DOF, applied in step 2. Which one is the default, and why: `DEFAULT_COMPENSATION`;
 2. the tracks are sampled (50 Hz, at the 50 Hz control instants): main and offset parts of
-   every DOF (Table IX), for "lag" each DOF's curve `LAG_LEAD_GAIN` times its own PD lag
-   k_d / k_p earlier (`dof_lag_lead_s`); the tension per DOF and phase (preparations and holds
-   at the working tension, strokes at the lexicon's level of it, Table VI "tension changes"),
-   times the request's working-tension factor (`animator.sim.working_tension`); and where the
-   arms and hands relax (wherever no gesture of their side is under way: retractions and
-   rests, `animator.sim.relaxation`);
+   every DOF (Table IX), for "lag" each DOF's curve led by multiples of its own PD lag
+   k_d / k_p, per phase (`dof_lag_lead_s`, `animator.sim.lead_warp`); the tension per DOF
+   and phase (preparations and holds at the working tension, strokes at the lexicon's level
+   of it, Table VI "tension changes"), times the request's working-tension factor
+   (`animator.sim.working_tension`); and where the arms and hands relax (wherever no gesture
+   of their side is under way: retractions and rests, `animator.sim.relaxation`);
 3. `animator.sim.schedule` turns them into set points, kp and kv; `animator.sim.simulate`
    steps MuJoCo and guards it;
 4. the simulated hinge angles and root pose are resampled to the requested fps (the same frame
@@ -43,6 +43,7 @@ from animator.sim.characters import CharacterSim, character_sim
 from animator.sim.errors import ClipTooLongError, SimulationError, TrackShapeError
 from animator.sim.gain_table import DEFAULT_GAIN_SET, LAG_PARTS, GainSet, GainTable
 from animator.sim.inertia_weighting import closed_chain_dofs
+from animator.sim.lead_warp import warped_times_s
 from animator.sim.model import SimModel
 from animator.sim.relaxation import blend_times_s, relaxed_gains, rest_relaxation
 from animator.sim.simulate import STEPS_PER_CONTROL, Trajectory, simulate_targets
@@ -115,14 +116,22 @@ def control_rate_hz(model: SimModel, steps_per_control: int = STEPS_PER_CONTROL)
     return round(rate)
 
 
-LAG_LEAD_GAIN: Final = 1.6
-"""The "lag" compensation leads each DOF by this many times its PD lag k_d / k_p. k_d / k_p is
-the lag behind a set point moving at constant speed; a stroke accelerates and stops, and the
-underdamped arm comes to rest (the wrist-speed minimum the timing is measured by) later than
-it crosses its target. Measured on NOVA's scripts for half the evaluation texts (the
-effects report's tally, the earlier tables at 0.6 and 0.5 of their stiffness): with gain 1 the
-simulated stroke ends came a signed median 20-25 ms late (main strokes ~40 ms), with 1.6
-10 ms late."""
+LAG_LEAD_GAIN: Final = 1.1
+"""The "lag" compensation leads each DOF by this many times its PD lag k_d / k_p (the lag
+behind a set point moving at constant speed) through a gesture and at stroke ends that turn
+at once into the next movement (the arm rounds such a corner about one lag behind the set
+point). Per phase (`animator.sim.lead_warp`), with the next two; chosen on NOVA's scripts for
+the evaluation texts, both speakers (`gesture_tools.sim.effects_report`; one constant lead of
+1.6 lags gave a median 68 ms, p90 237 ms there; README "Kinematic and dynamic")."""
+STOP_LEAD_GAIN: Final = 3.2
+"""Lead, in PD lags, of a last stroke end that a stop follows (a hold or the retraction): the
+underdamped arm comes to rest at the top of its overshoot, well after it crosses the target
+(with 2.4 lags such stroke ends were still a signed median 15-30 ms late)."""
+REST_LEAD_GAIN: Final = 0.4
+"""Lead, in PD lags, of the end of a gesture that a stop follows, i.e. of the retraction's
+start: with no lead the wrist-speed minimum of a stroke that the retraction follows at once
+came a signed median 30 ms late, whatever the stroke's lead (the minimum is where the
+retraction takes the settling arm away)."""
 
 
 def dof_lag_lead_s(gains: GainTable, tension_factor: float = 1.0) -> FloatArray:
@@ -148,9 +157,10 @@ def targets_from_tracks(
     interpolated linearly to the control midpoints; tension levels are taken at the nearest
     earlier sample and multiplied by `tension_factor` (the working tension, all DOFs but the
     legs). Arms and hands relax wherever no gesture of their side is under way
-    (`animator.sim.relaxation`). `lead_s` (D,), if given, leads each DOF's desired angle by
-    its own time (the "lag" compensation, `dof_lag_lead_s`); tension and relaxation then lead
-    by the arms' lag, the root not at all.
+    (`animator.sim.relaxation`). `lead_s` (D,), if given, is each DOF's corner lead (the
+    "lag" compensation, `dof_lag_lead_s`): every DOF's desired angle, tension level and
+    relaxation are taken at its warped instants (`animator.sim.lead_warp`, leads at stops
+    and rests in proportion, `STOP_LEAD_GAIN`, `REST_LEAD_GAIN`); the root is not led.
     """
     sample_hz = TRACK_SAMPLE_HZ
     desired = tracks.desired_angles(sample_hz)
@@ -171,13 +181,32 @@ def targets_from_tracks(
     def at_midpoints(values: FloatArray) -> FloatArray:
         return np.asarray((1.0 - w) * values[left] + w * values[right], dtype=np.float64)
 
+    skeleton = tracks.character.skeleton
+    active = [(t.start_s, t.end_s, t.dof_indices) for t in tracks.tension_spans]
+    # relaxation in planned time, at the samples: led like the angles below
+    relaxed_planned = (
+        rest_relaxation(
+            desired.times_s, active, len(skeleton.dofs), blend_times_s(skeleton, gains.spec)
+        )
+        * relaxed_gains(skeleton, gains.spec).relaxable
+    )
+    levels_planned = tracks.tension(sample_hz)  # (samples, D) Tension values
     if lead_s is None:
         main_rad, offset_rad = at_midpoints(desired.main_rad), at_midpoints(desired.offset_rad)
-        level_at = left
-        arm_lead_s = 0.0
+        relaxed = at_midpoints(relaxed_planned)
+        levels = levels_planned[left]
     else:
-        # every DOF's column sampled at its own led instants: (N, D) indices and weights
-        dl, dr, dw = positions(times[:, None] + lead_s[None, :])
+        # every DOF's column sampled at its own warped instants (`animator.sim.lead_warp`):
+        # (N, D) indices and weights
+        dl, dr, dw = positions(
+            warped_times_s(
+                times,
+                active,
+                lead_s,
+                lead_s * (STOP_LEAD_GAIN / LAG_LEAD_GAIN),
+                lead_s * (REST_LEAD_GAIN / LAG_LEAD_GAIN),
+            )
+        )
 
         def led(values: FloatArray) -> FloatArray:
             a = np.take_along_axis(values, dl, axis=0)
@@ -185,25 +214,16 @@ def targets_from_tracks(
             return np.asarray((1.0 - dw) * a + dw * b, dtype=np.float64)
 
         main_rad, offset_rad = led(desired.main_rad), led(desired.offset_rad)
-        arm_lead_s = LAG_LEAD_GAIN * gains.tracking_lag_s(tension_scale=tension_factor)
-        level_at = positions(times + arm_lead_s)[0]
+        relaxed = led(relaxed_planned)
+        levels = np.take_along_axis(levels_planned, dl, axis=0)
 
     root_a = desired.root_rotation_w[left]
     root_b = desired.root_rotation_w[right]
     root_b = np.where(np.sum(root_a * root_b, axis=1, keepdims=True) < 0.0, -root_b, root_b)
-    levels = tracks.tension(sample_hz)[level_at]  # (N, D) Tension values
     scale_of = np.zeros(max(int(t) for t in Tension) + 1)
     for level, name in TENSION_NAMES.items():
         scale_of[int(level)] = gains.spec.tension_scale[name]
-    skeleton = tracks.character.skeleton
     factor = np.where(closed_chain_dofs(skeleton), 1.0, tension_factor)
-    active = [(t.start_s, t.end_s, t.dof_indices) for t in tracks.tension_spans]
-    relaxed = (
-        rest_relaxation(
-            times + arm_lead_s, active, len(skeleton.dofs), blend_times_s(skeleton, gains.spec)
-        )
-        * relaxed_gains(skeleton, gains.spec).relaxable
-    )
     return ControlTargets(
         times_s=times,
         main_rad=main_rad,

@@ -1,0 +1,162 @@
+"""The "lag" compensation's lead per phase: a time warp through anchors at the phase boundaries.
+
+A DOF led by one constant L is set to where the planned curve will be L later, all the time.
+Measured on NOVA's scripts for the evaluation texts (`gesture_tools.sim.effects_report`'s
+detector, default character and tension) that fits no stroke end well:
+
+* a stroke end where the retraction begins at once: the constant lead starts the retraction
+  L early too, the arm never comes to rest at the scripted end and its speed minimum melts
+  into the retraction (median 128 ms from the script, p90 327 ms, with L = 1.6 PD lags);
+* a stroke that ends in a stop (a hold, or that retraction held back to its time) is still
+  late: the underdamped arm comes to rest at the top of its overshoot, well after it crosses
+  the target (+50 to +65 ms with 1.6 lags, +15 to +30 ms with 2.4);
+* a stroke end that turns at once into the next movement (the next gesture, or the return of
+  an after-stroke) is early with much lead (the corner is rounded about one lag behind the
+  set point: -23 ms with 1.6 lags, -55 ms with 2.4).
+
+So each DOF's set point follows the planned curve at a warped instant τ(t), piecewise linear
+through anchors (real time, planned time) per gesture of the DOF's side (the planner's tension
+spans: preparation start to gesture end, and stroke start to last stroke end):
+
+* preparation start and stroke start at τ − `corner_lead_s`;
+* the last stroke end at τ − `stop_lead_s` if a stop follows (a hold, or the retraction: no
+  gesture of the side starts at the gesture's end), else at τ − `corner_lead_s`;
+* the gesture's end, if a stop follows, at τ itself: the set point holds the end pose until the
+  hold ends or the retraction begins on schedule; retractions and rests are not led, so the
+  arm relaxes on time.
+
+Between anchors τ is linear: the stroke before a stop plays faster (§6.6 too shortens strokes
+for the simulation), a rest before a preparation runs faster through a constant pose, which
+changes nothing. τ never runs backwards nor faster than `MAX_RATE` (an anchor without room is
+led less). DOFs in no span (spine, head, legs) keep the constant corner lead.
+
+Arrays: N instants, D hinge DOFs in skeleton order.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass
+
+import numpy as np
+
+from animator.quaternion import FloatArray
+
+Span = tuple[float, float, tuple[int, ...]]
+"""(start_s, end_s, DOF indices) of one of the planner's tension spans."""
+
+MAX_RATE = 5.0
+"""τ runs at most this many times as fast as real time: a stroke before a stop is played in no
+less than a third of its time, a preparation that starts less than a lead after the previous
+gesture's end is led less (the next anchor leads it again)."""
+_FAR_S = 1.0e4
+"""Anchors this far outside the clip continue τ with slope 1 beyond the first and last."""
+
+
+@dataclass(frozen=True)
+class GesturePhases:
+    """One gesture of one DOF set, from its two tension spans."""
+
+    dofs: tuple[int, ...]
+    start_s: float
+    """Preparation start (the gesture span's start)."""
+    stroke_start_s: float
+    last_stroke_end_s: float
+    end_s: float
+    """The gesture's end (after its hold, if any)."""
+    stop_follows: bool
+    """A hold or a retraction follows the last stroke end (no gesture of the set at once)."""
+
+
+def gesture_phases(spans_s: Iterable[Span]) -> list[GesturePhases]:
+    """The gestures of the planner's tension spans: per DOF set, a span inside another is the
+    stroke span of that gesture (`key_collection`: gesture span, then its stroke span)."""
+    by_set: dict[tuple[int, ...], list[tuple[float, float]]] = {}
+    for start, end, dofs in spans_s:
+        by_set.setdefault(tuple(sorted(dofs)), []).append((start, end))
+    found: list[tuple[tuple[int, ...], float, float, float, float]] = []
+    for dofs, spans in by_set.items():
+        ordered = sorted(spans, key=lambda s: (s[0], -s[1]))
+        gestures: list[tuple[float, float]] = []
+        strokes: dict[int, tuple[float, float]] = {}
+        for start, end in ordered:
+            last = len(gestures) - 1
+            if last >= 0 and start >= gestures[last][0] and end <= gestures[last][1] + 1e-9:
+                strokes.setdefault(last, (start, end))
+            else:
+                gestures.append((start, end))
+        for k, (start, end) in enumerate(gestures):
+            stroke_start, stroke_end = strokes.get(k, (start, end))
+            found.append((dofs, start, stroke_start, stroke_end, end))
+    out: list[GesturePhases] = []
+    for dofs, start, stroke_start, stroke_end, end in found:
+        # the next movement of these DOFs begins at once: a gesture sharing a DOF starts here
+        at_once = any(
+            abs(other[1] - end) < 1e-6 and not set(other[0]).isdisjoint(dofs) for other in found
+        )
+        stop = end > stroke_end + 1e-6 or not at_once
+        out.append(GesturePhases(dofs, start, stroke_start, stroke_end, end, stop))
+    return out
+
+
+def _anchors(
+    gestures: list[GesturePhases], corner_s: float, stop_s: float, rest_s: float
+) -> tuple[FloatArray, FloatArray]:
+    """(real times, planned times) of one DOF's anchors, both non-decreasing."""
+    knots: list[tuple[float, float]] = []  # (planned, lead)
+    for g in sorted(gestures, key=lambda g: g.start_s):
+        knots.append((g.start_s, corner_s))
+        knots.append((g.stroke_start_s, corner_s))
+        if g.stop_follows:
+            knots.append((g.last_stroke_end_s, stop_s))
+            knots.append((g.end_s, rest_s))
+        else:
+            knots.append((g.last_stroke_end_s, corner_s))
+    real: list[float] = []
+    planned: list[float] = []
+    for tau, lead in sorted(knots, key=lambda k: k[0]):
+        t = tau - lead
+        if real:
+            # no faster than MAX_RATE: where there is no room, the anchor is led less
+            t = max(t, real[-1] + (tau - planned[-1]) / MAX_RATE)
+        real.append(t)
+        planned.append(tau)
+    if not real:
+        return np.array([-_FAR_S, _FAR_S]), np.array([corner_s - _FAR_S, corner_s + _FAR_S])
+    return (
+        np.array([real[0] - _FAR_S, *real, real[-1] + _FAR_S]),
+        np.array([planned[0] - _FAR_S, *planned, planned[-1] + _FAR_S]),
+    )
+
+
+def warped_times_s(
+    times_s: FloatArray,
+    spans_s: Iterable[Span],
+    corner_lead_s: FloatArray,
+    stop_lead_s: FloatArray,
+    rest_lead_s: FloatArray,
+) -> FloatArray:
+    """(N, D) τ(t): the planned instant each DOF's set point shows at `times_s` (N,), for
+    per-DOF leads (D,) at corners and before stops (see the module doc)."""
+    gestures = gesture_phases(spans_s)
+    dof_count = corner_lead_s.shape[0]
+    out = times_s[:, None] + corner_lead_s[None, :]
+    per_dof: dict[int, list[GesturePhases]] = {}
+    for g in gestures:
+        for d in g.dofs:
+            per_dof.setdefault(d, []).append(g)
+    cache: dict[tuple[tuple[int, ...], float, float, float], FloatArray] = {}
+    for d, mine in per_dof.items():
+        if d >= dof_count:
+            continue
+        key = (
+            tuple(id(g) for g in mine),
+            float(corner_lead_s[d]),
+            float(stop_lead_s[d]),
+            float(rest_lead_s[d]),
+        )
+        if key not in cache:
+            real, planned = _anchors(mine, key[1], key[2], key[3])
+            cache[key] = np.interp(times_s, real, planned)
+        out[:, d] = cache[key]
+    return np.asarray(out, dtype=np.float64)
