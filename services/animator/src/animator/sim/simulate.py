@@ -55,9 +55,10 @@ more and against arms whose natural frequency is below 3 Hz; few enough Python r
 (and control rows to precompute) to keep the whole simulation within 1.2x of bare stepping.
 The physics timestep stays `mjcf.TIMESTEP_S` (5 ms) at every tension."""
 
-CHECK_EVERY_CONTROLS: Final = 12
-"""NaN, speed, energy and reset checks run over blocks of this many control intervals (0.24 s);
-the warning counters are read after every interval."""
+CHECK_EVERY_CONTROLS: Final = 50
+"""NaN, speed, energy and reset checks run over blocks of this many control intervals (1 s; the
+block's checks cost ~0.2 ms, as much as a third of an interval's stepping); the warning counters
+are read after every interval, and the speed and NaN checks name the first bad row of a block."""
 _DOF_WARNINGS: Final = {
     mujoco.mjtWarning.mjWARN_BADQACC,
     mujoco.mjtWarning.mjWARN_BADQVEL,
@@ -175,7 +176,8 @@ def simulate(
     qpos_out = np.empty((count + 1, m.nq))
     qpos_out[0] = d.qpos
     warning_counts = d.warning.number  # a live view of MuJoCo's counters
-    if warning_counts.any():
+    count_nonzero = np.count_nonzero  # ~1 µs against ~6 µs of ndarray.any on the strided view
+    if count_nonzero(warning_counts):
         _raise_first_warning(model, m, d, 0.0)
     # gains change only where tension changes (lexicon tension, relaxed hands)
     gains_change = np.zeros(count, dtype=bool)
@@ -197,7 +199,7 @@ def simulate(
             bias_kv[:] = neg_kv[k]
         step(m, d, steps)
         copy(record_rows[k], qpos)
-        if warning_counts.any():
+        if count_nonzero(warning_counts):
             _raise_first_warning(model, m, d, (k + 1) * period_s)
         if k + 1 - block_start >= CHECK_EVERY_CONTROLS or k + 1 == count:
             if abs(d.time - (k + 1) * period_s) > 0.5 * period_s:
