@@ -74,7 +74,8 @@ def busy_script(appendix_path: Path = APPENDIX_SCRIPT, duration_s: float = CLIP_
 
 def bench_dynamic(repeats: int = 3, *, character_id: str = "jl") -> dict[str, float]:
     """Best-of-`repeats` wall times (seconds) of the 58 s dynamic simulation and of bare
-    `mj_step` calls replaying its set points (same model, timestep and steps), and their ratio.
+    `mj_step` calls replaying its set points and gains (same model, timestep, steps and
+    physics), and their ratio.
 
     `dynamic_s` covers everything after planning: sampling the tracks at the control rate,
     gravity and Table IX (schedule), stepping with guards, resampling to 30 fps. `plan_s` is
@@ -87,8 +88,9 @@ def bench_dynamic(repeats: int = 3, *, character_id: str = "jl") -> dict[str, fl
     tracks = plan_dynamic(script, character, seed=0, max_duration_s=CLIP_S + 1.0)
     plan_s = time.perf_counter() - start
 
-    # bare stepping: the same model and start, the same set points once per control interval,
-    # medium-tension gains fixed; no gain updates, guards, recording or pre/post-processing
+    # bare stepping: the same model and start, the same set points and gains once per control
+    # interval (so that the physics, and with it the constraint solver's work, is the same as
+    # the simulation's); no guards, recording or pre/post-processing
     factor = resolve_tension_factor(sim, None)  # the character's default working tension
     lead = dof_lag_lead_s(sim.gains, factor)  # the default compensation's per-DOF lead
     targets = targets_from_tracks(tracks, sim.gains, control_rate_hz(sim.model), factor, lead)
@@ -98,6 +100,11 @@ def bench_dynamic(repeats: int = 3, *, character_id: str = "jl") -> dict[str, fl
     initial = initial_state_at(sim.model, qpos)
     order = np.argsort(sim.model.actuator_id)
     setpoints = np.ascontiguousarray(schedule.setpoint_rad[:, order])
+    kp = np.ascontiguousarray(schedule.stiffness_nm[:, order])
+    neg_kv = np.ascontiguousarray(-schedule.damping_nms[:, order])
+    changes = np.zeros(len(setpoints), dtype=bool)
+    changes[1:] = np.any(kp[1:] != kp[:-1], axis=1) | np.any(neg_kv[1:] != neg_kv[:-1], axis=1)
+    rows = list(zip(setpoints, kp, -kp, neg_kv, changes.tolist(), strict=True))
 
     def bare_run() -> float:
         m = sim.model.fresh_model()
@@ -106,11 +113,16 @@ def bench_dynamic(repeats: int = 3, *, character_id: str = "jl") -> dict[str, fl
         d.qpos[:] = initial.qpos
         d.mocap_pos[sim.model.anchor_mocap_id] = initial.anchor_position_w
         d.mocap_quat[sim.model.anchor_mocap_id] = initial.anchor_quat
+        gain_kp, bias_kp, bias_kv = (m.actuator_gainprm[:, 0], m.actuator_biasprm[:, 1],
+                                     m.actuator_biasprm[:, 2])  # fmt: skip
+        gain_kp[:], bias_kp[:], bias_kv[:] = kp[0], -kp[0], neg_kv[0]
         mujoco.mj_forward(m, d)
         ctrl = d.ctrl
         start = time.perf_counter()
-        for row in setpoints:
+        for row, row_kp, row_neg_kp, row_neg_kv, change in rows:
             ctrl[:] = row
+            if change:
+                gain_kp[:], bias_kp[:], bias_kv[:] = row_kp, row_neg_kp, row_neg_kv
             mujoco.mj_step(m, d, STEPS_PER_CONTROL)
         return time.perf_counter() - start
 
