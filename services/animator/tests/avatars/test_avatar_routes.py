@@ -103,9 +103,12 @@ async def test_upload_builds_a_character_that_every_mode_and_format_animates(
         )
     ]
     # MuJoCo tracks the avatar's own kinematic clip: close on average, and never far. Not to
-    # the millimetre: the relaxed arms of the dynamic mode (§6.6) swing and lag by design.
+    # the millimetre: the relaxed arms of the dynamic mode (§6.6) swing and lag by design, and
+    # the lag compensation leads a stroke before a stop by 3.2 PD lags (~0.25 s), so that the
+    # simulated wrist is ahead of the kinematic one in a fast stroke (measured: 15.0 cm at
+    # worst; 10.1 cm with the earlier constant lead).
     assert float(np.mean(gap)) < 0.05
-    assert max(gap) < 0.15
+    assert max(gap) < 0.20
 
 
 async def test_the_same_file_without_id_names_the_same_avatar(
