@@ -75,9 +75,11 @@ class AnimationOptions(ContractModel):
         description=(
             "Timing compensation of mode 'dynamic' (§6.6). 'paper': poses 0.12 s earlier, "
             "strokes and preparations shortened with pauses inserted, progressives widened "
-            "x1.6. 'lag' (beyond the paper, default): each joint's set point leads by 1.6 times "
-            "its own PD lag k_d/k_p, and only a preparation the arm cannot complete in time is "
-            "shortened (by §6.6's rule). Ignored in mode 'kinematic'."
+            "x1.6. 'lag' (beyond the paper, default): each joint's set point leads by multiples "
+            "of its own PD lag k_d/k_p, per phase (1.1 through a gesture, 3.2 at a stroke end "
+            "that a hold or the retraction follows, the retraction itself on time), and only a "
+            "preparation the arm cannot complete in time is shortened (by §6.6's rule). Ignored "
+            "in mode 'kinematic'."
         ),
     )
     tension: (

@@ -9,7 +9,7 @@ detector, default character and tension) that fits no stroke end well:
   into the retraction (median 128 ms from the script, p90 327 ms, with L = 1.6 PD lags);
 * a stroke that ends in a stop (a hold, or that retraction held back to its time) is still
   late: the underdamped arm comes to rest at the top of its overshoot, well after it crosses
-  the target (+50 to +65 ms with 1.6 lags, +15 to +30 ms with 2.4);
+  the target (+49 to +64 ms with 1.6 lags, +15 to +30 ms with 2.4);
 * a stroke end that turns at once into the next movement (the next gesture, or the return of
   an after-stroke) is early with much lead (the corner is rounded about one lag behind the
   set point: -23 ms with 1.6 lags, -55 ms with 2.4).
@@ -47,7 +47,8 @@ Span = tuple[float, float, tuple[int, ...]]
 
 MAX_RATE = 5.0
 """τ runs at most this many times as fast as real time: a stroke before a stop is played in no
-less than a third of its time, a preparation that starts less than a lead after the previous
+less than a fifth of its time (on the evaluation scripts a limit of 3 made the stroke-end
+p90 131 ms, 5 made it 128 ms); a preparation that starts less than a lead after the previous
 gesture's end is led less (the next anchor leads it again)."""
 _FAR_S = 1.0e4
 """Anchors this far outside the clip continue τ with slope 1 beyond the first and last."""
