@@ -39,6 +39,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import NDArray
 
 from animator.quaternion import FloatArray
 
@@ -100,34 +101,37 @@ def gesture_phases(spans_s: Iterable[Span]) -> list[GesturePhases]:
     return out
 
 
-def _anchors(
-    gestures: list[GesturePhases], corner_s: float, stop_s: float, rest_s: float
-) -> tuple[FloatArray, FloatArray]:
-    """(real times, planned times) of one DOF's anchors, both non-decreasing."""
-    knots: list[tuple[float, float]] = []  # (planned, lead)
+CORNER, STOP, REST = 0, 1, 2
+"""Which lead an anchor takes."""
+
+
+def _knots(gestures: list[GesturePhases]) -> tuple[FloatArray, NDArray[np.int64]]:
+    """(K,) planned times of a DOF's anchors, ascending, and (K,) which lead each takes."""
+    knots: list[tuple[float, int]] = []
     for g in sorted(gestures, key=lambda g: g.start_s):
-        knots.append((g.start_s, corner_s))
-        knots.append((g.stroke_start_s, corner_s))
+        knots.append((g.start_s, CORNER))
+        knots.append((g.stroke_start_s, CORNER))
         if g.stop_follows:
-            knots.append((g.last_stroke_end_s, stop_s))
-            knots.append((g.end_s, rest_s))
+            knots.append((g.last_stroke_end_s, STOP))
+            knots.append((g.end_s, REST))
         else:
-            knots.append((g.last_stroke_end_s, corner_s))
-    real: list[float] = []
-    planned: list[float] = []
-    for tau, lead in sorted(knots, key=lambda k: k[0]):
-        t = tau - lead
-        if real:
-            # no faster than MAX_RATE: where there is no room, the anchor is led less
-            t = max(t, real[-1] + (tau - planned[-1]) / MAX_RATE)
-        real.append(t)
-        planned.append(tau)
-    if not real:
-        return np.array([-_FAR_S, _FAR_S]), np.array([corner_s - _FAR_S, corner_s + _FAR_S])
+            knots.append((g.last_stroke_end_s, CORNER))
+    knots.sort(key=lambda k: k[0])  # stable: a stop's end before the next gesture's start
     return (
-        np.array([real[0] - _FAR_S, *real, real[-1] + _FAR_S]),
-        np.array([planned[0] - _FAR_S, *planned, planned[-1] + _FAR_S]),
+        np.array([k[0] for k in knots], dtype=np.float64),
+        np.array([k[1] for k in knots], dtype=np.int64),
     )
+
+
+def _anchor_times_s(planned: FloatArray, kind: NDArray[np.int64], leads: FloatArray) -> FloatArray:
+    """(K, k) real times of the anchors at `planned` (K,) for k DOFs whose corner, stop and
+    rest leads are the rows of `leads` (3, k): τ − lead, but never faster than `MAX_RATE`
+    from the anchor before (where there is no room, the anchor is led less)."""
+    real = planned[:, None] - leads[kind]
+    for i in range(1, planned.shape[0]):
+        floor = real[i - 1] + (planned[i] - planned[i - 1]) / MAX_RATE
+        np.maximum(real[i], floor, out=real[i])
+    return real
 
 
 def warped_times_s(
@@ -142,22 +146,23 @@ def warped_times_s(
     gestures = gesture_phases(spans_s)
     dof_count = corner_lead_s.shape[0]
     out = times_s[:, None] + corner_lead_s[None, :]
-    per_dof: dict[int, list[GesturePhases]] = {}
-    for g in gestures:
+    # DOFs that share their gestures share the anchors' planned times
+    per_dof: dict[int, list[int]] = {}
+    for index, g in enumerate(gestures):
         for d in g.dofs:
-            per_dof.setdefault(d, []).append(g)
-    cache: dict[tuple[tuple[int, ...], float, float, float], FloatArray] = {}
-    for d, mine in per_dof.items():
-        if d >= dof_count:
-            continue
-        key = (
-            tuple(id(g) for g in mine),
-            float(corner_lead_s[d]),
-            float(stop_lead_s[d]),
-            float(rest_lead_s[d]),
-        )
-        if key not in cache:
-            real, planned = _anchors(mine, key[1], key[2], key[3])
-            cache[key] = np.interp(times_s, real, planned)
-        out[:, d] = cache[key]
+            if d < dof_count:
+                per_dof.setdefault(d, []).append(index)
+    groups: dict[tuple[int, ...], list[int]] = {}
+    for d, indices in per_dof.items():
+        groups.setdefault(tuple(indices), []).append(d)
+    leads = np.stack((corner_lead_s, stop_lead_s, rest_lead_s))  # (3, D)
+    for indices, dofs in groups.items():
+        planned, kind = _knots([gestures[i] for i in indices])
+        cols = np.array(dofs, dtype=np.int64)
+        real = _anchor_times_s(planned, kind, leads[:, cols])  # (K, k)
+        # slope 1 beyond the first and last anchors
+        planned_ext = np.concatenate(([planned[0] - _FAR_S], planned, [planned[-1] + _FAR_S]))
+        for j, d in enumerate(dofs):
+            real_ext = np.concatenate(([real[0, j] - _FAR_S], real[:, j], [real[-1, j] + _FAR_S]))
+            out[:, d] = np.interp(times_s, real_ext, planned_ext)
     return np.asarray(out, dtype=np.float64)
