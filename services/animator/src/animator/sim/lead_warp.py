@@ -156,8 +156,8 @@ def warped_times_s(
     for d, indices in per_dof.items():
         groups.setdefault(tuple(indices), []).append(d)
     leads = np.stack((corner_lead_s, stop_lead_s, rest_lead_s))  # (3, D)
-    for indices, dofs in groups.items():
-        planned, kind = _knots([gestures[i] for i in indices])
+    for shared, dofs in groups.items():
+        planned, kind = _knots([gestures[i] for i in shared])
         cols = np.array(dofs, dtype=np.int64)
         real = _anchor_times_s(planned, kind, leads[:, cols])  # (K, k)
         # slope 1 beyond the first and last anchors
