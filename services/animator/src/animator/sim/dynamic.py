@@ -208,14 +208,19 @@ def targets_from_tracks(
             )
         )
 
+        # flat indices into a (samples, D) array, once: np.take on them costs a third of
+        # take_along_axis, which rebuilds its index arrays on every call
+        columns = np.arange(dl.shape[1])
+        flat_l, flat_r = dl * dl.shape[1] + columns, dr * dl.shape[1] + columns
+
         def led(values: FloatArray) -> FloatArray:
-            a = np.take_along_axis(values, dl, axis=0)
-            b = np.take_along_axis(values, dr, axis=0)
+            flat = values.reshape(-1)
+            a, b = flat.take(flat_l), flat.take(flat_r)
             return np.asarray((1.0 - dw) * a + dw * b, dtype=np.float64)
 
         main_rad, offset_rad = led(desired.main_rad), led(desired.offset_rad)
         relaxed = led(relaxed_planned)
-        levels = np.take_along_axis(levels_planned, dl, axis=0)
+        levels = levels_planned.reshape(-1).take(flat_l)
 
     root_a = desired.root_rotation_w[left]
     root_b = desired.root_rotation_w[right]
