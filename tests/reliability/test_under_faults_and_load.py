@@ -335,6 +335,11 @@ def test_queued_mp4s_do_not_delay_a_glb(stack: Stack) -> None:
         with load.running():
             wait_until(lambda: gauge(stack.animator, "work_in_progress", "render") >= 1, 30)
             loaded = float(np.median([glb_latency_s() for _ in range(5)]))
+            # On a loaded machine not every client has had its first answer yet: wait for them
+            # (without admission control the 503s would never come, and this would time out).
+            deadline_s = time.monotonic() + 60
+            while load.statuses.count(503) < 40 and time.monotonic() < deadline_s:
+                time.sleep(0.05)
             refused = load.statuses.count(503)
     # Renders have their own lane: the .glb never waits behind even one of them (behind 48 it
     # would wait for minutes). Its ratio to `alone` is `make bench`'s
