@@ -143,8 +143,8 @@ def refuses_connections(port: int) -> bool:
         return sock.connect_ex(("127.0.0.1", port)) != 0
 
 
-def test_serves_both_then_stops_both_on_sigterm(launch, get) -> None:
-    launched = launch("--nova-port", "free", "--animator-port", "free")
+def _serves_both(launched: Launched, get: Callable[[str], tuple[int, bytes]]) -> dict[str, int]:
+    """Both Swagger pages and `/readyz` answer, each child knows the other's URL; the ports."""
     lines = launched.read_stdout_until("Press Ctrl-C to stop")
     found = [m.groups() for m in map(SWAGGER_LINE.match, lines) if m]
     urls = {label: url for label, url, _port in found}
@@ -163,17 +163,14 @@ def test_serves_both_then_stops_both_on_sigterm(launch, get) -> None:
     worker_environment = Path(f"/proc/{pids['Worker']}/environ").read_bytes().split(b"\0")
     nova_url = urls["NOVA"].removesuffix("/docs")
     assert f"NOVA_URL={nova_url}".encode() in worker_environment
-
-    launched.process.send_signal(signal.SIGTERM)
-    assert launched.process.wait(timeout=EXIT_TIMEOUT_S) == 0
-    assert not any(alive(pid) for pid in pids.values())
-    assert all(refuses_connections(port) for port in ports.values())
+    return ports
 
 
-def test_a_service_that_dies_is_restarted_and_the_other_keeps_serving(launch, get) -> None:
-    launched = launch("--nova-port", "free", "--animator-port", "free")
-    lines = launched.read_stdout_until("Press Ctrl-C to stop")
-    urls = {m[1]: m[2].removesuffix("/docs") for m in map(SWAGGER_LINE.match, lines) if m}
+def _restarts_what_dies(
+    launched: Launched, get: Callable[[str], tuple[int, bytes]], ports: dict[str, int]
+) -> None:
+    """SIGKILL of the animator, then of the worker: each is restarted, the others keep serving."""
+    urls = {label: f"http://127.0.0.1:{port}" for label, port in ports.items()}
     pids = launched.child_pids()
     os.kill(pids["Animator"], signal.SIGKILL)
     deadline = time.monotonic() + READY_TIMEOUT_S
@@ -195,6 +192,21 @@ def test_a_service_that_dies_is_restarted_and_the_other_keeps_serving(launch, ge
     assert alive(launched.child_pids()["Worker"])
     assert launched.child_pids()["NOVA"] == pids["NOVA"] and alive(pids["NOVA"])
     assert any("Worker exited" in line["msg"] for line in launched.log())
+
+
+def test_serves_both_restarts_a_dead_one_and_stops_all_on_sigterm(launch, get) -> None:
+    """One launch (starting the three children is most of this test's time) for the three
+    properties in the order a person meets them: it serves, it survives a crash, Ctrl-C (here
+    SIGTERM) stops every child, the restarted ones included."""
+    launched = launch("--nova-port", "free", "--animator-port", "free")
+    ports = _serves_both(launched, get)
+    _restarts_what_dies(launched, get, ports)
+
+    pids = launched.child_pids()
+    launched.process.send_signal(signal.SIGTERM)
+    assert launched.process.wait(timeout=EXIT_TIMEOUT_S) == 0
+    assert not any(alive(pid) for pid in pids.values())
+    assert all(refuses_connections(port) for port in ports.values())
 
 
 def test_a_port_in_use_is_refused_with_what_to_change(launch) -> None:
