@@ -1,5 +1,5 @@
-"""`python -m bench [--smoke] [--json PATH] [--job-items N]`: the benchmark table on stdout
-(`make bench`).
+"""`python -m bench [--smoke] [--json PATH] [--job-items N] [--only PART ...]`: the benchmark
+table on stdout (`make bench`).
 
 Run from the repository root. `--smoke` measures one iteration of each figure (for the test
 that checks the table prints); the numbers of a smoke run mean nothing.
@@ -25,6 +25,9 @@ from bench.jobs import job_figures
 from bench.machine import Machine, pinned_to_one_core
 from bench.viewer import LABEL, viewer_figures
 
+IN_PROCESS_PARTS = ("planning", "kinematic", "dynamic", "avatars")
+"""The in-process parts of the table, in its order (`--only` picks some)."""
+
 
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="python -m bench", description=__doc__)
@@ -37,6 +40,14 @@ def _parser() -> argparse.ArgumentParser:
         default=JOB_ITEMS,
         help=f"items of the batch-job figures' job (default {JOB_ITEMS}; `python -m bench.jobs` "
         "runs those figures alone)",
+    )
+    parser.add_argument(
+        "--only",
+        nargs="+",
+        choices=IN_PROCESS_PARTS,
+        default=None,
+        help="only these in-process parts (no /v1/animate or job figures), e.g. `--only "
+        "planning` for the planning rows with the face's share of them",
     )
     return parser
 
@@ -79,14 +90,20 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     smoke = args.smoke
     machine = Machine.here()
+    parts = {
+        "planning": ("planning", planning_figures, 50),
+        "kinematic": ("kinematic → .glb", kinematic_figures, 20),
+        "dynamic": ("dynamic simulation", dynamic_figures, 3),
+        "avatars": ("avatars", avatar_figures, 10),
+    }
+    chosen = args.only or IN_PROCESS_PARTS
     with pinned_to_one_core() as core:
-        rows: list[Row] = [
-            *_guarded("planning", planning_figures, 1 if smoke else 50),
-            *_guarded("kinematic → .glb", kinematic_figures, 1 if smoke else 20),
-            *_guarded("dynamic simulation", dynamic_figures, 1 if smoke else 3),
-            *_guarded("avatars", avatar_figures, 1 if smoke else 10),
-        ]
-    if not args.no_http:
+        rows: list[Row] = []
+        for part in IN_PROCESS_PARTS:
+            if part in chosen:
+                label, measure, repeats = parts[part]
+                rows += _guarded(label, measure, 1 if smoke else repeats)
+    if not args.no_http and args.only is None:
         rows += _http_rows(1 if smoke else 20, 1 if smoke else 10)
         rows += _guarded("batch jobs", job_figures, 2 if smoke else max(1, args.job_items))
     title = (

@@ -225,3 +225,15 @@ def test_a_face_style_rejects_an_unknown_provenance_source() -> None:
     bad["provenance"] = {"source": "guess", "citation": "x"}
     with pytest.raises(ValidationError, match="corpus-face-track"):
         FaceStyle.model_validate(bad)
+
+
+def test_a_word_given_as_a_word_is_taken_as_built_and_a_dict_is_checked() -> None:
+    # Pydantic would run an "after" validator again on every instance passed in (a script
+    # echoing its speech's words checked every phoneme twice); a Word is frozen and was checked
+    # when built, so it is taken as it is, while the same word as data is still checked.
+    data = _load("tagged-speech.phonemes.en.json")
+    speech = TaggedSpeech.model_validate(data)
+    again = TaggedSpeech(language=speech.language, words=speech.words)
+    assert all(a is b for a, b in zip(again.words, speech.words, strict=True))
+    data["words"][0]["phonemes"][-1]["end"] = data["words"][0]["end"] + 1.0
+    assert "lies outside the word's span" in _errors(TaggedSpeech, data)

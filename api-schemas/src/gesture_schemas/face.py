@@ -27,9 +27,9 @@ from __future__ import annotations
 
 from enum import StrEnum
 from itertools import pairwise
-from typing import Final, Literal, Self
+from typing import Any, Final, Literal, Self
 
-from pydantic import Field, model_validator
+from pydantic import Field, ModelWrapValidatorHandler, model_validator
 
 from gesture_schemas.base import (
     TIME_TOLERANCE_S,
@@ -77,16 +77,20 @@ class EyebrowRaise(ContractModel):
         description="Index of the stressed vowel in that word's phonemes; null without phonemes.",
     )
 
-    @model_validator(mode="after")
-    def _ordered(self) -> Self:
+    @model_validator(mode="wrap")
+    @classmethod
+    def _ordered(cls, value: Any, handler: ModelWrapValidatorHandler[Self]) -> Self:
+        if type(value) is cls:  # checked when built (see `speech.Word._end_after_start`)
+            return value
+        model = handler(value)
         eps = TIME_TOLERANCE_S
-        times = (self.start, self.apex, self.release, self.end)
+        times = (model.start, model.apex, model.release, model.end)
         if any(b < a - eps for a, b in pairwise(times)):
             raise ValueError(
-                f"eyebrow raise times start={self.start}, apex={self.apex}, "
-                f"release={self.release}, end={self.end} s must be non-decreasing"
+                f"eyebrow raise times start={model.start}, apex={model.apex}, "
+                f"release={model.release}, end={model.end} s must be non-decreasing"
             )
-        return self
+        return model
 
 
 class Blink(ContractModel):
@@ -111,25 +115,29 @@ class FacePlan(ContractModel):
     )
     blinks: tuple[Blink, ...] = Field(default=(), description="Blinks in time order, disjoint.")
 
-    @model_validator(mode="after")
-    def _ordered(self) -> Self:
+    @model_validator(mode="wrap")
+    @classmethod
+    def _ordered(cls, value: Any, handler: ModelWrapValidatorHandler[Self]) -> Self:
+        if type(value) is cls:  # checked when built (see `speech.Word._end_after_start`)
+            return value
+        model = handler(value)
         eps = TIME_TOLERANCE_S
-        for i in range(1, len(self.eyebrow_raises)):
-            prev, cur = self.eyebrow_raises[i - 1], self.eyebrow_raises[i]
+        for i in range(1, len(model.eyebrow_raises)):
+            prev, cur = model.eyebrow_raises[i - 1], model.eyebrow_raises[i]
             if cur.start < prev.end - eps:
                 raise ValueError(
                     f"face.eyebrow_raises[{i}] starts at {cur.start} s before "
                     f"eyebrow_raises[{i - 1}] ends at {prev.end} s: raises must be in time order "
                     "and not overlap"
                 )
-        for i in range(1, len(self.blinks)):
-            prev_blink, blink = self.blinks[i - 1], self.blinks[i]
+        for i in range(1, len(model.blinks)):
+            prev_blink, blink = model.blinks[i - 1], model.blinks[i]
             if blink.start < prev_blink.end - eps:
                 raise ValueError(
                     f"face.blinks[{i}] starts at {blink.start} s before blinks[{i - 1}] ends at "
                     f"{prev_blink.end} s: blinks must be in time order and not overlap"
                 )
-        return self
+        return model
 
 
 class FaceStyleProvenance(ContractModel):

@@ -11,9 +11,9 @@ Contract 1.1 (additive) lets a word carry its phonemes: `Word.phonemes` (a list 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Final, Literal, Self
+from typing import Any, Final, Literal, Self
 
-from pydantic import Field, model_validator
+from pydantic import Field, ModelWrapValidatorHandler, model_validator
 
 from gesture_schemas.base import TIME_TOLERANCE_S, ContractModel, Seconds, WordIndex
 from gesture_schemas.enums import InformationKind, MonologueLabel
@@ -60,20 +60,27 @@ class Word(ContractModel):
         ),
     )
 
-    @model_validator(mode="after")
-    def _end_after_start(self) -> Self:
-        if self.end < self.start:
+    @model_validator(mode="wrap")
+    @classmethod
+    def _end_after_start(cls, value: Any, handler: ModelWrapValidatorHandler[Self]) -> Self:
+        # A Word given as a Word was checked when it was built (it is frozen). Pydantic runs
+        # an "after" validator again on every instance passed in, which for a script's words
+        # meant checking every phoneme of every word a second time, per request.
+        if type(value) is cls:
+            return value
+        word = handler(value)
+        if word.end < word.start:
             raise ValueError(
-                f"word {self.text!r}: end ({self.end} s) must be >= start ({self.start} s)"
+                f"word {word.text!r}: end ({word.end} s) must be >= start ({word.start} s)"
             )
-        if (self.phonemes is None) != (self.phoneme_source is None):
+        if (word.phonemes is None) != (word.phoneme_source is None):
             raise ValueError(
-                f"word {self.text!r}: phoneme_source must be given exactly when phonemes are "
+                f"word {word.text!r}: phoneme_source must be given exactly when phonemes are "
                 "(one of 'vendor', 'espeak', 'g2p')"
             )
-        if self.phonemes is not None:
-            check_phonemes_in_word(self.phonemes, self.text, self.start, self.end)
-        return self
+        if word.phonemes is not None:
+            check_phonemes_in_word(word.phonemes, word.text, word.start, word.end)
+        return word
 
 
 class WordSpan(ContractModel):

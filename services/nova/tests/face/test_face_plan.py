@@ -155,3 +155,23 @@ def test_face_none_plans_no_face_and_adds_no_phonemes_and_leaves_the_gestures() 
     assert "face" not in json.loads(without.model_dump_json())
     # The face draws after everything else: gestures and rotations are the same.
     assert without.units == with_face.units and without.head_rotations == with_face.head_rotations
+
+
+@pytest.mark.parametrize("speaker", ["jl", "mr"])
+def test_the_face_plan_built_without_validation_is_what_validation_builds(speaker: str) -> None:
+    # Raises and blinks are built unvalidated (valid by construction): every one must be the
+    # object pydantic builds from its own JSON, given fields included, and so the whole plan.
+    for name in TEXTS:
+        for seed in SEEDS:
+            face = _script(speaker, name, seed).face
+            assert face is not None and face.eyebrow_raises and face.blinks
+            validated = FacePlan.model_validate_json(face.model_dump_json())
+            assert validated == face
+            for got, want in zip(
+                (*face.eyebrow_raises, *face.blinks),
+                (*validated.eyebrow_raises, *validated.blinks),
+                strict=True,
+            ):
+                assert got == want and type(got) is type(want)
+                assert got.model_fields_set == want.model_fields_set
+                assert got.model_dump_json() == want.model_dump_json()

@@ -8,6 +8,7 @@ import struct
 
 import numpy as np
 import pytest
+from pydantic import ValidationError
 
 from gesture_schemas.phonemes import Phoneme
 from gesture_schemas.speech import TaggedSpeech, Word
@@ -15,7 +16,14 @@ from nova.phonetics import g2p, with_phonemes
 from nova.phonetics.errors import IpaError
 from nova.phonetics.rounding import round_like_python
 from nova.phonetics.timing import TIME_DECIMALS, spread
-from nova.phonetics.trusted import trusted_phoneme, trusted_word
+from nova.phonetics.trusted import (
+    PHONEME_FIELDS,
+    WORD_FIELDS,
+    trusted_phoneme,
+    trusted_phonemes,
+    trusted_word,
+    trusted_words,
+)
 from nova.phonetics.voices import voice_for
 
 TEXTS = {
@@ -129,3 +137,22 @@ def test_trusted_objects_are_the_validated_objects() -> None:
     assert word.model_fields_set == validated_word.model_fields_set
     assert word.model_dump_json() == validated_word.model_dump_json()
     assert word.model_copy(update={"end": 2.0}).end == 2.0 and word.end == 1.5
+
+
+def test_the_batch_constructors_build_what_the_single_ones_do_and_share_no_state() -> None:
+    symbols, starts, ends, stresses = ("p", "eɪ"), (1.0, 1.1), (1.1, 1.5), (0, 1)
+    batch = trusted_phonemes(symbols, starts, ends, stresses)
+    single = [trusted_phoneme(*args) for args in zip(symbols, starts, ends, stresses, strict=True)]
+    assert batch == single
+    assert [p.model_fields_set for p in batch] == [p.model_fields_set for p in single]
+    words = trusted_words(["pay", "pay"], [1.0, 2.0], [1.5, 2.5], [tuple(batch), ()], "g2p")
+    assert words[0] == trusted_word("pay", 1.0, 1.5, tuple(batch), "g2p")
+    # The objects of one batch share their fields set; a copy with an update must not change
+    # the others' (pydantic gives a copy its own set), and a frozen object refuses assignment.
+    copied = batch[0].model_copy(update={"end": 1.05})
+    assert copied.end == 1.05 and batch[0].end == 1.1
+    assert batch[1].model_fields_set == set(PHONEME_FIELDS)
+    assert words[1].model_fields_set == set(WORD_FIELDS)
+    with pytest.raises(ValidationError):
+        batch[0].start = 0.5  # type: ignore[misc]
+    assert batch[1].model_fields_set == set(PHONEME_FIELDS)

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from bisect import bisect_left
 from collections.abc import Sequence
+from itertools import pairwise
 
 import numpy as np
 
@@ -23,6 +24,7 @@ from gesture_schemas.face import Blink, BlinkReason, FaceStyle
 from gesture_schemas.script import RotationEvent
 from gesture_schemas.speech import Word
 from nova.face.rules import BlinkRules
+from nova.trusted_models import trusted_model
 
 GAZE_ORDER = (
     RotationDirection.LEFT,
@@ -38,9 +40,7 @@ TIME_DECIMALS = 6
 def phrase_boundaries_s(words: Sequence[Word], min_pause_s: float) -> tuple[float, ...]:
     """End times (s) of words followed by a pause of at least `min_pause_s`, and the last."""
     ends = [
-        words[i].end
-        for i in range(len(words) - 1)
-        if words[i + 1].start - words[i].end >= min_pause_s
+        word.end for word, following in pairwise(words) if following.start - word.end >= min_pause_s
     ]
     return (*ends, words[-1].end) if words else ()
 
@@ -60,14 +60,17 @@ def large_head_turns_s(
 
 
 def _nearest(anchors: list[float], time_s: float, window_s: float) -> int | None:
-    """Index of the anchor (sorted) nearest to `time_s` within `window_s`, else None."""
-    right = bisect_left(anchors, time_s)
-    near = [
-        (abs(anchors[i] - time_s), i)
-        for i in (right - 1, right)
-        if 0 <= i < len(anchors) and abs(anchors[i] - time_s) <= window_s
-    ]
-    return min(near)[1] if near else None
+    """Index of the anchor (sorted) nearest to `time_s` within `window_s`, else None; of two
+    equally near, the earlier."""
+    right = bisect_left(anchors, time_s)  # anchors[right - 1] < time_s <= anchors[right]
+    best, best_distance_s = None, window_s
+    if right > 0 and time_s - anchors[right - 1] <= window_s:
+        best, best_distance_s = right - 1, time_s - anchors[right - 1]
+    if right < len(anchors):
+        distance_s = anchors[right] - time_s
+        if distance_s <= window_s and (best is None or distance_s < best_distance_s):
+            best = right
+    return best
 
 
 def plan_blinks(
@@ -86,28 +89,38 @@ def plan_blinks(
     scale_s = mean_s / rules.interval_shape
     turns = sorted(large_head_turns_s(head_rotations, rules.large_head_turn_steps))
     boundaries = sorted(phrase_boundaries_s(words, rules.phrase_boundary_min_pause_s))
+    anchor_sets = ((turns, BlinkReason.HEAD_TURN), (boundaries, BlinkReason.PHRASE_BOUNDARY))
+    window_s, min_interval_s, shape = (
+        rules.snap_window_s,
+        rules.min_interval_s,
+        rules.interval_shape,
+    )
     blinks: list[Blink] = []
     previous_start_s = -np.inf
     proposal_s = float(rng.uniform(0.0, mean_s))
     while proposal_s < duration_s:
         start_s, reason, taken = proposal_s, BlinkReason.SPONTANEOUS, None
-        for anchors, anchor_reason in (
-            (turns, BlinkReason.HEAD_TURN),
-            (boundaries, BlinkReason.PHRASE_BOUNDARY),
-        ):
-            index = _nearest(anchors, proposal_s, rules.snap_window_s)
+        for anchors, anchor_reason in anchor_sets:
+            index = _nearest(anchors, proposal_s, window_s)
             if index is not None:
                 start_s, reason, taken = anchors[index], anchor_reason, (anchors, index)
                 break
-        if start_s >= previous_start_s + rules.min_interval_s:
+        if start_s >= previous_start_s + min_interval_s:
+            # Valid by construction (start >= 0, the rules' duration): built without
+            # validation; the FacePlan around the blinks is validated.
             blinks.append(
-                Blink(
-                    start=round(start_s, TIME_DECIMALS), duration_s=rules.duration_s, reason=reason
+                trusted_model(
+                    Blink,
+                    {
+                        "start": round(start_s, TIME_DECIMALS),
+                        "duration_s": rules.duration_s,
+                        "reason": reason,
+                    },
                 )
             )
             previous_start_s = start_s
             if taken is not None:
                 del taken[0][taken[1]]
-        proposal_s += float(rng.gamma(rules.interval_shape, scale_s))
+        proposal_s += float(rng.gamma(shape, scale_s))
     blinks.sort(key=lambda b: b.start)
     return tuple(blinks)

@@ -21,6 +21,7 @@ import numpy as np
 from gesture_schemas.face import EyebrowRaise, FaceStyle
 from nova.face.candidates import RaiseCandidate
 from nova.face.rules import EyebrowRules
+from nova.trusted_models import trusted_model
 
 TIME_DECIMALS = 6
 
@@ -46,12 +47,12 @@ def plan_raises(
     """The eyebrow raises on `candidates` (in time order), drawn from `rng`."""
     n = len(candidates)
     p = raise_probability(style, n, duration_s)
-    chosen = rng.random(n) < p  # (n,)
-    amplitudes = np.clip(
+    chosen: list[bool] = (rng.random(n) < p).tolist()  # (n,)
+    amplitudes: list[float] = np.clip(
         style.eyebrow_amplitude_mean + style.eyebrow_amplitude_sd * rng.standard_normal(n),
         rules.min_amplitude,
         1.0,
-    )  # (n,)
+    ).tolist()  # (n,)
     rise_s = style.eyebrow_rise_s if style.eyebrow_rise_s is not None else rules.rise_s
     hold_s = style.eyebrow_hold_s if style.eyebrow_hold_s is not None else rules.hold_s
     decay_s = style.eyebrow_decay_s if style.eyebrow_decay_s is not None else rules.decay_s
@@ -71,15 +72,20 @@ def plan_raises(
             continue
         release_s = apex_s + hold_s
         end_s = release_s + decay_s
+        # Valid by construction (0 <= start <= apex <= release <= end, amplitude in [0, 1]),
+        # so built without validation; the FacePlan around them is validated.
         raises.append(
-            EyebrowRaise(
-                start=round(start_s, TIME_DECIMALS),
-                apex=round(apex_s, TIME_DECIMALS),
-                release=round(release_s, TIME_DECIMALS),
-                end=round(end_s, TIME_DECIMALS),
-                amplitude=round(float(amplitude), 4),
-                word_index=candidate.word_index,
-                phoneme_index=candidate.phoneme_index,
+            trusted_model(
+                EyebrowRaise,
+                {
+                    "start": round(start_s, TIME_DECIMALS),
+                    "apex": round(apex_s, TIME_DECIMALS),
+                    "release": round(release_s, TIME_DECIMALS),
+                    "end": round(end_s, TIME_DECIMALS),
+                    "amplitude": round(amplitude, 4),
+                    "word_index": candidate.word_index,
+                    "phoneme_index": candidate.phoneme_index,
+                },
             )
         )
         previous_end_s = end_s

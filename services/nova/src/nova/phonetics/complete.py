@@ -17,12 +17,12 @@ from gesture_schemas.speech import TaggedSpeech, Word
 from nova.phonetics.errors import IpaError
 from nova.phonetics.g2p import Pronunciation, pronunciation
 from nova.phonetics.spread_batch import spread_words
-from nova.phonetics.trusted import trusted_word
+from nova.phonetics.trusted import trusted_words
 from nova.phonetics.voices import voice_for
 
 NO_PHONEMES = "none"
 """`phoneme_source_summary` when no word has phonemes."""
-_UNKNOWN = Pronunciation((), ())
+_UNKNOWN = Pronunciation.of(())
 """What a word gets whose transcription has a sound outside the inventory."""
 
 
@@ -51,11 +51,18 @@ def with_phonemes(speech: TaggedSpeech) -> TaggedSpeech:
         [word.start for word in targets],
         [word.end for word in targets],
     )
+    voiced = [k for k, phonemes in enumerate(spread) if phonemes]
+    # The phonemes lie inside their word by construction: no re-validation per word.
+    built = trusted_words(
+        [targets[k].text for k in voiced],
+        [targets[k].start for k in voiced],
+        [targets[k].end for k in voiced],
+        [spread[k] for k in voiced],
+        "g2p",
+    )
     words = list(speech.words)
-    for i, word, phonemes in zip(missing, targets, spread, strict=True):
-        if phonemes:
-            # The phonemes lie inside the word by construction: no re-validation per word.
-            words[i] = trusted_word(word.text, word.start, word.end, phonemes, "g2p")
+    for k, word in zip(voiced, built, strict=True):
+        words[missing[k]] = word
     return speech.model_copy(update={"words": tuple(words), "schema_version": "1.1"})
 
 

@@ -14,6 +14,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import lru_cache
 
+from gesture_schemas.phonemes import Stress
 from nova.phonetics.espeak_engine import PHONEME_SEPARATOR, text_to_ipa
 from nova.phonetics.ipa import Phone, parse_phonemes
 from nova.phonetics.timing import duration_fractions
@@ -43,10 +44,24 @@ class Pronunciation:
         phones: the phones in order, shape (P,); empty for punctuation.
         fractions: `timing.duration_fractions(phones)`, shape (P + 1,), 0 ... 1; empty when
             `phones` is.
+        symbols, stresses: the phones' symbols and stresses, shape (P,) each (what spreading
+            reads per phone, kept apart so that a request reads no attribute per phone).
     """
 
     phones: tuple[Phone, ...]
     fractions: tuple[float, ...]
+    symbols: tuple[str, ...]
+    stresses: tuple[Stress, ...]
+
+    @classmethod
+    def of(cls, phones: tuple[Phone, ...]) -> Pronunciation:
+        """The entry of `phones` (its fractions computed; () for no phones)."""
+        return cls(
+            phones,
+            duration_fractions(phones) if phones else (),
+            tuple(p.symbol for p in phones),
+            tuple(p.stress for p in phones),
+        )
 
 
 @lru_cache(maxsize=CACHE_WORDS)
@@ -56,8 +71,7 @@ def pronunciation(word: str, voice: str) -> Pronunciation:
     Raises:
         EspeakUnavailableError, IpaError: see `transcribe` (errors are not cached).
     """
-    phones = transcribe(word, voice)
-    return Pronunciation(phones, duration_fractions(phones) if phones else ())
+    return Pronunciation.of(transcribe(word, voice))
 
 
 def word_phones(word: str, language: str) -> tuple[Phone, ...]:

@@ -22,11 +22,13 @@ TIE_MARGIN_ULPS: Final = 4.0
 """How near (in units in the last place of the scaled value) a half-integer counts as a tie."""
 
 
-def round_like_python(values: npt.NDArray[np.float64], ndigits: int) -> list[float]:
-    """`[round(float(x), ndigits) for x in values]`, vectorized; values shape (N,).
+def round_array_like_python(
+    values: npt.NDArray[np.float64], ndigits: int
+) -> npt.NDArray[np.float64]:
+    """`round(float(x), ndigits)` of every element, vectorized; values shape (N,).
 
     Returns:
-        A list of N Python floats, each equal (bit for bit) to Python's `round`.
+        A new float64 array of shape (N,), each element equal (bit for bit) to Python's `round`.
     """
     scale = 10.0**ndigits
     scaled = values * scale
@@ -34,7 +36,16 @@ def round_like_python(values: npt.NDArray[np.float64], ndigits: int) -> list[flo
     distance_to_half = np.abs(scaled - np.floor(scaled) - 0.5)
     doubtful = ~np.isfinite(scaled) | (np.abs(scaled) >= EXACT_INTEGER_LIMIT)
     doubtful |= distance_to_half <= TIE_MARGIN_ULPS * np.spacing(np.abs(scaled))
-    out: list[float] = rounded.tolist()
     for i in np.flatnonzero(doubtful).tolist():
-        out[i] = round(float(values[i]), ndigits)
+        rounded[i] = round(float(values[i]), ndigits)
+    return rounded
+
+
+def round_like_python(values: npt.NDArray[np.float64], ndigits: int) -> list[float]:
+    """`[round(float(x), ndigits) for x in values]`, vectorized; values shape (N,).
+
+    Returns:
+        A list of N Python floats, each equal (bit for bit) to Python's `round`.
+    """
+    out: list[float] = round_array_like_python(values, ndigits).tolist()
     return out

@@ -1,38 +1,35 @@
-"""Contract objects built from values that are valid by construction, without validation.
+"""Phonemes and words built from values that are valid by construction, without validation.
 
 G2P builds a `Phoneme` for every phone of every word of every request; pydantic's validation
 (and even `model_construct`, which looks up aliases and defaults field by field) costs more than
-the rest of spreading the phones. These functions set exactly what `model_construct` sets for
-the same keyword arguments (the field values, the set of given fields, no extra, no private
-attributes), which `tests/phonetics/test_g2p_cache.py` checks against `model_construct` and
-`model_validate`. Only for values that already satisfy the model's validators.
+the rest of spreading the phones. These functions (`nova.trusted_models` does it for any model)
+set exactly what `model_construct` sets for the same keyword arguments (the field values, the
+set of given fields, no extra, no private attributes), which `tests/phonetics/test_g2p_cache.py`
+checks against `model_construct` and `model_validate`. Only for values that already satisfy the
+model's validators.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from typing import Any, Final
-
-from pydantic import BaseModel
+from collections.abc import Sequence
+from typing import Final
 
 from gesture_schemas.phonemes import Phoneme, PhonemeSource, Stress
 from gesture_schemas.speech import Word
+from nova.trusted_models import new_instance as _new
+from nova.trusted_models import set_dict as _set_dict
+from nova.trusted_models import set_extra as _set_extra
+from nova.trusted_models import set_fields_set as _set_fields_set
+from nova.trusted_models import set_private as _set_private
 
-_new = object.__new__
-
-
-def _slot_setter(name: str) -> Callable[[Any, Any], None]:
-    # BaseModel's own slots; their descriptors set a value without the frozen __setattr__.
-    setter: Callable[[Any, Any], None] = BaseModel.__dict__[name].__set__
-    return setter
-
-
-_set_dict = _slot_setter("__dict__")
-_set_fields_set = _slot_setter("__pydantic_fields_set__")
-_set_extra = _slot_setter("__pydantic_extra__")
-_set_private = _slot_setter("__pydantic_private__")
 PHONEME_FIELDS: Final = ("symbol", "start", "end", "stress")
 WORD_FIELDS: Final = ("text", "start", "end", "phonemes", "phoneme_source")
+_PHONEME_FIELDS_SET: Final = set(PHONEME_FIELDS)
+_WORD_FIELDS_SET: Final = set(WORD_FIELDS)
+"""One fields set shared by the objects of the batch constructors (a set per phoneme was a
+fifth of the time and a third of the memory of building it). Safe because the models are
+frozen: pydantic adds to an object's fields set only on assignment, which a frozen model
+refuses, and `model_copy` gives the copy its own set."""
 
 
 def trusted_phoneme(symbol: str, start: float, end: float, stress: Stress) -> Phoneme:
@@ -62,3 +59,66 @@ def trusted_word(
     _set_extra(word, None)
     _set_private(word, None)
     return word
+
+
+def trusted_phonemes(
+    symbols: Sequence[str],
+    starts_s: Sequence[float],
+    ends_s: Sequence[float],
+    stresses: Sequence[Stress],
+) -> list[Phoneme]:
+    """`[trusted_phoneme(*args) for args in zip(symbols, starts_s, ends_s, stresses)]`, in one
+    loop without a call per phoneme (planning builds hundreds per request); P phonemes, shape
+    (P,) each. The same preconditions as `trusted_phoneme`."""
+    out: list[Phoneme] = []
+    append, new, cls = out.append, _new, Phoneme
+    set_dict, set_fields_set, set_extra, set_private = (
+        _set_dict,
+        _set_fields_set,
+        _set_extra,
+        _set_private,
+    )
+    for symbol, start, end, stress in zip(symbols, starts_s, ends_s, stresses, strict=True):
+        phoneme = new(cls)
+        set_dict(phoneme, {"symbol": symbol, "start": start, "end": end, "stress": stress})
+        set_fields_set(phoneme, _PHONEME_FIELDS_SET)
+        set_extra(phoneme, None)
+        set_private(phoneme, None)
+        append(phoneme)
+    return out
+
+
+def trusted_words(
+    texts: Sequence[str],
+    starts_s: Sequence[float],
+    ends_s: Sequence[float],
+    phonemes: Sequence[tuple[Phoneme, ...]],
+    source: PhonemeSource,
+) -> list[Word]:
+    """`trusted_word` of each (text, start, end, phonemes) with one `source`, in one loop;
+    W words, shape (W,) each. The same preconditions as `trusted_word`."""
+    out: list[Word] = []
+    append, new, cls = out.append, _new, Word
+    set_dict, set_fields_set, set_extra, set_private = (
+        _set_dict,
+        _set_fields_set,
+        _set_extra,
+        _set_private,
+    )
+    for text, start, end, word_phonemes in zip(texts, starts_s, ends_s, phonemes, strict=True):
+        word = new(cls)
+        set_dict(
+            word,
+            {
+                "text": text,
+                "start": start,
+                "end": end,
+                "phonemes": word_phonemes,
+                "phoneme_source": source,
+            },
+        )
+        set_fields_set(word, _WORD_FIELDS_SET)
+        set_extra(word, None)
+        set_private(word, None)
+        append(word)
+    return out

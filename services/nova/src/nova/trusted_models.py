@@ -1,0 +1,45 @@
+"""Contract objects built from values that are valid by construction, without validation.
+
+Planning builds hundreds of small contract objects per request (phonemes, words, eyebrow
+raises, blinks); pydantic's validation, and even `model_construct` (which looks up aliases and
+defaults field by field), costs more than computing their values. `trusted_model` sets exactly
+what `model_construct` sets when every field is given (the field values, the set of given
+fields, no extra, no private attributes); `tests/face/test_face_plan.py` and
+`tests/phonetics/test_g2p_cache.py` check it against `model_construct` and `model_validate`.
+Only for values that already satisfy the model's validators, with every field given.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any, Final, TypeVar
+
+from pydantic import BaseModel
+
+_Model = TypeVar("_Model", bound=BaseModel)
+
+new_instance: Final = object.__new__
+
+
+def _slot_setter(name: str) -> Callable[[Any, Any], None]:
+    # BaseModel's own slots; their descriptors set a value without the frozen __setattr__.
+    setter: Callable[[Any, Any], None] = BaseModel.__dict__[name].__set__
+    return setter
+
+
+set_dict: Final = _slot_setter("__dict__")
+set_fields_set: Final = _slot_setter("__pydantic_fields_set__")
+set_extra: Final = _slot_setter("__pydantic_extra__")
+set_private: Final = _slot_setter("__pydantic_private__")
+
+
+def trusted_model(cls: type[_Model], values: dict[str, Any]) -> _Model:
+    """`cls.model_construct(**values)` for `values` naming every field of `cls`, faster.
+
+    `values` becomes the object's `__dict__` (not copied: pass a fresh dict)."""
+    model = new_instance(cls)
+    set_dict(model, values)
+    set_fields_set(model, set(values))
+    set_extra(model, None)
+    set_private(model, None)
+    return model
