@@ -27,12 +27,14 @@ from gesture_schemas.base import ContractModel, Seconds
 PHONEME_SPAN_TOLERANCE_S: Final = 0.001
 """Slack in seconds (1 ms) for a phoneme's times against its word's span and its neighbours."""
 
-PhonemeSource = Literal["vendor", "espeak", "g2p"]
+PhonemeSource = Literal["vendor", "aligner", "espeak", "g2p"]
 """Where a word's phonemes came from, best first: the TTS vendor's own viseme/phoneme marks,
+a forced aligner's phone tier (a Praat TextGrid or MFA alignment of the recording: measured),
 a local espeak-ng synthesis (its own events: measured), or grapheme-to-phoneme conversion with
-phone durations distributed inside the word's measured span (estimated)."""
+phone durations distributed inside the word's measured span (estimated). 'aligner' is new in
+1.1 after the first 1.1 release: a reader of 1.1 that knows the other three rejects it."""
 
-PHONEME_SOURCES: Final[tuple[PhonemeSource, ...]] = ("vendor", "espeak", "g2p")
+PHONEME_SOURCES: Final[tuple[PhonemeSource, ...]] = ("vendor", "aligner", "espeak", "g2p")
 
 Stress = Literal[0, 1, 2]
 """0 unstressed, 1 primary stress, 2 secondary stress."""

@@ -5,7 +5,7 @@ segmented into utterances (§4.1.1) and tagged with theme, rheme and focus.
 
 Contract 1.1 (additive) lets a word carry its phonemes: `Word.phonemes` (a list of
 `{symbol, start, end, stress}`, see `gesture_schemas.phonemes`) and `Word.phoneme_source`
-(`"vendor" | "espeak" | "g2p"`). Every 1.0 document stays valid.
+(`"vendor" | "aligner" | "espeak" | "g2p"`). Every 1.0 document stays valid.
 """
 
 from __future__ import annotations
@@ -31,7 +31,8 @@ class Word(ContractModel):
 
     Fields: `text`, `start`, `end` (seconds); since 1.1 optionally `phonemes` (ordered,
     non-overlapping, inside [start, end] within 1 ms, symbols from the inventory) and
-    `phoneme_source` (`"vendor" | "espeak" | "g2p"`), present exactly when `phonemes` is.
+    `phoneme_source` (`"vendor" | "aligner" | "espeak" | "g2p"`), present exactly when
+    `phonemes` is.
     """
 
     text: str = Field(min_length=1, max_length=200, description="The word as written.")
@@ -54,7 +55,8 @@ class Word(ContractModel):
         exclude_if=_is_none,
         description=(
             "Contract 1.1: where the phonemes came from: 'vendor' (the TTS's own viseme or "
-            "phoneme marks), 'espeak' (a local espeak-ng synthesis, its own events), 'g2p' "
+            "phoneme marks), 'aligner' (a forced aligner's phone tier, e.g. Montreal Forced "
+            "Aligner's TextGrid), 'espeak' (a local espeak-ng synthesis, its own events), 'g2p' "
             "(grapheme-to-phoneme with durations distributed inside the word). Given exactly "
             "when phonemes are."
         ),
@@ -76,7 +78,7 @@ class Word(ContractModel):
         if (word.phonemes is None) != (word.phoneme_source is None):
             raise ValueError(
                 f"word {word.text!r}: phoneme_source must be given exactly when phonemes are "
-                "(one of 'vendor', 'espeak', 'g2p')"
+                "(one of 'vendor', 'aligner', 'espeak', 'g2p')"
             )
         if word.phonemes is not None:
             check_phonemes_in_word(word.phonemes, word.text, word.start, word.end)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 from collections.abc import AsyncIterator
 from pathlib import Path
 from typing import Any
@@ -219,3 +220,23 @@ async def test_the_openapi_document_lists_the_formats(client: httpx.AsyncClient)
     text = str(schema)
     for name in {speech["format"] for speech in REQUESTS.values()}:
         assert f"'{name}'" in text
+
+
+async def test_aligned_phones_are_reported_and_a_phone_outside_the_words_is_a_422(
+    client: httpx.AsyncClient,
+) -> None:
+    speech = REQUESTS["mfa-json"]
+    response = await client.post("/v1/scripts", json={"speaker": SPEAKER, "speech": speech})
+    assert response.status_code == 200, response.text
+    assert response.headers["x-phoneme-source"] == "aligner"
+    document = copy.deepcopy(speech["document"])
+    document["tiers"]["phones"]["entries"].append([3.52, 3.58, "T"])
+    problem = _problem(
+        await client.post(
+            "/v1/scripts",
+            json={"speaker": SPEAKER, "speech": dict(speech, document=document)},
+        )
+    )
+    assert problem["speech_error"] == "PhoneTierMismatchError"
+    assert "'T'" in problem["detail"] and "'followed'" in problem["detail"]
+    assert problem["errors"][0]["pointer"] == "/speech/document/tiers/phones/entries/30"

@@ -9,7 +9,8 @@ settings allow 413, unknown speaker 404 (listing the known ones), unsupported la
 (listing the supported ones), an `Accept` that allows neither JSON nor the text form 406.
 
 Headers: the speech input's (`X-Speech-Format`, `X-Timing-Source`, ...) and `X-Phoneme-Source`
-(where the words' phonemes came from: vendor, espeak, g2p, 'mixed; …' with counts, or none).
+(where the words' phonemes came from: vendor, aligner, espeak, g2p, 'mixed; …' with counts, or
+none).
 """
 
 from __future__ import annotations

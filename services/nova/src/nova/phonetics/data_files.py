@@ -4,7 +4,8 @@ Files live in `nova/data/phonetics/` (each says what it is in its `_comment`):
 
 * `espeak.json`: espeak-ng voices per language, the meaning of its unnamed phoneme;
 * `durations.json`: relative phone durations for spreading G2P phones over a word's span;
-* `visemes.json`: Amazon Polly visemes and Azure viseme ids -> inventory symbols.
+* `visemes.json`: Amazon Polly visemes and Azure viseme ids -> inventory symbols;
+* `aligner_phones.json`: forced aligners' phone labels (ARPAbet, MFA IPA) -> inventory symbols.
 
 Every loader raises `PhoneticsDataError` naming the file when it is invalid.
 """
@@ -111,6 +112,35 @@ class VisemeData(_DataModel):
     azure: AzureVisemes
 
 
+class AlignerPhoneData(_DataModel):
+    """`aligner_phones.json`."""
+
+    comment: str = Field(alias="_comment")
+    arpabet: Mapping[str, str] = Field(min_length=39)
+    arpabet_unstressed: Mapping[str, str]
+    mfa: Mapping[str, str]
+    ignored_marks: tuple[str, ...]
+    noise_labels: frozenset[str]
+
+    _known = field_validator("arpabet", "arpabet_unstressed", "mfa")(_symbols)
+
+    @model_validator(mode="after")
+    def _consistent(self) -> AlignerPhoneData:
+        stray = sorted(set(self.arpabet_unstressed) - set(self.arpabet))
+        if stray:
+            raise ValueError(f"arpabet_unstressed names labels arpabet lacks: {stray}")
+        shadowing = []
+        for label in self.mfa:
+            try:
+                canonical_symbol(label)
+            except ValueError:
+                continue
+            shadowing.append(label)
+        if shadowing:
+            raise ValueError(f"mfa maps labels that are inventory symbols already: {shadowing}")
+        return self
+
+
 def _load(file_name: str, model: type[_Model]) -> _Model:
     path = resources.files("nova").joinpath(f"data/{DATA_DIRECTORY}/{file_name}")
     try:
@@ -132,3 +162,8 @@ def duration_data() -> DurationData:
 @functools.cache
 def viseme_data() -> VisemeData:
     return _load("visemes.json", VisemeData)
+
+
+@functools.cache
+def aligner_phone_data() -> AlignerPhoneData:
+    return _load("aligner_phones.json", AlignerPhoneData)

@@ -121,6 +121,8 @@ class TierData(_DataModel):
     word_tier_names: tuple[str, ...] = Field(min_length=1)
     speaker_tier_suffixes: tuple[str, ...]
     pause_labels: frozenset[str]
+    phone_tier_names: tuple[str, ...] = Field(min_length=1)
+    speaker_phone_tier_suffixes: tuple[str, ...]
 
 
 def _read(file_name: str, model: type[_Model]) -> _Model:

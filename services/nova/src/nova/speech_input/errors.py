@@ -15,6 +15,9 @@
     ├── OverlapError                    two words overlap in time
     ├── VisemeMismatchError             a vendor viseme stream does not fit the words: a mark
     │                                   outside every word, a word without a mark (names both)
+    ├── PhoneTierMismatchError          an aligner's phones tier does not fit the words: a phone
+    │                                   outside every word, an unknown label, a word without a
+    │                                   phone (names the word and the interval)
     ├── UnknownTierError                no words tier of that name; lists the tiers present
     ├── UnsupportedLanguageError        no speaking rate / word lists; lists the languages known
     └── SpeechInputDataError            a packaged data file is invalid (a server fault, not the
@@ -64,6 +67,11 @@ class OverlapError(SpeechInputError):
 
 class VisemeMismatchError(SpeechInputError):
     """Vendor viseme marks that do not fit the words (a mark in no word, a word with none)."""
+
+
+class PhoneTierMismatchError(SpeechInputError):
+    """An aligner's phones tier that does not fit the words (a phone outside every word or
+    across two, a label that is no known phone, a word without a phone)."""
 
 
 class UnknownTierError(SpeechInputError):

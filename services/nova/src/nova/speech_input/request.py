@@ -307,12 +307,23 @@ class WhisperXInput(_Input):
 # --- Praat TextGrid and Montreal Forced Aligner --------------------------------------------
 
 
+_PHONE_TIER_DESCRIPTION = (
+    "Name of the phones tier (default: the speaker's 'NAME - phones' beside 'NAME - words', "
+    "else phones, phone, Phones, ...; none present: words only). Its intervals (ARPAbet or "
+    "IPA labels, as Montreal Forced Aligner writes them) become the words' phonemes, "
+    "phoneme_source 'aligner'."
+)
+_PHONES_DESCRIPTION = "false: ignore the phones tier (the words only, as without one)."
+
+
 class TextGridInput(_Input):
     format: Literal["textgrid"]
     document: str = Field(description="The TextGrid file's text, long or short form.")
     tier: str | None = Field(
         default=None, description="Name of the words tier (default: words, word, Words, ORT...)."
     )
+    phone_tier: str | None = Field(default=None, description=_PHONE_TIER_DESCRIPTION)
+    phones: bool = Field(default=True, description=_PHONES_DESCRIPTION)
 
 
 class MfaTier(_Vendor):
@@ -332,6 +343,8 @@ class MfaJsonInput(_Input):
     format: Literal["mfa-json"]
     document: MfaDocument
     tier: str | None = Field(default=None, description="Name of the words tier.")
+    phone_tier: str | None = Field(default=None, description=_PHONE_TIER_DESCRIPTION)
+    phones: bool = Field(default=True, description=_PHONES_DESCRIPTION)
 
 
 # --- Text -----------------------------------------------------------------------------------

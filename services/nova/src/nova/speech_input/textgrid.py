@@ -2,20 +2,24 @@
 
 Parsed with praatio (`parseTextgridStr`), the tier chosen by `tiers.choose_tier` (request
 option ``tier``), empty and pause intervals skipped. Montreal Forced Aligner's TextGrids
-(tiers ``words`` and ``phones``, or ``"SPEAKER - words"``) are read the same way.
+(tiers ``words`` and ``phones``, or ``"SPEAKER - words"``) are read the same way; the phones
+tier beside the words tier (`tiers.choose_phone_tier`, request options ``phone_tier`` and
+``phones``) gives the words their phonemes (`phone_tier.attach_phones`, source 'aligner').
 """
 
 from __future__ import annotations
 
 import math
+from typing import Any
 
 from praatio.utilities import errors as praatio_errors
 from praatio.utilities.textgrid_io import parseTextgridStr
 
 from nova.speech_input.errors import EmptyDocumentError, MalformedDocumentError
+from nova.speech_input.phone_tier import attach_phones
 from nova.speech_input.request import TextGridInput
 from nova.speech_input.source_words import AdaptedDocument
-from nova.speech_input.tiers import Interval, choose_tier, interval_words
+from nova.speech_input.tiers import Interval, choose_phone_tier, choose_tier, interval_words
 
 INTERVAL_TIER = "IntervalTier"
 
@@ -57,14 +61,33 @@ def textgrid_words(request: TextGridInput) -> AdaptedDocument:
             pointer="/document",
         ) from None
     tiers = {str(t["name"]): t for t in grid["tiers"]}
-    name = choose_tier(list(tiers), request.tier, pointer="/tier" if request.tier else "/document")
-    tier = tiers[name]
+    pointer = "/tier" if request.tier else "/document"
+    name = choose_tier(list(tiers), request.tier, pointer=pointer)
+    words = interval_words(_intervals(tiers[name], name, pointer), name)
+    if not request.phones:
+        return AdaptedDocument(words=tuple(words), tier=name)
+    phone_pointer = "/phone_tier" if request.phone_tier else "/document"
+    phone_tier = choose_phone_tier(list(tiers), name, request.phone_tier, pointer=phone_pointer)
+    if phone_tier is None:
+        return AdaptedDocument(words=tuple(words), tier=name)
+    phones = _intervals(tiers[phone_tier], phone_tier, phone_pointer)
+    attached = attach_phones(words, phones, phone_tier, request.language)
+    return AdaptedDocument(words=attached.words, tier=name, notes=attached.notes)
+
+
+def _intervals(tier: Any, name: str, pointer: str) -> list[Interval]:
+    """The intervals of a praatio tier dictionary.
+
+    Raises:
+        MalformedDocumentError: a point tier, or a time that is not a finite number.
+    """
     if tier["class"] != INTERVAL_TIER:
         raise MalformedDocumentError(
-            f"Tier {name!r} is a point tier ({tier['class']}); words need an interval tier",
-            pointer="/tier" if request.tier else "/document",
+            f"Tier {name!r} is a point tier ({tier['class']}); words and phones need interval "
+            "tiers",
+            pointer=pointer,
         )
-    intervals = [
+    return [
         Interval(
             number=k,
             start_s=_seconds(entry[0], f"interval {k} of tier {name!r}"),
@@ -74,4 +97,3 @@ def textgrid_words(request: TextGridInput) -> AdaptedDocument:
         )
         for k, entry in enumerate(tier["entries"], start=1)
     ]
-    return AdaptedDocument(words=tuple(interval_words(intervals, name)), tier=name)

@@ -2,8 +2,8 @@
 
 Without a requested name: the first of `tiers.json`'s `word_tier_names` that is present, else
 the only tier whose name ends in a speaker suffix (MFA writes ``"SPEAKER - words"`` per speaker
-when a file has several). Intervals whose label is a pause label (empty, ``sil``, ``sp``, ...)
-are pauses and are skipped.
+when a file has several). The phones tier beside it, likewise (`choose_phone_tier`). Intervals
+whose label is a pause label (empty, ``sil``, ``sp``, ...) are pauses and are skipped.
 """
 
 from __future__ import annotations
@@ -53,6 +53,36 @@ def choose_tier(names: Sequence[str], requested: str | None, *, pointer: str) ->
         tiers=names,
         pointer=pointer,
     )
+
+
+def choose_phone_tier(
+    names: Sequence[str], words_tier: str, requested: str | None, *, pointer: str
+) -> str | None:
+    """The name of the phones tier beside `words_tier`, or None when there is none.
+
+    Without a requested name: the speaker's own (``"A - phones"`` beside ``"A - words"``),
+    else the first of `tiers.json`'s `phone_tier_names` that is present.
+
+    Raises:
+        UnknownTierError: the requested name is absent (the message lists the tiers present).
+    """
+    if requested is not None:
+        if requested in names:
+            return requested
+        listed = ", ".join(repr(n) for n in names) or "none"
+        raise UnknownTierError(
+            f"No phones tier named {requested!r}; the tiers present are {listed}",
+            tiers=names,
+            pointer=pointer,
+        )
+    data = tier_data()
+    for suffix in data.speaker_tier_suffixes:
+        if words_tier.endswith(suffix):
+            speaker = words_tier.removesuffix(suffix)
+            for phone_suffix in data.speaker_phone_tier_suffixes:
+                if speaker + phone_suffix in names:
+                    return speaker + phone_suffix
+    return next((n for n in data.phone_tier_names if n in names), None)
 
 
 @dataclass(frozen=True)
