@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -60,6 +61,18 @@ class SampledMotion:
             np.all(np.isfinite(self.local_rotations)) and np.all(np.isfinite(self.root_position_w))
         ):
             raise ValueError("motion contains NaN or infinite values")
+
+    def with_face(self, face: FaceTracks | None) -> SampledMotion:
+        """This motion with `face` at its frames. The body arrays were checked when this motion
+        was built and are shared, not checked again (a scan of every rotation of the clip,
+        which cost the face a tenth of its share of a kinematic clip)."""
+        if face is not None and face.frame_count != self.frame_count:
+            raise ValueError(
+                f"face weights have {face.frame_count} frames, the motion {self.frame_count}"
+            )
+        copied = copy.copy(self)
+        object.__setattr__(copied, "face", face)
+        return copied
 
     @property
     def frame_count(self) -> int:

@@ -10,7 +10,6 @@ spreads and /pf/ closes the lips then tucks the lower one. The face is kinematic
 
 from __future__ import annotations
 
-from dataclasses import replace
 from functools import cache
 
 from animator.face.face_tracks import face_tracks
@@ -62,5 +61,4 @@ def face_script(script: GestureScript) -> FaceScript:
 
 def attach_face(motion: SampledMotion, script: GestureScript) -> SampledMotion:
     """`motion` with the script's face weights at its frames."""
-    face = face_tracks(face_script(script), motion.fps, motion.frame_count)
-    return replace(motion, face=face)
+    return motion.with_face(face_tracks(face_script(script), motion.fps, motion.frame_count))
