@@ -20,3 +20,7 @@ def test_the_defaults_are_the_numbers_of_section_5_2() -> None:
     assert options.selection == "map"  # the most likely sequences, as the paper chooses them
     # θ_unit and the gesture rate come from the profile unless a request overrides them
     assert options.theta_unit_s is None and options.gesture_rate_per_min is None
+
+
+def test_rest_poses_follow_the_papers_gap_rule_by_default() -> None:
+    assert GenerationOptions().rest_poses == "paper"  # §5.2.4's thresholds on the gap

@@ -129,6 +129,18 @@ class GenerationOptions(BaseModel):
             "theta_unit. 'paper': the profile's theta_unit (§5.2.3's 1.5 s as built)."
         ),
     )
+    rest_poses: Literal["paper", "matched"] = Field(
+        default="paper",
+        description=(
+            "'paper': §5.2.4's rule, the rest pose by the gap to the next unit with the "
+            "profile's retraction_thresholds (learned on the corpus's gaps; the last unit goes "
+            "to in-pockets). 'matched' (beyond the paper): the same order (shorter gap, nearer "
+            "to clasped; the last unit farthest), with thresholds at the quantiles of the "
+            "corpus's pose shares among the script's own gaps, so that the mix of poses is the "
+            "speaker's although generated gaps are longer than the corpus's "
+            "(nova.planner.rest_poses)."
+        ),
+    )
     rotations: bool = Field(default=True, description="Generate head and body rotations (§5.3).")
     face: Literal["plan", "none"] = Field(
         default="plan",

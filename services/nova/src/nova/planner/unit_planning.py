@@ -32,7 +32,9 @@ Gestures of a unit are planned in order, each against the one before it (`G_{i-1
 
 The phase structures that result are stroke, prep+stroke, prep+hold, prep+stroke+hold and
 stroke+hold. The retraction after a unit goes by the gap to the next unit (profile's
-`retraction_thresholds`): small -> clasped, medium -> at-side, large or last unit -> in-pockets.
+`retraction_thresholds`): small -> clasped, medium -> at-side, large or last unit -> in-pockets;
+or, beyond the paper, with thresholds matched to the corpus's pose shares
+(`nova.planner.rest_poses`).
 """
 
 from __future__ import annotations
@@ -53,6 +55,7 @@ from nova.planner.errors import ProfileMismatchError
 from nova.planner.frames import SpecifiedFrame
 from nova.planner.graph import GenerationGraph
 from nova.planner.positions import distances_to
+from nova.planner.rest_poses import matched_rest_poses, pose_shares
 from nova.planner.units import Unit
 
 PREPARATION_ROOM_S: Final = 0.5
@@ -85,6 +88,8 @@ MAX_STROKE_COUNT: Final = 50
 """Largest stroke count the contract accepts."""
 
 SampleChoice = Literal["random", "best-match"]
+RestPoseRule = Literal["paper", "matched"]
+"""How retractions pick their rest pose (`GenerationOptions.rest_poses`)."""
 
 
 @dataclass(frozen=True)
@@ -538,8 +543,13 @@ def _next_unit_limit_s(ctx: PlanningContext, unit: Unit) -> float:
     return stroke_end - DEFAULT_STROKE_DURATION_S - PREPARATION_DURATION_S
 
 
-def plan_units(ctx: PlanningContext, units: Sequence[Unit]) -> tuple[PlannedUnit, ...]:
-    """Plan every unit in order, then choose each unit's retraction by the gap to the next."""
+def plan_units(
+    ctx: PlanningContext, units: Sequence[Unit], rest_poses: RestPoseRule = "paper"
+) -> tuple[PlannedUnit, ...]:
+    """Plan every unit in order, then choose each unit's retraction by the gap to the next:
+    §5.2.4's thresholds (`rest_poses` "paper"), or thresholds at the quantiles of the corpus's
+    pose shares among this script's gaps ("matched", `nova.planner.rest_poses`; draws one
+    number from `ctx.rng`)."""
     planned: list[tuple[PlannedGesture, ...]] = []
     cursor = 0.0
     for index, unit in enumerate(units):
@@ -548,10 +558,16 @@ def plan_units(ctx: PlanningContext, units: Sequence[Unit]) -> tuple[PlannedUnit
         if gestures:
             planned.append(gestures)
             cursor = gestures[-1].end_s
-    result: list[PlannedUnit] = []
-    for index, gestures in enumerate(planned):
-        end = gestures[-1].end_s
-        gap = planned[index + 1][0].start_s - end if index + 1 < len(planned) else None
-        pose = retraction_pose(gap, ctx.profile.retraction_thresholds)
-        result.append(PlannedUnit(gestures, pose, end))
-    return tuple(result)
+    gaps: list[float | None] = [
+        planned[index + 1][0].start_s - gestures[-1].end_s if index + 1 < len(planned) else None
+        for index, gestures in enumerate(planned)
+    ]
+    if rest_poses == "matched":
+        shares = pose_shares(ctx.profile.retractions)
+        poses = matched_rest_poses(gaps, shares, float(ctx.rng.random()))
+    else:
+        poses = tuple(retraction_pose(g, ctx.profile.retraction_thresholds) for g in gaps)
+    return tuple(
+        PlannedUnit(gestures, pose, gestures[-1].end_s)
+        for gestures, pose in zip(planned, poses, strict=True)
+    )
