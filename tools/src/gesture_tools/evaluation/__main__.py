@@ -12,6 +12,8 @@ Run from the repository root (the texts are in `tests/data/evaluation`). Options
     --tag-lexemes MODE  'pooled' (default) or 'paper' P(l|s) for the main run
     --theta-unit SRC    'fitted' (default: per speaker, on the build part) or 'paper' (1.5 s)
     --hands MODE        'paper' (default: §5.2.2's mixture) or 'bayes' handedness for the main run
+    --rest-poses RULE   'matched' (default: thresholds at the corpus's pose shares) or 'paper'
+                        (§5.2.4's thresholds) for the main run
     --motion-seeds N    seeds per text and speaker animated for the motion observer (default 4)
     --motion-fps N      frame rate of the motion observer's clips (default 15)
     --no-second-set     skip text set B (tests/data/evaluation/speech-b)
@@ -69,6 +71,7 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("--tag-lexemes", choices=("pooled", "paper"), default="pooled")
     parser.add_argument("--theta-unit", choices=("fitted", "paper"), default="fitted")
     parser.add_argument("--hands", choices=("paper", "bayes"), default="paper")
+    parser.add_argument("--rest-poses", choices=("matched", "paper"), default="matched")
     parser.add_argument("--motion-seeds", type=int, default=4)
     parser.add_argument("--motion-fps", type=int, default=15)
     parser.add_argument("--write-speech", action="store_true")
@@ -107,6 +110,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             tag_lexemes=args.tag_lexemes,
             theta_unit_source=args.theta_unit,
             handedness_combination=args.hands,
+            rest_poses=args.rest_poses,
             second_speech_dir=None if args.no_second_set else args.second_speech_dir,
             motion_seeds=args.motion_seeds,
             motion_fps=args.motion_fps,

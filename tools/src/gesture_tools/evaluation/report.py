@@ -35,7 +35,8 @@ def render(result: EvaluationResult) -> str:
         f"Evaluation on {len(texts)} novel texts ({by_language}; {min(words)}-{max(words)} words, "
         f"{min(seconds):.0f}-{max(seconds):.0f} s), speakers {', '.join(speakers)}, "
         f"{config.seeds} seeds each, selection '{config.selection}', tag_lexemes "
-        f"'{config.tag_lexemes}', θ_unit '{config.theta_unit_source}'",
+        f"'{config.tag_lexemes}', θ_unit '{config.theta_unit_source}', hands "
+        f"'{config.handedness_combination}', rest poses '{config.rest_poses}'",
         "",
         *_study_rows(result),
         *_separation_rows(result),

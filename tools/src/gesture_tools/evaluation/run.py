@@ -54,6 +54,8 @@ from nova.speech import SpeechAnalyzer
 MODES = ("kinematic", "dynamic")
 Hands = Literal["paper", "bayes"]
 """Handedness combination (`GenerationOptions.handedness_combination`)."""
+RestPoses = Literal["paper", "matched"]
+"""Rest-pose rule (`GenerationOptions.rest_poses`)."""
 CLIP_TIMEOUT_S = 600.0
 TIMING_CHARACTER = "default"
 """Every timing clip uses the default character, so that speakers differ only in the script."""
@@ -80,6 +82,8 @@ class EvaluationConfig:
     """θ_unit of the main run: fitted per speaker on the build part, or the paper's 1.5 s."""
     handedness_combination: Hands = "paper"
     """Handedness of the main run: §5.2.2's mixture, or "bayes" (`nova.planner.handedness`)."""
+    rest_poses: RestPoses = "matched"
+    """Rest poses of the main run: matched to the corpus's shares, or §5.2.4's "paper" rule."""
     second_speech_dir: Path | None = Path("tests/data/evaluation/speech-b")
     """The second, frozen text set (written after the first; never used for tuning)."""
     motion_seeds: int = 4
@@ -115,13 +119,17 @@ class VariantFigures:
     """The motion observer on the clips of the first `motion_seeds` animatable seeds."""
 
 
-VARIANTS: tuple[tuple[str, Literal["paper", "pooled"], Literal["fitted", "paper"], Hands], ...] = (
-    ("paper (P̂(l|s), θ_unit 1.5 s)", "paper", "paper", "paper"),
-    ("+ pooled P(l|s)", "pooled", "paper", "paper"),
-    ("+ fitted θ_unit", "pooled", "fitted", "paper"),
-    ("+ hands as evidence", "pooled", "fitted", "bayes"),
+VARIANTS: tuple[
+    tuple[str, Literal["paper", "pooled"], Literal["fitted", "paper"], Hands, RestPoses], ...
+] = (
+    ("paper (P̂(l|s), θ_unit 1.5 s)", "paper", "paper", "paper", "paper"),
+    ("+ pooled P(l|s)", "pooled", "paper", "paper", "paper"),
+    ("+ fitted θ_unit", "pooled", "fitted", "paper", "paper"),
+    ("+ matched rest poses", "pooled", "fitted", "paper", "matched"),
+    ("+ hands as evidence", "pooled", "fitted", "bayes", "matched"),
 )
-"""The style changes, each added to the one before (before/after rows of the report)."""
+"""The style changes, each added to the one before (before/after rows of the report); the
+last one is measured beside the main run, not in it."""
 
 
 @dataclass(frozen=True)
@@ -285,12 +293,14 @@ def _options(
     tag_lexemes: Literal["paper", "pooled"],
     theta: Literal["fitted", "paper"],
     hands: Hands = "paper",
+    rest_poses: RestPoses = "paper",
 ) -> GenerationOptions:
     return GenerationOptions(
         selection=config.selection,
         tag_lexemes=tag_lexemes,
         theta_unit_source=theta,
         handedness_combination=hands,
+        rest_poses=rest_poses,
     )
 
 
@@ -341,7 +351,11 @@ def run(
     texts = load_texts(config.speech_dir)
     second = load_texts(config.second_speech_dir) if config.second_speech_dir else ()
     main_options = _options(
-        config, config.tag_lexemes, config.theta_unit_source, config.handedness_combination
+        config,
+        config.tag_lexemes,
+        config.theta_unit_source,
+        config.handedness_combination,
+        config.rest_poses,
     )
     splits = split_speakers(config.speakers, analyzer, fit_options=main_options)
     profiles = {s.speaker: s.profile for s in splits}
@@ -351,8 +365,8 @@ def run(
     variants = []
     motion: dict[str, MotionStudy] = {}
     for text_set, set_texts in (("A", texts), ("B", second)):
-        for name, tag_lexemes, theta, hands in VARIANTS:
-            options = _options(config, tag_lexemes, theta, hands)
+        for name, tag_lexemes, theta, hands, rest_poses in VARIANTS:
+            options = _options(config, tag_lexemes, theta, hands, rest_poses)
             if not set_texts:
                 continue
             same = text_set == "A" and options == main_options

@@ -1,0 +1,98 @@
+"""A planted difference in rest poses reaches the scripts and the motion (issue 15, rest poses).
+
+Two copies of a profile whose corpora differ only in which rest pose each unit retracted to
+(the same gaps, so the same §5.2.4 thresholds): one speaker mostly clasps, the other mostly lets
+the hands hang at the sides. With `rest_poses="matched"` the generated scripts take each
+speaker's mix, and the rendered clips (the animator's kinematic core, read as the motion
+observer reads them) show the hands together at rest for the one and apart for the other. The
+paper's rule, which reads only the thresholds, gives both speakers the same poses.
+"""
+
+from __future__ import annotations
+
+import functools
+import itertools
+from collections import Counter
+from typing import Literal
+
+import pytest
+
+from gesture_schemas.enums import RestPose
+from gesture_schemas.profile import GestureProfile, RetractionSample
+from gesture_schemas.script import GestureScript
+from gesture_tools.evaluation.motion_features import MOTION_FEATURES
+from gesture_tools.evaluation.motion_study import clip_features
+from gesture_tools.synthetic.speech import bench_speech
+from nova.pipeline import generate_script
+from nova.planner.options import GenerationOptions
+from nova.profile.shipped import shipped_profiles
+from nova.speech import SpeechAnalyzer
+
+Rule = Literal["paper", "matched"]
+FPS = 15
+SEEDS = range(4)
+CLASPER = {RestPose.CLASPED: 7, RestPose.AT_SIDE: 2, RestPose.IN_POCKETS: 1}
+HANGER = {RestPose.CLASPED: 1, RestPose.AT_SIDE: 7, RestPose.IN_POCKETS: 2}
+"""Pose counts per 10 corpus units of the two planted speakers."""
+
+
+@functools.cache
+def _analyzer() -> SpeechAnalyzer:
+    return SpeechAnalyzer.load()
+
+
+@functools.cache
+def _profile(name: str) -> GestureProfile:
+    base = shipped_profiles()["jl"]
+    counts = CLASPER if name == "clasper" else HANGER
+    cycle = itertools.cycle([pose for pose, n in counts.items() for _ in range(n)])
+    retractions = tuple(
+        RetractionSample(pose=next(cycle), gap_to_next_unit=r.gap_to_next_unit)
+        for r in base.retractions
+    )
+    return base.model_copy(update={"retractions": retractions})
+
+
+@functools.cache
+def _script(name: str, seed: int, rule: Rule) -> GestureScript:
+    options = GenerationOptions(selection="sample", rest_poses=rule)
+    return generate_script(bench_speech(), _profile(name), _analyzer(), seed=seed, options=options)
+
+
+def _poses(name: str, rule: Rule) -> list[RestPose]:
+    return [u.retraction.pose for seed in SEEDS for u in _script(name, seed, rule).units]
+
+
+def _shares(poses: list[RestPose]) -> dict[RestPose, float]:
+    counts = Counter(poses)
+    return {pose: counts[pose] / len(poses) for pose in RestPose}
+
+
+def _tv(p: dict[RestPose, float], q: dict[RestPose, float]) -> float:
+    return 0.5 * sum(abs(p[k] - q[k]) for k in RestPose)
+
+
+@pytest.mark.parametrize("name", ["clasper", "hanger"])
+def test_matched_rest_poses_take_the_speakers_corpus_mix(name: str) -> None:
+    generated = _shares(_poses(name, "matched"))
+    own = _shares([r.pose for r in _profile(name).retractions])
+    other_name = "hanger" if name == "clasper" else "clasper"
+    other = _shares([r.pose for r in _profile(other_name).retractions])
+    assert _tv(generated, own) <= 0.15
+    assert _tv(generated, other) > 0.4
+
+
+def test_the_papers_rule_reads_the_gaps_only() -> None:
+    assert _poses("clasper", "paper") == _poses("hanger", "paper")
+
+
+def test_the_rendered_rest_shows_the_clasper_with_the_hands_together() -> None:
+    # Rest frames are time: the longest gaps (and the time before the first unit, at the
+    # sides) weigh most, and matching gives them the farthest poses for both speakers, so
+    # the hanger's "apart" share is hardly above the clasper's; "together" tells them apart.
+    together = MOTION_FEATURES.index("rest_together_share")
+    width = MOTION_FEATURES.index("rest_width_m")
+    clasper = clip_features(_script("clasper", 0, "matched"), FPS).values
+    hanger = clip_features(_script("hanger", 0, "matched"), FPS).values
+    assert clasper[together] > hanger[together] + 0.2
+    assert clasper[width] < hanger[width] - 0.05
