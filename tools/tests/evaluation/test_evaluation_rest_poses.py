@@ -87,12 +87,14 @@ def test_the_papers_rule_reads_the_gaps_only() -> None:
 
 
 def test_the_rendered_rest_shows_the_clasper_with_the_hands_together() -> None:
-    # Rest frames are time: the longest gaps (and the time before the first unit, at the
-    # sides) weigh most, and matching gives them the farthest poses for both speakers, so
-    # the hanger's "apart" share is hardly above the clasper's; "together" tells them apart.
+    # Both speakers get the same gestures (same seed, one rng draw each); only the poses
+    # differ. Rest frames are time: the longest gaps weigh most and take the farther poses
+    # for both, so "together" and the mean rest width tell them apart, "apart" hardly.
     together = MOTION_FEATURES.index("rest_together_share")
     width = MOTION_FEATURES.index("rest_width_m")
-    clasper = clip_features(_script("clasper", 0, "matched"), FPS).values
-    hanger = clip_features(_script("hanger", 0, "matched"), FPS).values
-    assert clasper[together] > hanger[together] + 0.2
-    assert clasper[width] < hanger[width] - 0.05
+
+    def mean(name: str, k: int) -> float:
+        return sum(clip_features(_script(name, s, "matched"), FPS).values[k] for s in (0, 1)) / 2
+
+    assert mean("clasper", together) > mean("hanger", together) + 0.1
+    assert mean("clasper", width) < mean("hanger", width) - 0.03

@@ -156,7 +156,7 @@ def plan(
     theta = theta_unit_s(profile, options)
     formed = form_units(specified, graph, theta)
     context = PlanningContext(graph=graph, profile=profile, rng=rng)
-    units = plan_units(context, formed, options.rest_poses)
+    units = plan_units(context, formed, options.rest_poses, speech.duration)
     body, head = plan_rotations(rules, graph, rng) if rules is not None else ((), ())
     face = None
     if options.face == "plan":

@@ -544,12 +544,17 @@ def _next_unit_limit_s(ctx: PlanningContext, unit: Unit) -> float:
 
 
 def plan_units(
-    ctx: PlanningContext, units: Sequence[Unit], rest_poses: RestPoseRule = "paper"
+    ctx: PlanningContext,
+    units: Sequence[Unit],
+    rest_poses: RestPoseRule = "paper",
+    end_s: float | None = None,
 ) -> tuple[PlannedUnit, ...]:
     """Plan every unit in order, then choose each unit's retraction by the gap to the next:
-    §5.2.4's thresholds (`rest_poses` "paper"), or thresholds at the quantiles of the corpus's
-    pose shares among this script's gaps ("matched", `nova.planner.rest_poses`; draws one
-    number from `ctx.rng`)."""
+    §5.2.4's thresholds (`rest_poses` "paper"; the last unit has no next one and goes to
+    in-pockets), or thresholds at the quantiles of the corpus's pose shares among this
+    script's gaps ("matched", `nova.planner.rest_poses`; draws one number from `ctx.rng`),
+    where the last unit's gap is the rest until the script ends (`end_s`; the speech's
+    duration, default the last word's end) — the time the onlooker sees in that pose."""
     planned: list[tuple[PlannedGesture, ...]] = []
     cursor = 0.0
     for index, unit in enumerate(units):
@@ -563,6 +568,9 @@ def plan_units(
         for index, gestures in enumerate(planned)
     ]
     if rest_poses == "matched":
+        if planned:
+            script_end_s = ctx.graph.duration_s if end_s is None else end_s
+            gaps[-1] = max(script_end_s - planned[-1][-1].end_s, 0.0)
         shares = pose_shares(ctx.profile.retractions)
         poses = matched_rest_poses(gaps, shares, float(ctx.rng.random()))
     else:
