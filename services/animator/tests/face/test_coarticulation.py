@@ -130,6 +130,21 @@ def test_every_frame_mixes_the_same_as_the_whole_model(timed: Timed) -> None:
     assert np.abs(windowed - full).max() < 1e-3
 
 
+def test_a_window_over_every_segment_is_the_whole_model_to_float32_precision(
+    timed: Timed,
+) -> None:
+    """The windowed mix (float32, slot-major) computes the model itself: with a window that
+    reaches every segment it differs from the float64 evaluation by rounding only."""
+    rng = np.random.default_rng(11)
+    symbols = [*rng.choice(list(coarticulation_tables().symbols), 40), "_300", "u", "m", "a"]
+    phonemes = timed(symbols, seed=11)
+    segments = build_segments(phonemes, phonemes[-1].end_s + 0.5)
+    times = np.arange(0.0, phonemes[-1].end_s + 0.5, 1.0 / 30)
+    everything = articulator_tracks(segments, times, window=len(segments.rows))
+    full = articulator_tracks(segments, times, window=None)
+    assert np.abs(everything - full).max() < 1e-5
+
+
 def test_tracks_stay_within_the_targets_and_repeat_bit_for_bit(fps: int, timed: Timed) -> None:
     phonemes = timed("h ɛ l o ʊ w ɜ l d _400 ʃ ʊ d θ ɪ ŋ k f ə s t", seed=9)
     frames = _frame(phonemes[-1].end_s + 0.3, fps)

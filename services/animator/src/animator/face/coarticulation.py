@@ -105,7 +105,6 @@ def articulator_tracks(
     tables = tables or coarticulation_tables()
     t = np.asarray(times_s, dtype=np.float64)
     centres = segments.centre_s
-    n = len(centres)
     p = len(tables.parameters)
     if window == -1:
         window = tables.data.window_segments
@@ -120,28 +119,47 @@ def articulator_tracks(
         # Normalize in log space: far from every segment the dominances underflow, not their ratio.
         d = np.exp(log_d - log_d.max(axis=1, keepdims=True))
         return np.asarray((d * target).sum(axis=1) / d.sum(axis=1), dtype=np.float64)
+    return _windowed_tracks(segments, t, tables, window)
+
+
+def _windowed_tracks(
+    segments: Segments, t: FloatArray, tables: CoarticulationTables, window: int
+) -> FloatArray:
+    """F_p(t) mixed from the `window` segments on either side of each frame. t: (T,) -> (T, P).
+
+    Laid out (2H slots, P, T frames): every elementwise step runs along the long frame axis and
+    the sums over slots add whole (P, T) planes (a (T, 2H, P) layout spends its time in
+    loops of P = 6). float32 inside the window: half the memory traffic; the weights need 6
+    digits, not 15. The arithmetic per (slot, parameter, frame) is the same as in every
+    earlier layout, so the tracks are the same bits.
+    """
+    centres = segments.centre_s
+    n = len(centres)
+    p = len(tables.parameters)
+    row_count = len(tables.symbols) + 1
     # Frames lie between centres i-1 < t <= i: the `window` segments on either side, those
     # before the frame (seen after their centre: carryover) then those at or after it.
     nearest = np.searchsorted(centres, t)
-    candidates = nearest[:, None] + np.arange(-window, window)[None, :]  # (T, 2H)
+    candidates = np.arange(-window, window)[:, None] + nearest[None, :]  # (2H, T)
     valid = (candidates >= 0) & (candidates < n)
-    candidates = np.clip(candidates, 0, n - 1)
-    # float32 inside the window: half the memory traffic; the weights need 6 digits, not 15.
-    entry = tables.packed[segments.rows].astype(np.float32)[candidates]  # (T, 2H, 5P)
-    log_alpha, theta_ant, theta_car, exponent, target = (
-        entry[..., k * p : (k + 1) * p] for k in range(5)
-    )
-    theta = np.concatenate((theta_car[:, :window], theta_ant[:, window:]), axis=1)
+    clipped = np.clip(candidates, 0, n - 1)
     # An invalid slot lies FAR_S away: its dominance is 0 next to any real segment's.
-    tau = np.where(valid, np.abs(t[:, None] - centres[candidates]), FAR_S).astype(np.float32)
-    tau = tau[..., None]
+    tau = np.where(valid, np.abs(t[None, :] - centres[clipped]), FAR_S)
+    tau = tau.astype(np.float32)[:, None, :]  # (2H, 1, T)
+    # Flat indices into the parameter-major tables: row + (S+1) p, (2H, P, T).
+    flat = segments.rows[clipped][:, None, :] + (row_count * np.arange(p))[None, :, None]
+    log_alpha = np.take(tables.log_alpha_flat32, flat)
+    theta = np.take(tables.theta_flat32, flat + (np.arange(2 * window) >= window)[:, None, None]
+                    * (p * row_count))  # fmt: skip
+    c_minus_1 = np.take(tables.c_minus_1_flat32, flat)
     if tables.exponents_1_or_2:  # |tau|^c for c in {1, 2} without a general power
-        powered = tau + (exponent - 1.0) * (tau * tau - tau)
+        powered = tau + c_minus_1 * (tau * tau - tau)
     else:
-        powered = tau**exponent
+        powered = tau ** (c_minus_1 + 1.0)
     log_d = log_alpha - theta * powered
     # Normalize by the larger dominance of the two segments around the frame (the nearest in
     # time): deep inside a long segment every dominance underflows, their ratio does not.
-    reference = log_d[:, window - 1 : window + 1].max(axis=1, keepdims=True)
-    d = np.exp(log_d - reference)
-    return np.asarray(np.einsum("twp,twp->tp", d, target) / d.sum(axis=1), dtype=np.float64)
+    log_d -= np.maximum(log_d[window - 1], log_d[window])
+    d = np.exp(log_d, out=log_d)
+    numerator = np.einsum("wpt,wpt->pt", d, np.take(tables.target_flat32, flat))
+    return np.asarray((numerator / d.sum(axis=0)).T, dtype=np.float64)
