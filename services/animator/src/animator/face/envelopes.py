@@ -8,6 +8,7 @@ slowly (`face_shapes.json`). Both are smoothstep ramps, so every curve is C1 and
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import NDArray
 
 from animator.face.face_shapes import BlinkShape
 from animator.face.segments import Blink, BrowRaise
@@ -19,11 +20,18 @@ def _smoothstep(x: FloatArray) -> FloatArray:
     return np.asarray(t * t * (3.0 - 2.0 * t), dtype=np.float64)
 
 
-def _ramp(times_s: FloatArray, start: FloatArray, end: FloatArray) -> FloatArray:
-    """0 before `start`, 1 after `end`, smoothstep between; (T,) x (E,) -> (T, E).
-    A zero-length ramp is a step at `start`."""
-    span = np.maximum(end - start, 1e-9)
-    return _smoothstep((times_s[:, None] - start[None, :]) / span[None, :])
+def _support(
+    times_s: FloatArray, start_s: FloatArray, end_s: FloatArray
+) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """The (frame, event) pairs with start_s[e] <= times_s[k] <= end_s[e] (and a nanosecond
+    either side), as two (M,) index arrays; times_s ascending."""
+    low = np.searchsorted(times_s, start_s - 1e-9, side="left")
+    high = np.searchsorted(times_s, end_s + 1e-9, side="right")
+    counts = np.maximum(high - low, 0)
+    event = np.repeat(np.arange(len(start_s)), counts)
+    first = np.cumsum(counts) - counts
+    frame = np.arange(int(counts.sum())) - np.repeat(first - low, counts)
+    return frame, event
 
 
 def trapezoid(
@@ -34,13 +42,24 @@ def trapezoid(
     end_s: FloatArray,
     amplitude: FloatArray,
 ) -> FloatArray:
-    """Max over events of rise (start -> apex), hold (-> release), decay (-> end).
-    times_s: (T,); the rest (E,) -> (T,)."""
+    """Max over events of rise (start -> apex), hold (-> release), decay (-> end), smoothstep
+    ramps (a zero-length ramp is a step at its start). times_s: (T,) ascending; the rest
+    (E,) -> (T,).
+
+    Each event is evaluated only at the frames of its own span (outside it the curve is
+    exactly 0), not at every frame: a 58 s clip has ~1800 frames, an event ~20.
+    """
+    out = np.zeros(len(times_s))
     if len(start_s) == 0:
-        return np.zeros(len(times_s))
-    rise = _ramp(times_s, start_s, apex_s)
-    fall = 1.0 - _ramp(times_s, release_s, end_s)
-    return np.asarray(np.max(np.minimum(rise, fall) * amplitude[None, :], axis=1), dtype=np.float64)
+        return out
+    rise_s = np.maximum(apex_s - start_s, 1e-9)
+    fall_s = np.maximum(end_s - release_s, 1e-9)
+    frame, event = _support(times_s, start_s, release_s + fall_s)
+    t = times_s[frame]
+    rise = _smoothstep((t - start_s[event]) / rise_s[event])
+    fall = 1.0 - _smoothstep((t - release_s[event]) / fall_s[event])
+    np.maximum.at(out, frame, np.minimum(rise, fall) * amplitude[event])
+    return out
 
 
 def brow_raise_curve(times_s: FloatArray, raises: tuple[BrowRaise, ...]) -> FloatArray:
