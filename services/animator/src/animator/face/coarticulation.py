@@ -127,15 +127,15 @@ def _windowed_tracks(
 ) -> FloatArray:
     """F_p(t) mixed from the `window` segments on either side of each frame. t: (T,) -> (T, P).
 
-    Laid out (2H slots, P, T frames): every elementwise step runs along the long frame axis and
-    the sums over slots add whole (P, T) planes (a (T, 2H, P) layout spends its time in
-    loops of P = 6). float32 inside the window: half the memory traffic; the weights need 6
-    digits, not 15. The arithmetic per (slot, parameter, frame) is the same as in every
+    Laid out (P, 2H slots, T frames): every elementwise step runs along the long frame axis (a
+    (T, 2H, P) layout spends its time in loops of P = 6), the per-table gathers take (2H, T)
+    rows, and three work blocks are reused in place (fresh blocks of this size cost page
+    faults on every call). float32 inside the window: half the memory traffic; the weights
+    need 6 digits, not 15. The arithmetic per (slot, parameter, frame) is that of every
     earlier layout, so the tracks are the same bits.
     """
     centres = segments.centre_s
     n = len(centres)
-    p = len(tables.parameters)
     row_count = len(tables.symbols) + 1
     # Frames lie between centres i-1 < t <= i: the `window` segments on either side, those
     # before the frame (seen after their centre: carryover) then those at or after it.
@@ -144,22 +144,25 @@ def _windowed_tracks(
     valid = (candidates >= 0) & (candidates < n)
     clipped = np.clip(candidates, 0, n - 1)
     # An invalid slot lies FAR_S away: its dominance is 0 next to any real segment's.
-    tau = np.where(valid, np.abs(t[None, :] - centres[clipped]), FAR_S)
-    tau = tau.astype(np.float32)[:, None, :]  # (2H, 1, T)
-    # Flat indices into the parameter-major tables: row + (S+1) p, (2H, P, T).
-    flat = segments.rows[clipped][:, None, :] + (row_count * np.arange(p))[None, :, None]
-    log_alpha = np.take(tables.log_alpha_flat32, flat)
-    theta = np.take(tables.theta_flat32, flat + (np.arange(2 * window) >= window)[:, None, None]
-                    * (p * row_count))  # fmt: skip
-    c_minus_1 = np.take(tables.c_minus_1_flat32, flat)
+    tau = np.where(valid, np.abs(t[None, :] - centres[clipped]), FAR_S).astype(np.float32)
+    rows = segments.rows[clipped]  # (2H, T) table rows
+    # Carryover rates before the frame, anticipatory ones (columns S+1 on) at or after it.
+    theta_rows = rows + (np.arange(2 * window) >= window)[:, None] * row_count
+    log_d = np.take(tables.log_alpha_t32, rows, axis=1)  # (P, 2H, T)
+    theta = np.take(tables.theta_t32, theta_rows, axis=1)
+    work = np.take(tables.c_minus_1_t32, rows, axis=1)
     if tables.exponents_1_or_2:  # |tau|^c for c in {1, 2} without a general power
-        powered = tau + c_minus_1 * (tau * tau - tau)
+        work *= tau * tau - tau
+        work += tau  # tau + (c - 1)(tau^2 - tau)
     else:
-        powered = tau ** (c_minus_1 + 1.0)
-    log_d = log_alpha - theta * powered
+        work += 1.0
+        np.power(tau, work, out=work)
+    theta *= work
+    log_d -= theta  # log alpha - theta |tau|^c
     # Normalize by the larger dominance of the two segments around the frame (the nearest in
     # time): deep inside a long segment every dominance underflows, their ratio does not.
-    log_d -= np.maximum(log_d[window - 1], log_d[window])
+    log_d -= np.maximum(log_d[:, window - 1], log_d[:, window])[:, None, :]
     d = np.exp(log_d, out=log_d)
-    numerator = np.einsum("wpt,wpt->pt", d, np.take(tables.target_flat32, flat))
-    return np.asarray((numerator / d.sum(axis=0)).T, dtype=np.float64)
+    target = np.take(tables.target_t32, rows, axis=1, out=work)
+    numerator = np.einsum("pwt,pwt->pt", d, target)
+    return np.asarray((numerator / d.sum(axis=1)).T, dtype=np.float64)

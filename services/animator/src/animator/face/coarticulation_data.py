@@ -130,19 +130,19 @@ class CoarticulationTables:
         """(S+1, 5P): log alpha, theta_ant, theta_car, c, target side by side (one gather)."""
         self.exponents_1_or_2 = bool(np.all((self.exponent == 1.0) | (self.exponent == 2.0)))
 
-        # For the windowed mix (`articulator_tracks`): float32 and parameter-major, flattened,
-        # so that one `np.take` with flat indices row + (S+1) p fills a (slots, P, frames) block.
-        def flat32(*blocks: FloatArray) -> NDArray[np.float32]:
-            return np.concatenate([b.T.ravel() for b in blocks]).astype(np.float32)
+        # For the windowed mix (`articulator_tracks`): float32, parameter-major (P, rows), so
+        # that `np.take(..., axis=1)` with (slots, frames) rows fills a (P, slots, frames) block.
+        def rows32(*blocks: FloatArray) -> NDArray[np.float32]:
+            return np.ascontiguousarray(np.concatenate(blocks).T, dtype=np.float32)
 
-        self.log_alpha_flat32 = flat32(np.log(self.alpha))
-        """(P (S+1),) log alpha[row, p] at p (S+1) + row."""
-        self.theta_flat32 = flat32(self.theta_car, self.theta_ant)
-        """(2 P (S+1),) theta_car as `log_alpha_flat32`, then theta_ant from P (S+1) on."""
-        self.c_minus_1_flat32 = flat32(self.exponent - 1.0)
-        """(P (S+1),) the exponent c - 1 (0 or 1 when `exponents_1_or_2`)."""
-        self.target_flat32 = flat32(self.targets)
-        """(P (S+1),) the targets."""
+        self.log_alpha_t32 = rows32(np.log(self.alpha))
+        """(P, S+1) log alpha."""
+        self.theta_t32 = rows32(self.theta_car, self.theta_ant)
+        """(P, 2(S+1)): theta_car at column row, theta_ant at column S+1 + row."""
+        self.c_minus_1_t32 = rows32(self.exponent - 1.0)
+        """(P, S+1) the exponent c - 1 (0 or 1 when `exponents_1_or_2`)."""
+        self.target_t32 = rows32(self.targets)
+        """(P, S+1) the targets."""
 
     def row(self, symbol: str) -> int:
         """Table row of an IPA symbol (KeyError naming the known symbols)."""
