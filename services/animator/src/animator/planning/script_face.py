@@ -25,10 +25,8 @@ def _components() -> dict[str, tuple[str, ...]]:
     return {p.symbol: p.components for p in phoneme_inventory().phonemes if p.components}
 
 
-def _segments(phoneme: Phoneme) -> list[PhonemeSegment]:
-    parts = _components().get(phoneme.symbol)
-    if parts is None:
-        return [PhonemeSegment(phoneme.symbol, phoneme.start, phoneme.end, phoneme.stress)]
+def _parts(phoneme: Phoneme, parts: tuple[str, ...]) -> list[PhonemeSegment]:
+    """An affricate or diphthong as its components, each an equal share of its span."""
     step = (phoneme.end - phoneme.start) / len(parts)
     return [
         PhonemeSegment(
@@ -43,20 +41,24 @@ def _segments(phoneme: Phoneme) -> list[PhonemeSegment]:
 
 def face_script(script: GestureScript) -> FaceScript:
     """What the script says about the face, as the animator's value objects."""
-    phonemes = tuple(
-        segment
-        for word in script.words
-        for phoneme in word.phonemes or ()
-        for segment in _segments(phoneme)
-    )
+    components = _components()  # looked up once: this runs for every phoneme of a clip
+    phonemes: list[PhonemeSegment] = []
+    for word in script.words:
+        for phoneme in word.phonemes or ():
+            parts = components.get(phoneme.symbol)
+            if parts is None:
+                segment = PhonemeSegment(phoneme.symbol, phoneme.start, phoneme.end, phoneme.stress)
+                phonemes.append(segment)
+            else:
+                phonemes += _parts(phoneme, parts)
     face = script.face
     if face is None:
-        return FaceScript(phonemes)
+        return FaceScript(tuple(phonemes))
     raises = tuple(
         BrowRaise(e.start, e.apex, e.release, e.end, e.amplitude) for e in face.eyebrow_raises
     )
     blinks = tuple(Blink(e.start, e.duration_s) for e in face.blinks)
-    return FaceScript(phonemes, raises, blinks)
+    return FaceScript(tuple(phonemes), raises, blinks)
 
 
 def attach_face(motion: SampledMotion, script: GestureScript) -> SampledMotion:
