@@ -18,7 +18,7 @@ import sys
 import tempfile
 import time
 from collections.abc import Callable, Iterator
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -284,17 +284,26 @@ class ChildProcess:
 @dataclass
 class Worker(ChildProcess):
     env: dict[str, str]
+    log_path: Path
     process: subprocess.Popen[bytes] | None = None
-    log: list[bytes] = field(default_factory=list)
 
     def start(self) -> None:
-        self.process = subprocess.Popen(
-            [sys.executable, "-m", "nova.jobs.worker", "--loglevel", "WARNING"],
-            env=self.env,
-            cwd=REPO_ROOT,
-            stdout=subprocess.DEVNULL,
-            stderr=subprocess.DEVNULL,
-        )
+        # The log (appended across restarts) is what a timed-out wait quotes.
+        with self.log_path.open("ab") as log:
+            self.process = subprocess.Popen(
+                [sys.executable, "-m", "nova.jobs.worker", "--loglevel", "INFO"],
+                env=self.env,
+                cwd=REPO_ROOT,
+                stdout=subprocess.DEVNULL,
+                stderr=log,
+            )
+
+    def log_tail(self, lines: int = 15) -> str:
+        try:
+            text = self.log_path.read_text(errors="replace")
+        except OSError:
+            return "(no log)"
+        return "\n".join(text.splitlines()[-lines:])
 
 
 @dataclass
@@ -337,9 +346,10 @@ class JobStack:
     env: dict[str, str]
     workers: list[Worker]
     client: httpx.Client
+    log_dir: Path
 
     def worker(self) -> Worker:
-        worker = Worker(self.env)
+        worker = Worker(self.env, self.log_dir / f"worker-{len(self.workers)}.log")
         worker.start()
         self.workers.append(worker)
         return worker
@@ -362,8 +372,32 @@ class JobStack:
                 return False
             return job.get("state") in ("succeeded", "failed", "cancelled")
 
-        wait_for(finished, timeout_s, f"job {job_id} to finish")
+        try:
+            wait_for(finished, timeout_s, f"job {job_id} to finish")
+        except AssertionError as error:
+            raise AssertionError(f"{error}\n{self.describe(job)}") from None
         return job
+
+    def describe(self, job: dict[str, Any]) -> str:
+        """What a test that waited in vain needs to know: the job's last state, each unfinished
+        item's state and attempts, and the end of every worker's log."""
+        unfinished = [
+            f"item {item['n']}: {item['state']}, {item['attempts']} attempt(s)"
+            for item in job.get("items", [])
+            if item["state"] in ("queued", "running")
+        ]
+        logs = [
+            f"--- {worker.log_path.name} ({'running' if worker.process else 'stopped'}):\n"
+            f"{worker.log_tail()}"
+            for worker in self.workers
+        ]
+        return "\n".join(
+            [
+                f"last seen: state {job.get('state')!r}, counts {job.get('counts')}",
+                *unfinished,
+                *logs,
+            ]
+        )
 
 
 @contextlib.contextmanager
@@ -384,8 +418,15 @@ def job_stack(tmp_path: Path, extra_env: dict[str, str], workers: int = 1) -> It
     }
     animator = Service("animator.api.app:create_app", animator_port, env)
     nova = Service("nova.api.app:create_app", nova_port, env)
+    log_dir = tmp_path / "logs"
+    log_dir.mkdir(parents=True, exist_ok=True)
     stack = JobStack(
-        nova, animator, env, [], httpx.Client(base_url=nova.url, timeout=60, trust_env=False)
+        nova,
+        animator,
+        env,
+        [],
+        httpx.Client(base_url=nova.url, timeout=60, trust_env=False),
+        log_dir,
     )
     try:
         animator.start()

@@ -160,11 +160,6 @@ def test_a_worker_killed_mid_item_loses_nothing(
             assert content == direct(stack, body)
 
 
-@pytest.mark.xfail(
-    strict=False,
-    reason="intermittent (about 1 run in 4 here): after NOVA and redis-server restart, the job "
-    "sometimes never finishes within the wait; cause not found yet (issue 17 stays open)",
-)
 def test_redis_broker_and_postgres_store_survive_restarts(
     tmp_path: Path,
     redis_server: Any,
@@ -173,8 +168,17 @@ def test_redis_broker_and_postgres_store_survive_restarts(
     until: Callable[..., None],
 ) -> None:
     """At scale: two workers on Redis and PostgreSQL; NOVA and the broker are restarted while
-    the job runs, and the job still completes with every item once."""
-    settings = {"NOVA_BROKER_URL": redis_server.url, "NOVA_JOB_STORE_URL": postgres_server.url}
+    the job runs, and the job still completes with every item once.
+
+    While NOVA is down each worker tries its item again and again (so NOVA_MAX_ATTEMPTS is
+    raised: NOVA takes a minute to come back on a loaded machine); a retry is never a message
+    that the broker restart could lose (`nova.jobs.tasks`), and a message lost anyway is
+    published again by the reaper once the broker's queue is empty (`nova.jobs.worker`)."""
+    settings = {
+        "NOVA_BROKER_URL": redis_server.url,
+        "NOVA_JOB_STORE_URL": postgres_server.url,
+        "NOVA_MAX_ATTEMPTS": "10",
+    }
     with make_stack(tmp_path, settings, workers=2) as stack:
         items = [animate_body(LINES[n % len(LINES)], n) for n in range(10)]
         job = stack.submit({"items": items}).json()
@@ -183,8 +187,8 @@ def test_redis_broker_and_postgres_store_survive_restarts(
         redis_server.stop()
         redis_server.start()
         stack.nova.start()
-        # NOVA restarts in seconds on an idle machine, in minutes on a loaded one.
-        done = stack.wait_finished(job["id"], timeout_s=480)
+        # NOVA restarts in seconds on an idle machine, in a minute or two on a loaded one.
+        done = stack.wait_finished(job["id"], timeout_s=300)
         assert done["state"] == "succeeded", done["counts"]
         assert done["counts"]["succeeded"] == 10
         first = stack.client.get(f"/v1/jobs/{job['id']}/items/0").content

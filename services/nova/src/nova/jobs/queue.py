@@ -18,6 +18,9 @@ from nova.jobs.settings import JobSettings
 RUN_ITEM_TASK: Final = "nova.jobs.run_item"
 DELIVER_WEBHOOK_TASK: Final = "nova.jobs.deliver_webhook"
 QUEUE_NAME: Final = "nova-jobs"
+REDIS_SOCKET_CONNECT_TIMEOUT_S: Final = 5.0
+REDIS_SOCKET_TIMEOUT_S: Final = 30.0
+"""Above kombu's BRPOP timeout (1 s), so a waiting worker's read never times out by itself."""
 
 
 def make_celery(settings: JobSettings) -> Celery:
@@ -33,17 +36,35 @@ def make_celery(settings: JobSettings) -> Celery:
         task_ignore_result=True,
         result_backend=None,
         broker_connection_retry_on_startup=True,
+        # A worker whose broker is down keeps trying (its /readyz says so) instead of exiting.
+        broker_connection_max_retries=None,
         worker_hijack_root_logger=False,
+        # Our JSON handler writes to sys.stderr: redirected into logging, every line was lost.
+        worker_redirect_stdouts=False,
         worker_send_task_events=False,
         enable_utc=True,
     )
     if settings.effective_broker_url.startswith(("redis://", "rediss://")):
-        # Redis redelivers an unacknowledged message after this; above the longest item. (The
-        # SQLAlchemy transport has no such timeout: the store's leases cover it.)
         app.conf.broker_transport_options = {
-            "visibility_timeout": int(settings.item_timeout_s * 2) + 60
+            # Redis redelivers an unacknowledged message after this; above the longest item.
+            "visibility_timeout": int(settings.item_timeout_s * 2) + 60,
+            # A broker that vanished without closing the socket (a machine lost, a partition)
+            # is noticed by these instead of a read that waits forever.
+            "socket_connect_timeout": REDIS_SOCKET_CONNECT_TIMEOUT_S,
+            "socket_timeout": REDIS_SOCKET_TIMEOUT_S,
+            "socket_keepalive": True,
         }
+    # (The SQLAlchemy transport has no visibility timeout: the store's leases cover a worker
+    # that died. Its options all go to `create_engine`, so its polling interval, 1 s, stays.)
     return app
+
+
+def queued_messages(app: Celery) -> int:
+    """Messages waiting in the broker's queue (not those a worker holds)."""
+    with app.connection_for_read() as connection:
+        connection.ensure_connection(max_retries=1, timeout=5)
+        declared = connection.default_channel.queue_declare(queue=QUEUE_NAME, durable=True)
+        return int(declared.message_count)
 
 
 def publish_items(app: Celery, job_id: str, ns: Iterable[int]) -> list[int]:

@@ -6,7 +6,7 @@ without locks of our own:
 
     queued ──claim──► running ──succeed──► succeeded
       ▲                 │ └────fail─────► failed
-      └──release/expire─┘
+      └────expire───────┘
     queued ──cancel──► cancelled
 
 `claim` takes a lease (`lease_until`); a worker extends it while it works (`heartbeat`); a lease
@@ -354,6 +354,19 @@ class JobStore:
             ).all()
         return [(str(row.job_id), int(row.n)) for row in rows]
 
+    def published_but_queued(self, older_than_s: float) -> list[tuple[str, int]]:
+        """Queued items published more than `older_than_s` ago and never claimed since: while
+        the broker holds no message, these are items whose message was lost (a broker restarted
+        without it, a delivery cut off by a dropped connection)."""
+        cutoff = _now() - older_than_s
+        with self.engine.connect() as connection:
+            rows = connection.execute(
+                sa.select(items.c.job_id, items.c.n).where(
+                    items.c.state == "queued", items.c.published_at < cutoff
+                )
+            ).all()
+        return [(str(row.job_id), int(row.n)) for row in rows]
+
     # --- an item's life ----------------------------------------------------------------------
 
     def claim(self, job_id: str, n: int, lease_s: float) -> ClaimedItem | None:
@@ -379,6 +392,22 @@ class JobStore:
                 )
             ).one()
         return ClaimedItem(job_id, n, row.kind, row.body, int(row.attempts))
+
+    def count_attempt(self, job_id: str, n: int) -> int | None:
+        """One more try of a running item (its worker tries again after a transient error);
+        the tries so far, or None when the item is no longer running."""
+        with self._transaction() as connection:
+            updated = connection.execute(
+                items.update()
+                .where(items.c.job_id == job_id, items.c.n == n, items.c.state == "running")
+                .values(attempts=items.c.attempts + 1)
+            ).rowcount
+            if updated != 1:
+                return None
+            attempts: int = connection.execute(
+                sa.select(items.c.attempts).where(items.c.job_id == job_id, items.c.n == n)
+            ).scalar_one()
+        return int(attempts)
 
     def heartbeat(self, job_id: str, n: int, lease_s: float) -> bool:
         """Extend a running item's lease; False when the item is no longer running."""
@@ -433,15 +462,6 @@ class JobStore:
             ).rowcount
             stamped = updated == 1 and _stamp_if_done(connection, job_id)
         return Recorded(item=bool(updated == 1), job_finished=stamped)
-
-    def release(self, job_id: str, n: int) -> None:
-        """Put a running item back in the queue (a transient error; it will be tried again)."""
-        with self._transaction() as connection:
-            connection.execute(
-                items.update()
-                .where(items.c.job_id == job_id, items.c.n == n, items.c.state == "running")
-                .values(state="queued", lease_until=None)
-            )
 
     def expire_leases(self) -> list[tuple[str, int]]:
         """Queue again every running item whose lease ran out; the items, to publish again."""

@@ -3,34 +3,41 @@
 `run_item(job_id, n)` claims the item (a lease in the store; a duplicate delivery or a finished
 item does nothing), keeps the lease alive while it works, runs it through NOVA's API
 (`execute`), writes the result under its key (`results`: files or a bucket) and records the
-outcome. A transient failure (of NOVA, the animator or the result store) puts the item back
-and retries the message with doubling delays, up to `max_attempts`; then the item fails with
-the last error as its problem. The call that finishes a job's last item sends
-the job's webhook (its own task, retried).
+outcome. A transient failure (of NOVA, the animator or the result store) is tried again by the
+same call, under the same lease, after doubling delays (`retry_delay_s`), up to `max_attempts`
+tries in all; then the item fails with the last error as its problem. The retry is not a new
+Celery message with a countdown: such a message waits in the worker's memory, unacknowledged,
+and Celery drops it when the broker connection is lost (a Redis restart), leaving it in Redis's
+unacknowledged set until the visibility timeout (twenty minutes); nor can a retry be published
+while the broker is down. The call that finishes a job's last item sends the job's webhook (its
+own task, retried).
 """
 
 from __future__ import annotations
 
 import logging
 import threading
+import time
 from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
 from functools import cache
-from typing import Any
+from typing import Any, Final
 
 from celery import Celery, Task
 
 from nova.jobs.errors import ResultStoreError
-from nova.jobs.execute import ItemExecutor, Succeeded, TransientError
+from nova.jobs.execute import Failed, ItemExecutor, TransientError
 from nova.jobs.queue import DELIVER_WEBHOOK_TASK, RUN_ITEM_TASK
 from nova.jobs.resource import job_resource
 from nova.jobs.results import ResultStore, open_result_store, result_key
 from nova.jobs.settings import JobSettings
-from nova.jobs.store import JobStore
+from nova.jobs.store import ClaimedItem, JobStore, Recorded
 from nova.jobs.webhook import deliver, owner_secret
 
 logger = logging.getLogger(__name__)
+RETRY_DELAY_CAP_S: Final = 60.0
+"""The longest wait between two tries of an item."""
 
 
 @dataclass(frozen=True)
@@ -72,53 +79,66 @@ def _leased(store: JobStore, job_id: str, n: int, lease_s: float) -> Iterator[No
         thread.join()
 
 
+def retry_delay_s(attempt: int) -> float:
+    """The wait before try `attempt + 1` after try `attempt` (1-based) failed: 1, 2, 4, ... s,
+    at most RETRY_DELAY_CAP_S."""
+    return min(RETRY_DELAY_CAP_S, 2.0 ** (attempt - 1))
+
+
 def run_item(task: Task, job_id: str, n: int) -> str:
     context = worker_context()
     settings, store = context.settings, context.store
     claimed = store.claim(job_id, n, settings.lease_s)
     if claimed is None:
         return "skipped"
-    key = None
-    try:
-        with _leased(store, job_id, n, settings.lease_s):
-            outcome = context.executor.run(claimed.kind, claimed.body_json, f"job-{job_id}-{n}")
-            if isinstance(outcome, Succeeded):
-                # Under the lease: a slow upload keeps the item this worker's.
-                key = result_key(job_id, n, outcome.extension)
-                context.results.put(key, outcome.content)
-    except (TransientError, ResultStoreError) as error:
-        if claimed.attempts >= settings.max_attempts:
-            recorded = store.fail(
-                job_id,
-                n,
-                {
-                    "title": "Item failed",
-                    "status": 503,
-                    "detail": f"Gave up after {claimed.attempts} attempts: {error}",
-                },
-            )
-        else:
-            store.release(job_id, n)
-            countdown = min(60.0, 2.0 ** (claimed.attempts - 1))
-            raise task.retry(countdown=countdown, max_retries=None) from error
-    else:
-        if isinstance(outcome, Succeeded):
-            assert key is not None
-            recorded = store.succeed(
-                job_id,
-                n,
-                result_key=key,
-                content_type=outcome.media_type,
-                content_disposition=outcome.content_disposition,
-            )
-        else:
-            recorded = store.fail(job_id, n, outcome.problem)
+    with _leased(store, job_id, n, settings.lease_s):
+        recorded = _run_claimed(context, claimed)
+    if recorded is None:
+        return "lost the lease"
     # Stamped with the last item (`recorded`), or by this call after a cancel emptied the queue.
     if recorded.job_finished or store.finish_job_if_done(job_id):
         view = store.job(job_id)
         if view is not None and view.callback_url and settings.webhook_secret:
             task.app.send_task(DELIVER_WEBHOOK_TASK, args=[job_id])
     return "done"
+
+
+def _run_claimed(context: WorkerContext, claimed: ClaimedItem) -> Recorded | None:
+    """Try the claimed item until it succeeds, fails for good or runs out of tries, and record
+    the outcome; None when the item stopped being ours while we waited to try again."""
+    store, settings = context.store, context.settings
+    job_id, n = claimed.job_id, claimed.n
+    attempts = claimed.attempts
+    while True:
+        try:
+            outcome = context.executor.run(claimed.kind, claimed.body_json, f"job-{job_id}-{n}")
+            if isinstance(outcome, Failed):
+                return store.fail(job_id, n, outcome.problem)
+            key = result_key(job_id, n, outcome.extension)
+            context.results.put(key, outcome.content)
+            return store.succeed(
+                job_id,
+                n,
+                result_key=key,
+                content_type=outcome.media_type,
+                content_disposition=outcome.content_disposition,
+            )
+        except (TransientError, ResultStoreError) as error:
+            if attempts >= settings.max_attempts:
+                detail = f"Gave up after {attempts} attempts: {error}"
+                return store.fail(
+                    job_id, n, {"title": "Item failed", "status": 503, "detail": detail}
+                )
+            delay_s = retry_delay_s(attempts)
+            logger.warning(
+                "item %d of job %s: attempt %d failed (%s); trying again in %g s",
+                n, job_id, attempts, error, delay_s,
+            )  # fmt: skip
+            time.sleep(delay_s)
+            counted = store.count_attempt(job_id, n)
+            if counted is None:
+                return None
+            attempts = counted
 
 
 def deliver_webhook(task: Task, job_id: str) -> str:

@@ -1,11 +1,15 @@
 """`python -m nova.jobs.worker`: a Celery worker for job items, with its reaper and health.
 
-Besides the Celery worker (threads pool, `NOVA_WORKER_CONCURRENCY` items at once, prefetch 1),
+Besides the Celery worker (`NOVA_WORKER_CONCURRENCY` items at once, prefetch 1: the solo pool
+for one, threads for more; see `pool_for`),
 the process runs:
 
 * the reaper, every lease_s / 2: items whose lease ran out (their worker was killed) are queued
   and published again; items that were never published (NOVA stopped between storing a job and
-  publishing it) are published;
+  publishing it) are published; and when the broker's queue is empty while the store still has
+  queued items published a while ago, their messages were lost (a broker restarted without
+  them, a delivery cut off by a dropped connection, a message Celery dropped on reconnecting)
+  and they are published again (a duplicate is harmless: the store lets one claim win);
 * health endpoints on `NOVA_WORKER_HEALTH_PORT` (0: a free port, printed on stderr):
   `/healthz` 200 while the process runs, `/readyz` 200 when the job store, the result store
   and the broker answer.
@@ -25,7 +29,9 @@ from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 
 from celery import Celery
 
-from nova.jobs.queue import make_celery, publish_items
+from nova.jobs.health import jobs_down
+from nova.jobs.queue import make_celery, publish_items, queued_messages
+from nova.jobs.store import JobStore
 from nova.jobs.tasks import register_tasks, worker_context
 from service_common.logging import configure_logging
 
@@ -35,15 +41,18 @@ UNPUBLISHED_GRACE_S = 10.0
 publishing it right now)."""
 
 
-def reap_once(app: Celery) -> int:
+def reap_once(app: Celery, store: JobStore) -> int:
     """Publish again what needs it; the number of items published."""
-    store = worker_context().store
-    due: dict[str, list[int]] = {}
-    for job_id, n in [*store.expire_leases(), *store.unpublished(UNPUBLISHED_GRACE_S)]:
-        due.setdefault(job_id, []).append(n)
+    due: dict[str, set[int]] = {}
+    found = [*store.expire_leases(), *store.unpublished(UNPUBLISHED_GRACE_S)]
+    if queued_messages(app) == 0:
+        # Items queued in the store, none in the broker: their messages were lost.
+        found += store.published_but_queued(UNPUBLISHED_GRACE_S)
+    for job_id, n in found:
+        due.setdefault(job_id, set()).add(n)
     published = 0
     for job_id, ns in due.items():
-        done = publish_items(app, job_id, ns)
+        done = publish_items(app, job_id, sorted(ns))
         store.mark_published(job_id, done)
         published += len(done)
         logger.info("queued again %d item(s) of job %s", len(done), job_id)
@@ -53,27 +62,16 @@ def reap_once(app: Celery) -> int:
 def _reaper(app: Celery, stop: threading.Event, interval_s: float) -> None:
     while not stop.wait(interval_s):
         try:
-            reap_once(app)
+            reap_once(app, worker_context().store)
         except Exception:  # the store or broker may be down for a moment; try again later
             logger.exception("reaper pass failed")
 
 
 def _ready(app: Celery) -> str | None:
     """None when the job store, the result store and the broker answer, else what does not."""
-    try:
-        worker_context().store.ping()
-    except Exception as error:
-        return f"job store: {error!r}"
-    try:
-        worker_context().results.ping()
-    except Exception as error:
-        return f"result store: {error}"
-    try:
-        with app.connection_for_read() as connection:
-            connection.ensure_connection(max_retries=1, timeout=2)
-    except Exception as error:
-        return f"broker: {error!r}"
-    return None
+    context = worker_context()
+    down = jobs_down(context.store, context.results, app)
+    return "; ".join(down) if down else None
 
 
 def _health_server(app: Celery, port: int) -> ThreadingHTTPServer:
@@ -106,6 +104,15 @@ def _health_server(app: Celery, port: int) -> ThreadingHTTPServer:
     return server
 
 
+def pool_for(concurrency: int) -> str:
+    """Celery's pool for `concurrency` items at once: `solo` for one (the item runs in the
+    consuming loop, which asks for the next message the moment it is acknowledged; with
+    `threads` the loop learns of the ack at its next wake-up, up to a second later for Redis
+    and the SQLAlchemy transport's polling interval: idle time between every two items), else
+    `threads`."""
+    return "solo" if concurrency == 1 else "threads"
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m nova.jobs.worker", description=__doc__)
     parser.add_argument("--loglevel", default="INFO")
@@ -129,7 +136,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         app.worker_main(
             [
                 "worker",
-                "--pool=threads",
+                f"--pool={pool_for(settings.worker_concurrency)}",
                 f"--concurrency={settings.worker_concurrency}",
                 "--prefetch-multiplier=1",
                 "--without-gossip",

@@ -1,0 +1,63 @@
+"""The reaper publishes again the items whose messages were lost: queued in the job store while
+the broker holds no message for them (a broker restarted without them, a delivery cut off, a
+retry Celery dropped when its connection broke). It leaves alone a queue that still holds
+messages. No worker runs here: the embedded broker and store are files in a temporary folder."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from nova.jobs import worker
+from nova.jobs.queue import make_celery, publish_items, queued_messages
+from nova.jobs.settings import JobSettings
+from nova.jobs.store import JobStore, NewItem
+
+JOB_ID = "0123456789abcdef0123456789abcdef"
+
+
+def test_lost_messages_are_published_again_once(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    settings = JobSettings(data_dir=tmp_path)
+    store, app = JobStore(settings.effective_job_store_url), make_celery(settings)
+    store.create_job(
+        job_id=JOB_ID,
+        owner="local",
+        new_items=[NewItem("clip", "{}")] * 3,
+        speech_s=3.0,
+        callback_url=None,
+        request_sha256="0" * 64,
+        idempotency_key=None,
+    )
+    # Recorded as published, but the broker never got (or lost) the messages.
+    store.mark_published(JOB_ID, [0, 1, 2])
+    assert queued_messages(app) == 0
+    assert worker.reap_once(app, store) == 0, "published moments ago: not yet taken for lost"
+
+    monkeypatch.setattr(worker, "UNPUBLISHED_GRACE_S", 0.0)
+    assert worker.reap_once(app, store) == 3
+    assert queued_messages(app) == 3
+    assert worker.reap_once(app, store) == 0, "the queue holds their messages now"
+
+
+def test_a_queue_with_messages_is_left_alone(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A long job's items wait their turn behind others: not lost while messages wait."""
+    settings = JobSettings(data_dir=tmp_path)
+    store, app = JobStore(settings.effective_job_store_url), make_celery(settings)
+    store.create_job(
+        job_id=JOB_ID,
+        owner="local",
+        new_items=[NewItem("clip", "{}")] * 2,
+        speech_s=2.0,
+        callback_url=None,
+        request_sha256="0" * 64,
+        idempotency_key=None,
+    )
+    store.mark_published(JOB_ID, publish_items(app, JOB_ID, [0, 1]))
+    monkeypatch.setattr(worker, "UNPUBLISHED_GRACE_S", 0.0)
+    assert worker.reap_once(app, store) == 0
+    assert queued_messages(app) == 2
