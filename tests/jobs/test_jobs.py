@@ -116,6 +116,25 @@ def test_cancel_runs_no_further_item(embedded: Any) -> None:
             assert item["started_at"] is not None and item["started_at"] <= cutoff
 
 
+def test_a_deleted_result_is_gone_naming_the_item(embedded: Any) -> None:
+    """A result file removed from the data dir: the item and the zip answer 410 naming the item
+    (not a 500), and the other items' results are still served."""
+    items = [animate_body(LINES[2], 7), script_body(LINES[3], 8)]
+    job = embedded.submit({"items": items}).json()
+    done = embedded.wait_finished(job["id"])
+    assert done["state"] == "succeeded", done
+    results = Path(embedded.env["NOVA_DATA_DIR"]) / "job-results" / job["id"]
+    (results / "00000.glb").unlink()
+    for path in (f"/v1/jobs/{job['id']}/items/0", f"/v1/jobs/{job['id']}/results"):
+        gone = embedded.client.get(path)
+        assert gone.status_code == 410, (path, gone.status_code, gone.text[:300])
+        assert gone.headers["content-type"] == "application/problem+json"
+        assert gone.json()["item"] == 0
+        assert "Item 0 of job" in gone.json()["detail"], gone.json()
+        assert str(results) not in gone.text, "the problem names the server's folder"
+    assert embedded.client.get(f"/v1/jobs/{job['id']}/items/1").status_code == 200
+
+
 def test_limits_are_named(embedded: Any) -> None:
     too_many = embedded.submit({"items": [animate_body("Hi.", 1)] * 1001})
     assert too_many.status_code == 413

@@ -22,7 +22,7 @@ from typing import Any
 import pytest
 
 from .bodies import LINES, animate_body, direct, script_body
-from .conftest import JobStack, S3Server
+from .conftest import S3_BUCKET, S3_PREFIX, JobStack, S3Server
 
 pytestmark = [pytest.mark.slow, pytest.mark.timeout(900)]
 
@@ -132,3 +132,15 @@ def test_a_worker_killed_mid_item_writes_each_object_once(
         expected = direct(s3_stack, body)
         assert objects[f"{job['id']}/{n:05d}.glb"] == expected, f"item {n} differs"
         assert files[f"items/{n:05d}.glb"] == expected
+
+
+def test_an_object_deleted_from_the_bucket_is_gone_naming_the_item(
+    s3_stack: JobStack, s3_server: S3Server
+) -> None:
+    job = s3_stack.submit({"items": [script_body(LINES[1], 3)]}).json()
+    assert s3_stack.wait_finished(job["id"])["state"] == "succeeded"
+    s3_server.client().delete_object(Bucket=S3_BUCKET, Key=f"{S3_PREFIX}{job['id']}/00000.json")
+    for path in (f"/v1/jobs/{job['id']}/items/0", f"/v1/jobs/{job['id']}/results"):
+        gone = s3_stack.client.get(path)
+        assert gone.status_code == 410, (path, gone.status_code, gone.text[:300])
+        assert gone.json()["item"] == 0 and S3_BUCKET not in gone.text

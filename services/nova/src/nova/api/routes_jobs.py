@@ -30,6 +30,7 @@ from nova.jobs.errors import (
     JobLimitError,
     JobNotFoundError,
     QueueUnavailableError,
+    ResultMissingError,
     ResultStoreError,
 )
 from nova.jobs.resource import JobResource, job_resource
@@ -183,6 +184,8 @@ def _problem_for(error: JobError) -> ServiceError:
         return ConflictError(error.detail, state=error.state, headers={"Retry-After": "2"})
     if isinstance(error, QueueUnavailableError):
         return ServiceUnavailableError(error.detail, retry_after_s=5)
+    if isinstance(error, ResultMissingError):
+        return ServiceError(error.detail, status=410, title="Result Gone", item=error.item)
     if isinstance(error, ResultStoreError):
         return ServiceUnavailableError(
             f"The result store did not answer ({error.detail}); try again.", retry_after_s=5
@@ -324,6 +327,7 @@ async def cancel_job(request: Request, job_id: Annotated[str, JOB_ID]) -> JobRes
         200: {"description": "The item's clip or script, with its media type."},
         404: {"description": "No such job of yours, or no such item."},
         409: {"description": "The item has not finished; Retry-After."},
+        410: {"description": "The item succeeded, but its result was deleted from the store."},
         422: {"description": "The item failed: its own problem (status as it failed)."},
         503: {"description": "The result store (folder or bucket) did not answer; Retry-After."},
     },
@@ -358,6 +362,7 @@ async def get_item(
             "content": {ZIP_MEDIA_TYPE: {"schema": {"type": "string", "format": "binary"}}},
         },
         **_PROBLEMS,
+        410: {"description": "A succeeded item's result was deleted from the store (`item`)."},
         503: {"description": "The result store (folder or bucket) did not answer; Retry-After."},
     },
     summary="All results as a zip, with a manifest",

@@ -8,7 +8,8 @@ JobError
 ├── CallbackRefusedError   (nova.jobs.webhook) a callback URL that may not be called
 ├── IdempotencyConflictError / IdempotencyInProgressError   (nova.jobs.store)
 ├── QueueUnavailableError  the broker did not take the job's messages
-└── ResultStoreError       the result store (folder or bucket) did not take or give bytes
+├── ResultStoreError       the result store (folder or bucket) did not take or give bytes
+└── ResultMissingError     a succeeded item's result is no longer in the store (deleted)
 """
 
 from __future__ import annotations
@@ -49,3 +50,13 @@ class QueueUnavailableError(JobError):
 
 class ResultStoreError(JobError):
     """The result store could not be reached or refused the bytes; trying later may work."""
+
+
+class ResultMissingError(JobError):
+    """The store answered, but holds nothing under the key (a result deleted from the folder or
+    the bucket): trying again will not bring it back."""
+
+    def __init__(self, detail: str, *, key: str, item: int | None = None) -> None:
+        super().__init__(detail)
+        self.key = key
+        self.item = item

@@ -33,10 +33,11 @@ class ResultStore(Protocol):
         """Store `content` under `key`, replacing what was there, atomically."""
 
     def get(self, key: str) -> bytes:
-        """The bytes under `key`."""
+        """The bytes under `key`; `ResultMissingError` when there are none."""
 
     def open(self, key: str) -> AbstractContextManager[Readable]:
-        """The bytes under `key` as a stream (read in chunks; nothing held whole)."""
+        """The bytes under `key` as a stream (read in chunks; nothing held whole);
+        `ResultMissingError` when there are none."""
 
     def ping(self) -> None:
         """Raise `ResultStoreError` when the store cannot be reached (readiness)."""

@@ -2,7 +2,8 @@
 
 A write goes to a temporary file beside its target, is flushed to disk and renamed over it
 (`os.replace`, atomic on POSIX), so a reader sees the old file or the new one, never half; a
-failed write removes its temporary file.
+failed write removes its temporary file. A missing file is `ResultMissingError` (it was
+deleted: reading again will not help), any other failure to read `ResultStoreError`.
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ from contextlib import AbstractContextManager
 from pathlib import Path
 from typing import BinaryIO
 
-from nova.jobs.errors import ResultStoreError
+from nova.jobs.errors import ResultMissingError, ResultStoreError
 
 
 class FileResultStore:
@@ -41,10 +42,17 @@ class FileResultStore:
             raise
 
     def get(self, key: str) -> bytes:
-        return self._path(key).read_bytes()
+        with self.open(key) as file:
+            return file.read()
 
     def open(self, key: str) -> AbstractContextManager[BinaryIO]:
-        return self._path(key).open("rb")
+        path = self._path(key)
+        try:
+            return path.open("rb")
+        except FileNotFoundError as error:
+            raise ResultMissingError(f"no file {path}", key=key) from error
+        except OSError as error:
+            raise ResultStoreError(f"could not read {path}: {error}") from error
 
     def ping(self) -> None:
         try:

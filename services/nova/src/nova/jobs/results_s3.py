@@ -29,7 +29,7 @@ import boto3
 from botocore.config import Config
 from botocore.exceptions import BotoCoreError, ClientError
 
-from nova.jobs.errors import ResultStoreError
+from nova.jobs.errors import ResultMissingError, ResultStoreError
 from nova.jobs.settings import JobSettings, ResultsInBucket
 
 if TYPE_CHECKING:
@@ -39,6 +39,8 @@ KEY_PATTERN: Final = re.compile(r"[A-Za-z0-9_-]+/[0-9]+\.[a-z0-9]+")
 """What `result_key` makes; anything else is refused before it reaches the bucket."""
 CONNECT_TIMEOUT_S: Final = 5.0
 READ_TIMEOUT_S: Final = 60.0
+MISSING_CODES: Final = frozenset({"NoSuchKey", "404"})
+"""GetObject's error codes for a key with no object (a deleted result)."""
 ATTEMPTS: Final = 4
 """botocore's standard retry mode: throttling and 5xx answers are tried again, with backoff."""
 
@@ -94,7 +96,11 @@ class S3ResultStore:
     def open(self, key: str) -> Iterator[Readable]:
         try:
             body = self.client.get_object(Bucket=self.bucket, Key=self._object_key(key))["Body"]
-        except (BotoCoreError, ClientError) as error:
+        except ClientError as error:
+            if error.response.get("Error", {}).get("Code") in MISSING_CODES:
+                raise ResultMissingError(f"no object {self._where(key)}", key=key) from error
+            raise ResultStoreError(f"could not read {self._where(key)}: {error}") from error
+        except BotoCoreError as error:
             raise ResultStoreError(f"could not read {self._where(key)}: {error}") from error
         try:
             yield _Checked(body, self._where(key))

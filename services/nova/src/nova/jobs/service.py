@@ -23,6 +23,7 @@ from nova.jobs.errors import (
     JobLimitError,
     JobNotFoundError,
     QueueUnavailableError,
+    ResultMissingError,
 )
 from nova.jobs.execute import EXTENSIONS
 from nova.jobs.queue import publish_items
@@ -159,7 +160,10 @@ class JobService:
                 f"Item {item.n} is {item.state}; its result is there once it has succeeded.",
                 state=item.state,
             )
-        return self.results.get(item.result_key)
+        try:
+            return self.results.get(item.result_key)
+        except ResultMissingError as error:
+            raise _gone(item, error) from error
 
     def webhook_secret(self, owner: str) -> str | None:
         secret = self.settings.webhook_secret
@@ -178,11 +182,12 @@ class JobService:
                     extension = EXTENSIONS.get(item.content_type or "", "bin")
                     name = f"items/{item.n:05d}.{extension}"
                     info = zipfile.ZipInfo(name, date_time=ZIP_TIMESTAMP)
+                    try:
+                        source_stream = self.results.open(item.result_key)
+                    except ResultMissingError as error:
+                        raise _gone(item, error) from error
                     # Copied in chunks from the store: no result is ever held whole.
-                    with (
-                        self.results.open(item.result_key) as source,
-                        bundle.open(info, "w") as target,
-                    ):
+                    with source_stream as source, bundle.open(info, "w") as target:
                         shutil.copyfileobj(source, target, ZIP_CHUNK_BYTES)
                     entry |= {"file": name, "content_type": item.content_type}
                 if item.problem is not None:
@@ -193,3 +198,15 @@ class JobService:
             bundle.writestr(info, json.dumps(document, indent=2, sort_keys=True))
         archive.seek(0)
         return archive
+
+
+def _gone(item: ItemView, error: ResultMissingError) -> ResultMissingError:
+    """The store's "no such key", said of the item (the store's own path stays in the log)."""
+    job_id = error.key.split("/", 1)[0]
+    return ResultMissingError(
+        f"Item {item.n} of job {job_id} succeeded, but its result is no longer in the result "
+        "store (it was deleted from the results folder or bucket); submit the item again in a "
+        "new job.",
+        key=error.key,
+        item=item.n,
+    )
