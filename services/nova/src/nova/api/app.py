@@ -29,6 +29,7 @@ from nova.api import (
     routes_viewer,
 )
 from nova.api.problem_map import NOVA_PROBLEMS
+from nova.jobs.health import jobs_down
 from nova.jobs.queue import make_celery
 from nova.jobs.service import JobService
 from nova.jobs.settings import JobSettings
@@ -116,12 +117,15 @@ TAGS: tuple[dict[str, str], ...] = (
 @asynccontextmanager
 async def lifespan(app: FastAPI) -> AsyncIterator[None]:
     """Open the animator client and the job service (store and queue) onto `app.state`, and
-    probe the animator in the background; at the end, stop the probe, the work lanes' threads
-    and the job store's connections."""
+    probe the animator and the job service's store, result store and broker in the background;
+    at the end, stop the probes, the work lanes' threads and the job store's connections."""
     settings: NovaSettings = app.state.settings
     job_settings = JobSettings(data_dir=settings.data_dir)
     store = JobStore(job_settings.effective_job_store_url)
-    app.state.job_service = JobService(job_settings, store, make_celery(job_settings))
+    job_service = JobService(job_settings, store, make_celery(job_settings))
+    app.state.job_service = job_service
+    app.state.jobs_down = ()
+    probing_jobs = asyncio.create_task(_probe_jobs_forever(app, job_service))
     client_settings = AnimatorClientSettings()
     if settings.animator_api_key:
         client_settings = client_settings.model_copy(update={"api_key": settings.animator_api_key})
@@ -137,6 +141,9 @@ async def lifespan(app: FastAPI) -> AsyncIterator[None]:
                     await probing
                 app.state.work_lanes.shutdown()
     finally:
+        probing_jobs.cancel()
+        with contextlib.suppress(asyncio.CancelledError):
+            await probing_jobs
         store.engine.dispose()
 
 
@@ -144,6 +151,26 @@ async def _probe_forever(client: AnimatorClient) -> None:
     while True:
         await client.probe()
         await asyncio.sleep(client.settings.probe_interval_s)
+
+
+JOB_PROBE_TIMEOUT_S = 10.0
+"""A job probe that has not answered by then reports everything it checks as not answering."""
+
+
+async def _probe_jobs_forever(app: FastAPI, service: JobService) -> None:
+    """Check the job store, the result store and the broker every `probe_interval_s`, in a
+    thread (their clients block), and keep the answer on `app.state.jobs_down` for /readyz."""
+    while True:
+        try:
+            app.state.jobs_down = await asyncio.wait_for(
+                asyncio.to_thread(jobs_down, service.store, service.results, service.celery),
+                timeout=JOB_PROBE_TIMEOUT_S,
+            )
+        except TimeoutError:
+            app.state.jobs_down = (
+                f"job store, result store or broker: no answer within {JOB_PROBE_TIMEOUT_S:g} s",
+            )
+        await asyncio.sleep(service.settings.probe_interval_s)
 
 
 def not_ready(app: FastAPI) -> Iterable[str]:
@@ -154,11 +181,16 @@ def not_ready(app: FastAPI) -> Iterable[str]:
 def degraded(app: FastAPI) -> Iterable[str]:
     """Dependencies that are down. The animator is one: without it `/v1/animate` answers 503,
     but scripts, speakers and recreations need no animator, so NOVA stays ready (a readiness
-    probe that failed would take those routes out of service too)."""
+    probe that failed would take those routes out of service too). The job store, the result
+    store and the broker are the others: only `/v1/jobs` needs them (the last background check,
+    `_probe_jobs_forever`)."""
+    down: list[str] = []
     client: AnimatorClient | None = getattr(app.state, "animator_client", None)
     if client is not None and client.reachable is False:
-        return ("animator unreachable: POST /v1/animate answers 503 until it is back",)
-    return ()
+        down.append("animator unreachable: POST /v1/animate answers 503 until it is back")
+    for phrase in getattr(app.state, "jobs_down", ()):
+        down.append(f"{phrase} (/v1/jobs cannot take or run jobs until it answers)")
+    return down
 
 
 PRELOAD_TEXT = {"en": "Good evening, and welcome.", "de": "Guten Abend und willkommen."}

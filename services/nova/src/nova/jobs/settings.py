@@ -93,6 +93,14 @@ class JobSettings(BaseSettings):
         allow_inf_nan=False,
         description="The longest one item may take; the broker's visibility timeout is above it.",
     )
+    probe_interval_s: float = Field(
+        default=10.0,
+        gt=0,
+        le=3600,
+        allow_inf_nan=False,
+        description="How often NOVA checks that the job store, the result store and the broker "
+        "answer (its /readyz reports the last check).",
+    )
     max_attempts: int = Field(
         default=5, ge=1, le=50, description="Tries of an item on transient errors (503, 504, ...)."
     )
