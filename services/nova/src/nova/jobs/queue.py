@@ -63,7 +63,16 @@ def queued_messages(app: Celery) -> int:
     """Messages waiting in the broker's queue (not those a worker holds)."""
     with app.connection_for_read() as connection:
         connection.ensure_connection(max_retries=1, timeout=5)
-        declared = connection.default_channel.queue_declare(queue=QUEUE_NAME, durable=True)
+        channel = connection.default_channel
+        try:
+            declared = channel.queue_declare(queue=QUEUE_NAME, durable=True)
+        finally:
+            # kombu's SQLAlchemy channel opens a session (a pooled database connection, and on
+            # SQLite a read snapshot) that closing the channel leaves open: without this, each
+            # call kept one, and the worker died when the pool ran out (15).
+            session = getattr(channel, "_session", None)
+            if session is not None:
+                session.close()
         return int(declared.message_count)
 
 
