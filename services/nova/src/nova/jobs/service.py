@@ -182,13 +182,16 @@ class JobService:
                     extension = EXTENSIONS.get(item.content_type or "", "bin")
                     name = f"items/{item.n:05d}.{extension}"
                     info = zipfile.ZipInfo(name, date_time=ZIP_TIMESTAMP)
+                    # Copied in chunks from the store: no result is ever held whole. (A store
+                    # may look the key up on entering the stream, not on `open`.)
                     try:
-                        source_stream = self.results.open(item.result_key)
+                        with (
+                            self.results.open(item.result_key) as source,
+                            bundle.open(info, "w") as target,
+                        ):
+                            shutil.copyfileobj(source, target, ZIP_CHUNK_BYTES)
                     except ResultMissingError as error:
                         raise _gone(item, error) from error
-                    # Copied in chunks from the store: no result is ever held whole.
-                    with source_stream as source, bundle.open(info, "w") as target:
-                        shutil.copyfileobj(source, target, ZIP_CHUNK_BYTES)
                     entry |= {"file": name, "content_type": item.content_type}
                 if item.problem is not None:
                     entry["problem"] = item.problem
