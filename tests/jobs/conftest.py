@@ -454,9 +454,14 @@ def until() -> Callable[[Callable[[], bool], float, str], None]:
     return wait_for
 
 
+WEBHOOK_SETTINGS = {"NOVA_WEBHOOK_SECRET": "s3cret", "NOVA_WEBHOOK_ALLOWED_HOSTS": "127.0.0.1"}
+"""Webhooks on, to loopback only (a job without a callback_url is unaffected)."""
+
+
 @pytest.fixture(scope="session")
 def embedded(tmp_path_factory: pytest.TempPathFactory) -> Iterator[JobStack]:
     """The default stack: SQLite broker and job store in the data dir, results as files there,
-    one worker (one for the session: the S3 tests compare their bytes with its files)."""
-    with job_stack(tmp_path_factory.mktemp("embedded"), {}) as stack:
+    one worker (one for the session: the S3 tests compare their bytes with its files), and
+    webhooks to 127.0.0.1 (so the webhook test needs no stack of its own)."""
+    with job_stack(tmp_path_factory.mktemp("embedded"), WEBHOOK_SETTINGS) as stack:
         yield stack

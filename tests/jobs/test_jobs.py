@@ -20,6 +20,7 @@ import pytest
 from nova.jobs.webhook import SIGNATURE_HEADER, TIMESTAMP_HEADER, owner_secret, signature
 
 from .bodies import LINES, animate_body, direct, script_body
+from .conftest import WEBHOOK_SETTINGS
 
 # Real processes on a shared machine: far more than the suite-wide 300 s where it is loaded.
 pytestmark = [pytest.mark.slow, pytest.mark.timeout(900)]
@@ -227,24 +228,21 @@ class _Receiver(BaseHTTPRequestHandler):
         return
 
 
-def test_the_webhook_is_signed_and_verifiable(
-    tmp_path: Path, make_stack: Callable[..., Any], until: Callable[..., None]
-) -> None:
+def test_the_webhook_is_signed_and_verifiable(embedded: Any, until: Callable[..., None]) -> None:
+    """The embedded stack's settings turn webhooks on (`WEBHOOK_SETTINGS`) for 127.0.0.1."""
     receiver = HTTPServer(("127.0.0.1", 0), _Receiver)
     threading.Thread(target=receiver.serve_forever, daemon=True).start()
-    settings = {"NOVA_WEBHOOK_SECRET": "s3cret", "NOVA_WEBHOOK_ALLOWED_HOSTS": "127.0.0.1"}
     try:
-        with make_stack(tmp_path, settings) as stack:
-            url = f"http://127.0.0.1:{receiver.server_address[1]}/hook"
-            job = stack.submit({"items": [animate_body(LINES[0], 1)], "callback_url": url}).json()
-            stack.wait_finished(job["id"])
-            until(lambda: bool(_Receiver.received), 30, "the webhook")
-            secret = stack.client.get("/v1/jobs/webhook-secret").json()["secret"]
+        url = f"http://127.0.0.1:{receiver.server_address[1]}/hook"
+        job = embedded.submit({"items": [animate_body(LINES[0], 1)], "callback_url": url}).json()
+        embedded.wait_finished(job["id"])
+        until(lambda: bool(_Receiver.received), 30, "the webhook")
+        secret = embedded.client.get("/v1/jobs/webhook-secret").json()["secret"]
     finally:
         receiver.shutdown()
         receiver.server_close()
     headers, body = _Receiver.received[0]
-    assert secret == owner_secret("s3cret", "local")
+    assert secret == owner_secret(WEBHOOK_SETTINGS["NOVA_WEBHOOK_SECRET"], "local")
     expected = signature(secret, int(headers[TIMESTAMP_HEADER]), body)
     assert headers[SIGNATURE_HEADER] == expected
     assert json.loads(body)["id"] == job["id"] and json.loads(body)["state"] == "succeeded"
