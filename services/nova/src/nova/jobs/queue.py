@@ -8,6 +8,8 @@ JSON only. Results are not Celery's: they go to the job store and the result fil
 
 from __future__ import annotations
 
+import contextlib
+import sqlite3
 from collections.abc import Iterable
 from typing import Final
 
@@ -25,6 +27,7 @@ REDIS_SOCKET_TIMEOUT_S: Final = 30.0
 
 def make_celery(settings: JobSettings) -> Celery:
     settings.data_dir.mkdir(parents=True, exist_ok=True)
+    _sqlite_broker_in_wal_mode(settings.effective_broker_url)
     app = Celery("nova.jobs", broker=settings.effective_broker_url, set_as_current=False)
     app.conf.update(
         task_acks_late=True,
@@ -57,6 +60,19 @@ def make_celery(settings: JobSettings) -> Celery:
     # (The SQLAlchemy transport has no visibility timeout: the store's leases cover a worker
     # that died. Its options all go to `create_engine`, so its polling interval, 1 s, stays.)
     return app
+
+
+def _sqlite_broker_in_wal_mode(broker_url: str) -> None:
+    """Put an SQLite broker file in WAL mode (a setting the file keeps, so kombu's own
+    connections get it): in its default rollback-journal mode every commit costs several
+    fsyncs, and kombu commits twice per message (take, ack): about 45 ms between two items
+    here, against one fsync per commit in WAL mode."""
+    prefix = "sqla+sqlite:///"
+    if not broker_url.startswith(prefix):
+        return
+    path = broker_url.removeprefix(prefix)
+    with contextlib.closing(sqlite3.connect(path, timeout=30)) as connection:
+        connection.execute("PRAGMA journal_mode=WAL")
 
 
 def queued_messages(app: Celery) -> int:
