@@ -1,18 +1,24 @@
 """Batch-job throughput: a job of `items` 10 s kinematic `.glb` items (the `/v1/animate`
 figure's request, `bench.http_latency.request_body`, one seed each), run by one and by two
-worker processes, with the embedded broker (SQLite) and with a real redis-server, beside the
-direct `POST /v1/animate` throughput with as many concurrent clients as workers, in one run.
+worker processes, with the embedded broker (SQLite) and with a real redis-server, each beside
+the direct `POST /v1/animate` throughput of the same items with as many concurrent clients as
+workers, in one run.
 
-The animator and NOVA run as `python -m service_common.serve` processes on free ports, and the
-workers as `python -m nova.jobs.worker` (one item at a time each), all unpinned on the
-machine's cores; the launcher is not used because it starts a worker of its own. Before each
-timed run the services (a few direct requests) and the workers (a job of one item per worker)
-are warmed up, so that start-up is not timed.
+Like with like: for each broker one animator and one NOVA (`python -m service_common.serve`
+processes on free ports, NOVA_WORKERS and ANIMATOR_WORKERS at their default, the core count)
+serve both the direct clients and the job's workers; the direct run with N clients comes right
+before the job with N workers (N = 1, 2), so both meet the same load; the workers are
+`python -m nova.jobs.worker` processes, one item at a time each (the solo pool), all unpinned
+on the machine's cores. The launcher is not used because it starts a worker of its own. Before
+the timed runs the services (a few direct requests) and the workers (a job of one item per
+worker) are warmed up, so that start-up is not timed.
 
 Items per second is items over the wall time from sending `POST /v1/jobs` to seeing the job
-finished (polled every 0.2 s); the queueing overhead is job throughput ÷ direct throughput at
-the same concurrency (1.0: the queue costs nothing). The 1-minute load average before and after
-is printed beside the figures: on a machine shared with other work they mean little without it.
+finished (polled every 0.5 s); the queueing overhead is job throughput ÷ direct throughput at
+the same concurrency (1.0: the queue costs nothing). Two workers ÷ one is printed beside two
+direct clients ÷ one on the same services: the workers cannot scale beyond what the services
+do. The 1-minute load average before and after is printed beside the figures: on a machine
+shared with other work they mean little without it.
 
 `python -m bench.jobs [--items N]` prints these rows alone; `python -m bench` (`make bench`)
 includes them with 200 items.
@@ -41,7 +47,7 @@ from bench.machine import Machine
 
 ITEMS = 200
 WORKER_COUNTS = (1, 2)
-POLL_S = 0.2
+POLL_S = 0.5
 DIRECT_WARMUP = 4
 READY_TIMEOUT_S = 180.0
 JOB_TIMEOUT_S = 1800.0
@@ -196,7 +202,6 @@ def job_figures(items: int) -> list[Row]:
                _load_1min(), ""),
     ]  # fmt: skip
     with tempfile.TemporaryDirectory(prefix="bench-jobs-") as scratch:
-        direct: dict[int, float] = {}
         for broker in brokers:
             with contextlib.ExitStack() as stack:
                 env = {**_base_env(), "NOVA_DATA_DIR": str(Path(scratch) / broker)}
@@ -205,56 +210,37 @@ def job_figures(items: int) -> list[Row]:
                     redis_dir.mkdir()
                     env["NOVA_BROKER_URL"] = stack.enter_context(_redis(redis_dir))
                 nova_url = stack.enter_context(_services(env))
-                if not direct:
-                    asyncio.run(_run(nova_url, warmup_seeds, 1))
-                    for clients in WORKER_COUNTS:
-                        _, wall_s = asyncio.run(_run(nova_url, seeds, clients))
-                        direct[clients] = len(seeds) / wall_s
-                        rows.append(
-                            Figure(
-                                f"jobs_direct_{clients}c",
-                                f"direct /v1/animate, {clients} client(s), {items} requests",
-                                direct[clients],
-                                "items/s",
-                                better="higher",
-                            )
-                        )
+                asyncio.run(_run(nova_url, warmup_seeds, 1))
                 worker_env = {**env, "NOVA_URL": nova_url, "NOVA_WORKER_HEALTH_PORT": "0"}
+                direct: dict[int, float] = {}
                 per_s: dict[int, float] = {}
                 with httpx.Client(base_url=nova_url, timeout=120, trust_env=False) as client:
                     for count in WORKER_COUNTS:
+                        # Like with like, back to back on the same services: `count` direct
+                        # clients, then a job of the same items run by `count` workers.
+                        _, wall_s = asyncio.run(_run(nova_url, seeds, count))
+                        direct[count] = len(seeds) / wall_s
                         with _workers(count, worker_env):
                             _run_job(client, warmup_seeds[:count])  # every worker started
                             per_s[count] = len(seeds) / _run_job(client, seeds)
-                        rows.append(
-                            Figure(
-                                f"jobs_{broker}_{count}w",
-                                f"job of {items} items, {broker} broker, {count} worker(s)",
-                                per_s[count],
-                                "items/s",
-                                better="higher",
-                            )
-                        )
-                        rows.append(
-                            Figure(
-                                f"jobs_{broker}_{count}w_overhead",
-                                "  job ÷ direct at the same concurrency",
-                                per_s[count] / direct[count],
-                                "×",
-                                target=0.8,
-                                better="higher",
-                            )
-                        )
-                rows.append(
+                        rows += _pair_rows(broker, count, items, direct[count], per_s[count])
+                rows += [
+                    Figure(
+                        f"jobs_{broker}_direct_scaling",
+                        f"  {broker} services, direct: two clients ÷ one (the ceiling)",
+                        direct[2] / direct[1],
+                        "×",
+                        better="higher",
+                    ),
                     Figure(
                         f"jobs_{broker}_scaling",
-                        f"  {broker}: two workers ÷ one",
+                        f"  {broker}: job with two workers ÷ with one",
                         per_s[2] / per_s[1],
                         "×",
                         target=1.7,
                         better="higher",
-                    )
-                )
+                    ),
+                ]
     if len(brokers) == 1:
         rows.append(Missing("job throughput, redis broker", "redis-server is not installed"))
     rows.append(
@@ -262,6 +248,34 @@ def job_figures(items: int) -> list[Row]:
                _load_1min(), ""),
     )  # fmt: skip
     return rows
+
+
+def _pair_rows(broker: str, count: int, items: int, direct: float, job: float) -> list[Row]:
+    """One like-with-like pair: `count` direct clients and a job run by `count` workers."""
+    return [
+        Figure(
+            f"jobs_{broker}_direct_{count}c",
+            f"{broker} services: direct /v1/animate, {count} client(s), {items} requests",
+            direct,
+            "items/s",
+            better="higher",
+        ),
+        Figure(
+            f"jobs_{broker}_{count}w",
+            f"{broker} broker: job of the same {items} items, {count} worker(s)",
+            job,
+            "items/s",
+            better="higher",
+        ),
+        Figure(
+            f"jobs_{broker}_{count}w_overhead",
+            f"  job ÷ direct, {count} worker(s) vs {count} client(s)",
+            job / direct,
+            "×",
+            target=0.8,
+            better="higher",
+        ),
+    ]
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -106,10 +106,9 @@ def _health_server(app: Celery, port: int) -> ThreadingHTTPServer:
 
 def pool_for(concurrency: int) -> str:
     """Celery's pool for `concurrency` items at once: `solo` for one (the item runs in the
-    consuming loop, which asks for the next message the moment it is acknowledged; with
-    `threads` the loop learns of the ack at its next wake-up, up to a second later for Redis
-    and the SQLAlchemy transport's polling interval: idle time between every two items), else
-    `threads`."""
+    consuming loop, which asks for the next message as soon as the item is acknowledged; with
+    `threads` the item finishes on another thread and the loop takes the next message on its
+    next pass, a wait between every two items), else `threads`."""
     return "solo" if concurrency == 1 else "threads"
 
 
