@@ -1,5 +1,5 @@
-"""`python -m bench [--smoke] [--json PATH] [--job-items N]`: the benchmark table on stdout
-(`make bench`).
+"""`python -m bench [--smoke] [--json PATH] [--job-items N] [--only PART ...]`: the benchmark
+table on stdout (`make bench`).
 
 Run from the repository root. `--smoke` measures one iteration of each figure (for the test
 that checks the table prints); the numbers of a smoke run mean nothing.
@@ -11,6 +11,7 @@ import argparse
 import json
 import sys
 import tempfile
+import time
 from collections.abc import Callable, Sequence
 from dataclasses import asdict
 from pathlib import Path
@@ -25,6 +26,9 @@ from bench.jobs import job_figures
 from bench.machine import Machine, pinned_to_one_core
 from bench.viewer import LABEL, viewer_figures
 
+IN_PROCESS_PARTS = ("planning", "kinematic", "dynamic", "avatars")
+"""The in-process parts of the table, in its order (`--only` picks some)."""
+
 
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="python -m bench", description=__doc__)
@@ -38,17 +42,29 @@ def _parser() -> argparse.ArgumentParser:
         help=f"items of the batch-job figures' job (default {JOB_ITEMS}; `python -m bench.jobs` "
         "runs those figures alone)",
     )
+    parser.add_argument(
+        "--only",
+        nargs="+",
+        choices=IN_PROCESS_PARTS,
+        default=None,
+        help="only these in-process parts (no /v1/animate or job figures), e.g. `--only "
+        "planning` for the planning rows with the face's share of them",
+    )
     return parser
 
 
 def _guarded(label: str, measure: Callable[[int], list[Row]], repeats: int) -> list[Row]:
     """`measure(repeats)`, or one Missing row saying how a component failed: one broken part
     of the build must not hide the other figures."""
+    started_s = time.perf_counter()
     try:
         return measure(repeats)
     except Exception as error:  # any failure of the measured code is reported, not raised
         first_line = (str(error).splitlines() or [""])[0][:240]
         return [Missing(label, f"failed: {type(error).__name__}: {first_line}")]
+    finally:
+        # Progress on stderr: a full run takes minutes, and this says where they went.
+        print(f"bench: {label}: {time.perf_counter() - started_s:.1f} s", file=sys.stderr)
 
 
 def _http_rows(requests: int, clicks: int) -> list[Row]:
@@ -79,14 +95,20 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     smoke = args.smoke
     machine = Machine.here()
+    parts = {
+        "planning": ("planning", planning_figures, 50),
+        "kinematic": ("kinematic → .glb", kinematic_figures, 20),
+        "dynamic": ("dynamic simulation", dynamic_figures, 3),
+        "avatars": ("avatars", avatar_figures, 10),
+    }
+    chosen = args.only or IN_PROCESS_PARTS
     with pinned_to_one_core() as core:
-        rows: list[Row] = [
-            *_guarded("planning", planning_figures, 1 if smoke else 50),
-            *_guarded("kinematic → .glb", kinematic_figures, 1 if smoke else 20),
-            *_guarded("dynamic simulation", dynamic_figures, 1 if smoke else 3),
-            *_guarded("avatars", avatar_figures, 1 if smoke else 10),
-        ]
-    if not args.no_http:
+        rows: list[Row] = []
+        for part in IN_PROCESS_PARTS:
+            if part in chosen:
+                label, measure, repeats = parts[part]
+                rows += _guarded(label, measure, 1 if smoke else repeats)
+    if not args.no_http and args.only is None:
         rows += _http_rows(1 if smoke else 20, 1 if smoke else 10)
         rows += _guarded("batch jobs", job_figures, 2 if smoke else max(1, args.job_items))
     title = (

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 
 from gesture_tools.evaluation.paper_results import paper_results
 from gesture_tools.evaluation.run import EvaluationResult
@@ -37,6 +38,7 @@ def render(result: EvaluationResult) -> str:
         f"'{config.tag_lexemes}', θ_unit '{config.theta_unit_source}'",
         "",
         *_study_rows(result),
+        *_separation_rows(result),
         *_variant_rows(result),
         "",
         "Upper bound, not a study: each script scored with the profiles that generated it",
@@ -62,6 +64,11 @@ def render(result: EvaluationResult) -> str:
         row("handedness (Fig. 9) vs own profile", [_num(f.handedness_tv) for f in figures]),
         row("g-unit sizes vs own profile", [_num(f.unit_size_tv) for f in figures]),
         row("g-unit sizes vs Table I", [_num(f.unit_size_tv_table_i) for f in figures]),
+        row(
+            "gesture space: start heights (Table III) vs GestureDB",
+            [_num(f.height_tv) for f in figures],
+        ),
+        row("rest poses (§5.2.4) vs the corpus's units", [_num(f.rest_pose_tv) for f in figures]),
         row("gesture rate per min, generated", [_num(f.gesture_rate_per_min, 1) for f in figures]),
         row(
             "gesture rate per min, profile",
@@ -157,6 +164,30 @@ def _study_rows(result: EvaluationResult) -> list[str]:
     return lines
 
 
+def _separation_rows(result: EvaluationResult) -> list[str]:
+    """What separates the held-out parts, and whether set A's scripts carry it."""
+    if not result.separation:
+        return []
+    speakers = list(result.separation[0].profile_to_own)
+    both = "/".join(speakers)
+    lines = [
+        "",
+        "What separates the speakers in the held-out parts, and whether set A's scripts carry it",
+        f"(TV; per speaker {both}; carried where generated -> own < generated -> other)",
+        "  property        between held-out  profile -> own  generated -> own  generated -> other",
+    ]
+
+    def cells(table: Mapping[str, float]) -> str:
+        return "/".join(_num(table[s]) for s in speakers)
+
+    for p in result.separation:
+        lines.append(
+            f"  {p.name:<16}{_num(p.between_held_out):>16}  {cells(p.profile_to_own):>14}"
+            f"  {cells(p.generated_to_own):>16}  {cells(p.generated_to_other):>18}"
+        )
+    return lines
+
+
 def _variant_rows(result: EvaluationResult) -> list[str]:
     """Before/after of each style change, on both text sets (script observer, fidelity)."""
     if not result.variants:
@@ -165,23 +196,34 @@ def _variant_rows(result: EvaluationResult) -> list[str]:
     sets = {"A": len(result.texts), "B": len(result.second_texts)}
     lines = [
         "",
-        "Style changes, each added to the row above (script observer; TV to the profile's",
-        "lexemes and to Table I's unit sizes, per speaker "
-        + "/".join(speakers)
-        + "); text set A: the "
-        + f"{sets['A']} texts above, B: {sets['B']} texts written after A was frozen",
+        "Style changes, each added to the row above (script observer on the scripts, motion",
+        "observer on the clips; TV to the profile's lexemes and to Table I's unit sizes, per "
+        "speaker " + "/".join(speakers) + "); text set A: the "
+        f"{sets['A']} texts above, B: {sets['B']} texts written after A was frozen",
+        "                                                 script observer"
+        "                         motion observer",
         "  set  planner".ljust(42)
-        + "scripts  Test 1 [95 % CI]      Test 2 [95 % CI]      lexeme TV   unit TV",
+        + "scripts  Test 1 [95 % CI]   Test 2 [95 % CI]    clips  Test 1 [95 % CI]"
+        "   Test 2 [95 % CI]   lexeme TV  unit TV",
     ]
     for v in result.variants:
         r = v.study.recognition
         lex = "/".join(_num(f.lexeme_tv) for f in v.fidelity)
         unit = "/".join(_num(f.unit_size_tv_table_i) for f in v.fidelity)
+        if v.motion is None:
+            motion = f"{'—':>5}  {'—':<18} {'—':<18}"
+        else:
+            m = v.motion.figures
+            motion = (
+                f"{v.motion.tested_clips:>5}  {_num(m.recognition.single_accuracy)} "
+                f"{_interval(m.single_interval)}  {_num(m.recognition.pair_accuracy)} "
+                f"{_interval(m.pair_interval)}"
+            )
         lines.append(
             f"  {v.text_set:<4} {v.name}".ljust(42)
             + f"{v.scripts:>7}  {_num(r.single_accuracy)} {_interval(v.study.single_interval)}"
             + f"  {_num(r.pair_accuracy)} {_interval(v.study.pair_interval)}"
-            + f"  {lex:>9}  {unit:>8}"
+            + f"  {motion}  {lex:>9}  {unit:>8}"
         )
     return lines
 
@@ -206,4 +248,11 @@ def _distribution_rows(result: EvaluationResult) -> list[str]:
             for h in ("LH", "RH", "2H")
         ]
         lines.append(f"  {f.speaker} handedness: " + ", ".join(hands))
+        if f.rest_pose_shares is not None and f.profile_rest_pose_shares is not None:
+            generated, corpus = f.rest_pose_shares, f.profile_rest_pose_shares
+            rests = [
+                f"{pose} {100 * generated.get(pose, 0.0):.1f}/{100 * corpus.get(pose, 0.0):.1f}"
+                for pose in ("at-side", "clasped", "in-pockets")
+            ]
+            lines.append(f"  {f.speaker} rest poses: " + ", ".join(rests))
     return lines
