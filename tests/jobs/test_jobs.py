@@ -190,14 +190,14 @@ def test_redis_broker_and_postgres_store_survive_restarts(
     """At scale: two workers on Redis and PostgreSQL; NOVA and the broker are restarted while
     the job runs, and the job still completes with every item once.
 
-    While NOVA is down each worker tries its item again and again (so NOVA_MAX_ATTEMPTS is
-    raised: NOVA takes a minute to come back on a loaded machine); a retry is never a message
+    While NOVA is down each worker tries its item again and again (the default
+    NOVA_MAX_ATTEMPTS rides out the minute NOVA may take to come back on a loaded machine); a
+    retry is never a message
     that the broker restart could lose (`nova.jobs.tasks`), and a message lost anyway is
     published again by the reaper once the broker's queue is empty (`nova.jobs.worker`)."""
     settings = {
         "NOVA_BROKER_URL": redis_server.url,
         "NOVA_JOB_STORE_URL": postgres_server.url,
-        "NOVA_MAX_ATTEMPTS": "10",
     }
     with make_stack(tmp_path, settings, workers=2) as stack:
         items = [animate_body(LINES[n % len(LINES)], n) for n in range(10)]

@@ -102,7 +102,12 @@ class JobSettings(BaseSettings):
         "answer (its /readyz reports the last check).",
     )
     max_attempts: int = Field(
-        default=5, ge=1, le=50, description="Tries of an item on transient errors (503, 504, ...)."
+        default=10,
+        ge=1,
+        le=50,
+        description="Tries of an item on transient errors (503, 504, a refused connection); "
+        "with the doubling waits (1, 2, 4, ... s, at most 60 s) the default rides out about four "
+        "minutes of NOVA or animator outage, a restart included.",
     )
     max_items: int = Field(default=1000, ge=1, le=100_000, description="Items in one job.")
     max_speech_s: float = Field(
