@@ -8,6 +8,8 @@ JSON only. Results are not Celery's: they go to the job store and the result fil
 
 from __future__ import annotations
 
+import contextlib
+import sqlite3
 from collections.abc import Iterable
 from typing import Final
 
@@ -18,10 +20,14 @@ from nova.jobs.settings import JobSettings
 RUN_ITEM_TASK: Final = "nova.jobs.run_item"
 DELIVER_WEBHOOK_TASK: Final = "nova.jobs.deliver_webhook"
 QUEUE_NAME: Final = "nova-jobs"
+REDIS_SOCKET_CONNECT_TIMEOUT_S: Final = 5.0
+REDIS_SOCKET_TIMEOUT_S: Final = 30.0
+"""Above kombu's BRPOP timeout (1 s), so a waiting worker's read never times out by itself."""
 
 
 def make_celery(settings: JobSettings) -> Celery:
     settings.data_dir.mkdir(parents=True, exist_ok=True)
+    _sqlite_broker_in_wal_mode(settings.effective_broker_url)
     app = Celery("nova.jobs", broker=settings.effective_broker_url, set_as_current=False)
     app.conf.update(
         task_acks_late=True,
@@ -33,17 +39,57 @@ def make_celery(settings: JobSettings) -> Celery:
         task_ignore_result=True,
         result_backend=None,
         broker_connection_retry_on_startup=True,
+        # A worker whose broker is down keeps trying (its /readyz says so) instead of exiting.
+        broker_connection_max_retries=None,
         worker_hijack_root_logger=False,
+        # Our JSON handler writes to sys.stderr: redirected into logging, every line was lost.
+        worker_redirect_stdouts=False,
         worker_send_task_events=False,
         enable_utc=True,
     )
     if settings.effective_broker_url.startswith(("redis://", "rediss://")):
-        # Redis redelivers an unacknowledged message after this; above the longest item. (The
-        # SQLAlchemy transport has no such timeout: the store's leases cover it.)
         app.conf.broker_transport_options = {
-            "visibility_timeout": int(settings.item_timeout_s * 2) + 60
+            # Redis redelivers an unacknowledged message after this; above the longest item.
+            "visibility_timeout": int(settings.item_timeout_s * 2) + 60,
+            # A broker that vanished without closing the socket (a machine lost, a partition)
+            # is noticed by these instead of a read that waits forever.
+            "socket_connect_timeout": REDIS_SOCKET_CONNECT_TIMEOUT_S,
+            "socket_timeout": REDIS_SOCKET_TIMEOUT_S,
+            "socket_keepalive": True,
         }
+    # (The SQLAlchemy transport has no visibility timeout: the store's leases cover a worker
+    # that died. Its options all go to `create_engine`, so its polling interval, 1 s, stays.)
     return app
+
+
+def _sqlite_broker_in_wal_mode(broker_url: str) -> None:
+    """Put an SQLite broker file in WAL mode (a setting the file keeps, so kombu's own
+    connections get it): in its default rollback-journal mode every commit costs several
+    fsyncs, and kombu commits twice per message (take, ack): about 45 ms between two items
+    here, against one fsync per commit in WAL mode."""
+    prefix = "sqla+sqlite:///"
+    if not broker_url.startswith(prefix):
+        return
+    path = broker_url.removeprefix(prefix)
+    with contextlib.closing(sqlite3.connect(path, timeout=30)) as connection:
+        connection.execute("PRAGMA journal_mode=WAL")
+
+
+def queued_messages(app: Celery) -> int:
+    """Messages waiting in the broker's queue (not those a worker holds)."""
+    with app.connection_for_read() as connection:
+        connection.ensure_connection(max_retries=1, timeout=5)
+        channel = connection.default_channel
+        try:
+            declared = channel.queue_declare(queue=QUEUE_NAME, durable=True)
+        finally:
+            # kombu's SQLAlchemy channel opens a session (a pooled database connection, and on
+            # SQLite a read snapshot) that closing the channel leaves open: without this, each
+            # call kept one, and the worker died when the pool ran out (15).
+            session = getattr(channel, "_session", None)
+            if session is not None:
+                session.close()
+        return int(declared.message_count)
 
 
 def publish_items(app: Celery, job_id: str, ns: Iterable[int]) -> list[int]:
