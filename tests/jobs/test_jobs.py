@@ -20,6 +20,7 @@ import pytest
 from nova.jobs.webhook import SIGNATURE_HEADER, TIMESTAMP_HEADER, owner_secret, signature
 
 from .bodies import LINES, animate_body, direct, script_body
+from .conftest import WEBHOOK_SETTINGS
 
 # Real processes on a shared machine: far more than the suite-wide 300 s where it is loaded.
 pytestmark = [pytest.mark.slow, pytest.mark.timeout(900)]
@@ -116,6 +117,25 @@ def test_cancel_runs_no_further_item(embedded: Any) -> None:
             assert item["started_at"] is not None and item["started_at"] <= cutoff
 
 
+def test_a_deleted_result_is_gone_naming_the_item(embedded: Any) -> None:
+    """A result file removed from the data dir: the item and the zip answer 410 naming the item
+    (not a 500), and the other items' results are still served."""
+    items = [animate_body(LINES[2], 7), script_body(LINES[3], 8)]
+    job = embedded.submit({"items": items}).json()
+    done = embedded.wait_finished(job["id"])
+    assert done["state"] == "succeeded", done
+    results = Path(embedded.env["NOVA_DATA_DIR"]) / "job-results" / job["id"]
+    (results / "00000.glb").unlink()
+    for path in (f"/v1/jobs/{job['id']}/items/0", f"/v1/jobs/{job['id']}/results"):
+        gone = embedded.client.get(path)
+        assert gone.status_code == 410, (path, gone.status_code, gone.text[:300])
+        assert gone.headers["content-type"] == "application/problem+json"
+        assert gone.json()["item"] == 0
+        assert "Item 0 of job" in gone.json()["detail"], gone.json()
+        assert str(results) not in gone.text, "the problem names the server's folder"
+    assert embedded.client.get(f"/v1/jobs/{job['id']}/items/1").status_code == 200
+
+
 def test_limits_are_named(embedded: Any) -> None:
     too_many = embedded.submit({"items": [animate_body("Hi.", 1)] * 1001})
     assert too_many.status_code == 413
@@ -160,11 +180,6 @@ def test_a_worker_killed_mid_item_loses_nothing(
             assert content == direct(stack, body)
 
 
-@pytest.mark.xfail(
-    strict=False,
-    reason="intermittent (about 1 run in 4 here): after NOVA and redis-server restart, the job "
-    "sometimes never finishes within the wait; cause not found yet (issue 17 stays open)",
-)
 def test_redis_broker_and_postgres_store_survive_restarts(
     tmp_path: Path,
     redis_server: Any,
@@ -173,8 +188,17 @@ def test_redis_broker_and_postgres_store_survive_restarts(
     until: Callable[..., None],
 ) -> None:
     """At scale: two workers on Redis and PostgreSQL; NOVA and the broker are restarted while
-    the job runs, and the job still completes with every item once."""
-    settings = {"NOVA_BROKER_URL": redis_server.url, "NOVA_JOB_STORE_URL": postgres_server.url}
+    the job runs, and the job still completes with every item once.
+
+    While NOVA is down each worker tries its item again and again (the default
+    NOVA_MAX_ATTEMPTS rides out the minute NOVA may take to come back on a loaded machine); a
+    retry is never a message
+    that the broker restart could lose (`nova.jobs.tasks`), and a message lost anyway is
+    published again by the reaper once the broker's queue is empty (`nova.jobs.worker`)."""
+    settings = {
+        "NOVA_BROKER_URL": redis_server.url,
+        "NOVA_JOB_STORE_URL": postgres_server.url,
+    }
     with make_stack(tmp_path, settings, workers=2) as stack:
         items = [animate_body(LINES[n % len(LINES)], n) for n in range(10)]
         job = stack.submit({"items": items}).json()
@@ -183,8 +207,8 @@ def test_redis_broker_and_postgres_store_survive_restarts(
         redis_server.stop()
         redis_server.start()
         stack.nova.start()
-        # NOVA restarts in seconds on an idle machine, in minutes on a loaded one.
-        done = stack.wait_finished(job["id"], timeout_s=480)
+        # NOVA restarts in seconds on an idle machine, in a minute or two on a loaded one.
+        done = stack.wait_finished(job["id"], timeout_s=300)
         assert done["state"] == "succeeded", done["counts"]
         assert done["counts"]["succeeded"] == 10
         first = stack.client.get(f"/v1/jobs/{job['id']}/items/0").content
@@ -204,24 +228,21 @@ class _Receiver(BaseHTTPRequestHandler):
         return
 
 
-def test_the_webhook_is_signed_and_verifiable(
-    tmp_path: Path, make_stack: Callable[..., Any], until: Callable[..., None]
-) -> None:
+def test_the_webhook_is_signed_and_verifiable(embedded: Any, until: Callable[..., None]) -> None:
+    """The embedded stack's settings turn webhooks on (`WEBHOOK_SETTINGS`) for 127.0.0.1."""
     receiver = HTTPServer(("127.0.0.1", 0), _Receiver)
     threading.Thread(target=receiver.serve_forever, daemon=True).start()
-    settings = {"NOVA_WEBHOOK_SECRET": "s3cret", "NOVA_WEBHOOK_ALLOWED_HOSTS": "127.0.0.1"}
     try:
-        with make_stack(tmp_path, settings) as stack:
-            url = f"http://127.0.0.1:{receiver.server_address[1]}/hook"
-            job = stack.submit({"items": [animate_body(LINES[0], 1)], "callback_url": url}).json()
-            stack.wait_finished(job["id"])
-            until(lambda: bool(_Receiver.received), 30, "the webhook")
-            secret = stack.client.get("/v1/jobs/webhook-secret").json()["secret"]
+        url = f"http://127.0.0.1:{receiver.server_address[1]}/hook"
+        job = embedded.submit({"items": [animate_body(LINES[0], 1)], "callback_url": url}).json()
+        embedded.wait_finished(job["id"])
+        until(lambda: bool(_Receiver.received), 30, "the webhook")
+        secret = embedded.client.get("/v1/jobs/webhook-secret").json()["secret"]
     finally:
         receiver.shutdown()
         receiver.server_close()
     headers, body = _Receiver.received[0]
-    assert secret == owner_secret("s3cret", "local")
+    assert secret == owner_secret(WEBHOOK_SETTINGS["NOVA_WEBHOOK_SECRET"], "local")
     expected = signature(secret, int(headers[TIMESTAMP_HEADER]), body)
     assert headers[SIGNATURE_HEADER] == expected
     assert json.loads(body)["id"] == job["id"] and json.loads(body)["state"] == "succeeded"

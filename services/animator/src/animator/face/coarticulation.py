@@ -105,7 +105,6 @@ def articulator_tracks(
     tables = tables or coarticulation_tables()
     t = np.asarray(times_s, dtype=np.float64)
     centres = segments.centre_s
-    n = len(centres)
     p = len(tables.parameters)
     if window == -1:
         window = tables.data.window_segments
@@ -120,28 +119,50 @@ def articulator_tracks(
         # Normalize in log space: far from every segment the dominances underflow, not their ratio.
         d = np.exp(log_d - log_d.max(axis=1, keepdims=True))
         return np.asarray((d * target).sum(axis=1) / d.sum(axis=1), dtype=np.float64)
+    return _windowed_tracks(segments, t, tables, window)
+
+
+def _windowed_tracks(
+    segments: Segments, t: FloatArray, tables: CoarticulationTables, window: int
+) -> FloatArray:
+    """F_p(t) mixed from the `window` segments on either side of each frame. t: (T,) -> (T, P).
+
+    Laid out (P, 2H slots, T frames): every elementwise step runs along the long frame axis (a
+    (T, 2H, P) layout spends its time in loops of P = 6), the per-table gathers take (2H, T)
+    rows, and three work blocks are reused in place (fresh blocks of this size cost page
+    faults on every call). float32 inside the window: half the memory traffic; the weights
+    need 6 digits, not 15. The arithmetic per (slot, parameter, frame) is that of every
+    earlier layout, so the tracks are the same bits.
+    """
+    centres = segments.centre_s
+    n = len(centres)
+    row_count = len(tables.symbols) + 1
     # Frames lie between centres i-1 < t <= i: the `window` segments on either side, those
     # before the frame (seen after their centre: carryover) then those at or after it.
     nearest = np.searchsorted(centres, t)
-    candidates = nearest[:, None] + np.arange(-window, window)[None, :]  # (T, 2H)
+    candidates = np.arange(-window, window)[:, None] + nearest[None, :]  # (2H, T)
     valid = (candidates >= 0) & (candidates < n)
-    candidates = np.clip(candidates, 0, n - 1)
-    # float32 inside the window: half the memory traffic; the weights need 6 digits, not 15.
-    entry = tables.packed[segments.rows].astype(np.float32)[candidates]  # (T, 2H, 5P)
-    log_alpha, theta_ant, theta_car, exponent, target = (
-        entry[..., k * p : (k + 1) * p] for k in range(5)
-    )
-    theta = np.concatenate((theta_car[:, :window], theta_ant[:, window:]), axis=1)
+    clipped = np.clip(candidates, 0, n - 1)
     # An invalid slot lies FAR_S away: its dominance is 0 next to any real segment's.
-    tau = np.where(valid, np.abs(t[:, None] - centres[candidates]), FAR_S).astype(np.float32)
-    tau = tau[..., None]
+    tau = np.where(valid, np.abs(t[None, :] - centres[clipped]), FAR_S).astype(np.float32)
+    rows = segments.rows[clipped]  # (2H, T) table rows
+    # Carryover rates before the frame, anticipatory ones (columns S+1 on) at or after it.
+    theta_rows = rows + (np.arange(2 * window) >= window)[:, None] * row_count
+    log_d = np.take(tables.log_alpha_t32, rows, axis=1)  # (P, 2H, T)
+    theta = np.take(tables.theta_t32, theta_rows, axis=1)
+    work = np.take(tables.c_minus_1_t32, rows, axis=1)
     if tables.exponents_1_or_2:  # |tau|^c for c in {1, 2} without a general power
-        powered = tau + (exponent - 1.0) * (tau * tau - tau)
+        work *= tau * tau - tau
+        work += tau  # tau + (c - 1)(tau^2 - tau)
     else:
-        powered = tau**exponent
-    log_d = log_alpha - theta * powered
+        work += 1.0
+        np.power(tau, work, out=work)
+    theta *= work
+    log_d -= theta  # log alpha - theta |tau|^c
     # Normalize by the larger dominance of the two segments around the frame (the nearest in
     # time): deep inside a long segment every dominance underflows, their ratio does not.
-    reference = log_d[:, window - 1 : window + 1].max(axis=1, keepdims=True)
-    d = np.exp(log_d - reference)
-    return np.asarray(np.einsum("twp,twp->tp", d, target) / d.sum(axis=1), dtype=np.float64)
+    log_d -= np.maximum(log_d[:, window - 1], log_d[:, window])[:, None, :]
+    d = np.exp(log_d, out=log_d)
+    target = np.take(tables.target_t32, rows, axis=1, out=work)
+    numerator = np.einsum("pwt,pwt->pt", d, target)
+    return np.asarray((numerator / d.sum(axis=1)).T, dtype=np.float64)
