@@ -46,6 +46,10 @@ class TensionSpan:
     end_s: float
     dof_indices: tuple[int, ...]
     tension: Tension
+    inner_stroke_ends_s: tuple[float, ...] = ()
+    """A stroke span's stroke ends before its last (the main stroke's end and every
+    after-stroke's end but the last, §6.5): each repetition's end, where the dynamic mode's
+    lead warp puts an anchor of its own (`animator.sim.lead_warp`)."""
 
 
 @dataclass(frozen=True)

@@ -401,7 +401,13 @@ class KeyCollector:
         )
         if gt.stroke_start_s is not None and gt.stroke_ends_s:
             self.plan.tension.append(
-                TensionSpan(gt.stroke_start_s, gt.stroke_ends_s[-1], tuple(dofs), entry.tension)
+                TensionSpan(
+                    gt.stroke_start_s,
+                    gt.stroke_ends_s[-1],
+                    tuple(dofs),
+                    entry.tension,
+                    tuple(gt.stroke_ends_s[:-1]),
+                )
             )
         for i, t in enumerate(gt.stroke_ends_s):
             kind = "stroke-end" if i == 0 else "after-stroke-end"

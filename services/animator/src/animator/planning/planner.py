@@ -127,7 +127,13 @@ def plan_tracks(
         root=PackedScalarTracks.pack([tracks.pelvis, tracks.balance]),
         gaze=PackedScalarTracks.pack([tracks.gaze]),
         tension_spans=tuple(
-            replace(t, start_s=t.start_s - lead_s, end_s=t.end_s - lead_s) for t in plan.tension
+            replace(
+                t,
+                start_s=t.start_s - lead_s,
+                end_s=t.end_s - lead_s,
+                inner_stroke_ends_s=tuple(e - lead_s for e in t.inner_stroke_ends_s),
+            )
+            for t in plan.tension
         ),
         retractions=tuple(
             replace(r, start_s=r.start_s - lead_s, end_s=r.end_s - lead_s) for r in plan.retractions

@@ -144,6 +144,14 @@ def dof_lag_lead_s(gains: GainTable, tension_factor: float = 1.0) -> FloatArray:
     return np.asarray(LAG_LEAD_GAIN * kd / (gains.stiffness_nm * factor), dtype=np.float64)
 
 
+def stroke_lag_scale(tension_scale: float) -> float:
+    """How a stroke's PD lag compares with the working tension's when it runs at `tension_scale`
+    times it (Table VI's levels): k_p scales with it and k_d with its square root (ζ kept), so
+    the lag k_d / k_p scales with 1 / √scale (the small passive damping, which does not
+    scale, is left out)."""
+    return float(1.0 / np.sqrt(tension_scale))
+
+
 def targets_from_tracks(
     tracks: MotionTracks,
     gains: GainTable,
@@ -160,7 +168,9 @@ def targets_from_tracks(
     (`animator.sim.relaxation`). `lead_s` (D,), if given, is each DOF's corner lead (the
     "lag" compensation, `dof_lag_lead_s`): every DOF's desired angle, tension level and
     relaxation are taken at its warped instants (`animator.sim.lead_warp`, leads at stops
-    and rests in proportion, `STOP_LEAD_GAIN`, `REST_LEAD_GAIN`); the root is not led.
+    and rests in proportion, `STOP_LEAD_GAIN`, `REST_LEAD_GAIN`; every stroke end of a
+    stroke with after-strokes is an anchor, and stroke ends are led by the PD lag at the
+    stroke's own tension, `stroke_lag_scale`); the root is not led.
     """
     sample_hz = TRACK_SAMPLE_HZ
     desired = tracks.desired_angles(sample_hz)
@@ -205,6 +215,16 @@ def targets_from_tracks(
                 lead_s,
                 lead_s * (STOP_LEAD_GAIN / LAG_LEAD_GAIN),
                 lead_s * (REST_LEAD_GAIN / LAG_LEAD_GAIN),
+                [
+                    (
+                        t.start_s,
+                        t.end_s,
+                        t.dof_indices,
+                        t.inner_stroke_ends_s,
+                        stroke_lag_scale(gains.spec.tension_scale[TENSION_NAMES[t.tension]]),
+                    )
+                    for t in tracks.tension_spans
+                ],
             )
         )
 

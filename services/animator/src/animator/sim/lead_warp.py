@@ -23,7 +23,21 @@ spans: preparation start to gesture end, and stroke start to last stroke end):
   gesture of the side starts at the gesture's end), else at τ − `corner_lead_s`;
 * the gesture's end, if a stop follows, at τ itself: the set point holds the end pose until the
   hold ends or the retraction begins on schedule; retractions and rests are not led, so the
-  arm relaxes on time.
+  arm relaxes on time;
+* every stroke end before the last of a stroke with after-strokes (§6.5: the main stroke's end
+  and each after-stroke's but the last) at τ − `stop_lead_s`: each after-stroke begins with a
+  hold of the previous end pose (Fig. 13), so each repetition ends in a stop. Without these
+  anchors τ ran linearly from the stroke's start to its last end and the repetitions' ends
+  took whatever lead fell between the corner and the stop lead (on the evaluation scripts the
+  stroke ends inside repeated strokes were a p90 231 ms from the script, 103 ms with them;
+  as corners, at the corner lead, 193 ms).
+
+A stroke runs at the lexicon's tension (Table VI), not the working one, and its PD lag scales
+with it (`StrokeSpan`'s lag scale, 1/√1.8 for a high-tension stroke): its stroke ends are led
+by its own lag times the corner or stop gain (with the working tension's lag instead, the
+high-tension strokes' ends were a signed median 26 ms late and the low ones' 38 ms late; with
+their own, 5 and 19 ms). Preparation starts, stroke starts and gesture ends keep the working
+tension's lag: the arm arrives there from a phase at the working tension.
 
 Between anchors τ is linear: the stroke before a stop plays faster (§6.6 too shortens strokes
 for the simulation), a rest before a preparation runs faster through a constant pose, which
@@ -45,6 +59,10 @@ from animator.quaternion import FloatArray
 
 Span = tuple[float, float, tuple[int, ...]]
 """(start_s, end_s, DOF indices) of one of the planner's tension spans."""
+StrokeSpan = tuple[float, float, tuple[int, ...], tuple[float, ...], float]
+"""(start_s, end_s, DOF indices, inner stroke ends, lag scale) of a stroke span: its stroke ends
+before the last (`TensionSpan.inner_stroke_ends_s`) and how its PD lag compares with the
+working tension's (the stroke runs at the lexicon's tension)."""
 
 MAX_RATE = 5.0
 """τ runs at most this many times as fast as real time: a stroke before a stop is played in no
@@ -68,15 +86,27 @@ class GesturePhases:
     """The gesture's end (after its hold, if any)."""
     stop_follows: bool
     """A hold or a retraction follows the last stroke end (no gesture of the set at once)."""
+    inner_stroke_ends_s: tuple[float, ...] = ()
+    """The stroke ends before the last (main stroke and after-strokes, §6.5): each ends in a
+    hold of its pose (Fig. 13), an anchor at the stop lead."""
+    stroke_lag_scale: float = 1.0
+    """The stroke's PD lag over the working tension's: its stroke ends' leads scale with it."""
 
 
-def gesture_phases(spans_s: Iterable[Span]) -> list[GesturePhases]:
+def gesture_phases(
+    spans_s: Iterable[Span], strokes_s: Iterable[StrokeSpan] = ()
+) -> list[GesturePhases]:
     """The gestures of the planner's tension spans: per DOF set, a span inside another is the
-    stroke span of that gesture (`key_collection`: gesture span, then its stroke span)."""
+    stroke span of that gesture (`key_collection`: gesture span, then its stroke span); a stroke
+    span listed in `strokes_s` carries its inner stroke ends and lag scale."""
+    stroke_of = {
+        (start, end, tuple(sorted(dofs))): (ends, scale)
+        for start, end, dofs, ends, scale in strokes_s
+    }
     by_set: dict[tuple[int, ...], list[tuple[float, float]]] = {}
     for start, end, dofs in spans_s:
         by_set.setdefault(tuple(sorted(dofs)), []).append((start, end))
-    found: list[tuple[tuple[int, ...], float, float, float, float]] = []
+    found: list[tuple[tuple[int, ...], float, float, float, float, tuple[float, ...], float]] = []
     for dofs, spans in by_set.items():
         ordered = sorted(spans, key=lambda s: (s[0], -s[1]))
         gestures: list[tuple[float, float]] = []
@@ -89,15 +119,21 @@ def gesture_phases(spans_s: Iterable[Span]) -> list[GesturePhases]:
                 gestures.append((start, end))
         for k, (start, end) in enumerate(gestures):
             stroke_start, stroke_end = strokes.get(k, (start, end))
-            found.append((dofs, start, stroke_start, stroke_end, end))
+            inner, scale = (
+                stroke_of.get((stroke_start, stroke_end, dofs), ((), 1.0))
+                if k in strokes
+                else ((), 1.0)
+            )
+            found.append((dofs, start, stroke_start, stroke_end, end, inner, scale))
     out: list[GesturePhases] = []
-    for dofs, start, stroke_start, stroke_end, end in found:
+    for dofs, start, stroke_start, stroke_end, end, inner, scale in found:
         # the next movement of these DOFs begins at once: a gesture sharing a DOF starts here
         at_once = any(
             abs(other[1] - end) < 1e-6 and not set(other[0]).isdisjoint(dofs) for other in found
         )
         stop = end > stroke_end + 1e-6 or not at_once
-        out.append(GesturePhases(dofs, start, stroke_start, stroke_end, end, stop))
+        inside = tuple(e for e in inner if stroke_start + 1e-6 < e < stroke_end - 1e-6)
+        out.append(GesturePhases(dofs, start, stroke_start, stroke_end, end, stop, inside, scale))
     return out
 
 
@@ -105,29 +141,36 @@ CORNER, STOP, REST = 0, 1, 2
 """Which lead an anchor takes."""
 
 
-def _knots(gestures: list[GesturePhases]) -> tuple[FloatArray, NDArray[np.int64]]:
-    """(K,) planned times of a DOF's anchors, ascending, and (K,) which lead each takes."""
-    knots: list[tuple[float, int]] = []
+def _knots(gestures: list[GesturePhases]) -> tuple[FloatArray, NDArray[np.int64], FloatArray]:
+    """(K,) planned times of a DOF's anchors, ascending, (K,) which lead each takes and (K,)
+    the lag scale its lead is multiplied by (the stroke's at stroke ends, else 1)."""
+    knots: list[tuple[float, int, float]] = []
     for g in sorted(gestures, key=lambda g: g.start_s):
-        knots.append((g.start_s, CORNER))
-        knots.append((g.stroke_start_s, CORNER))
+        scale = g.stroke_lag_scale
+        knots.append((g.start_s, CORNER, 1.0))
+        knots.append((g.stroke_start_s, CORNER, 1.0))
+        knots += [(e, STOP, scale) for e in g.inner_stroke_ends_s]
         if g.stop_follows:
-            knots.append((g.last_stroke_end_s, STOP))
-            knots.append((g.end_s, REST))
+            knots.append((g.last_stroke_end_s, STOP, scale))
+            knots.append((g.end_s, REST, 1.0))
         else:
-            knots.append((g.last_stroke_end_s, CORNER))
+            knots.append((g.last_stroke_end_s, CORNER, scale))
     knots.sort(key=lambda k: k[0])  # stable: a stop's end before the next gesture's start
     return (
         np.array([k[0] for k in knots], dtype=np.float64),
         np.array([k[1] for k in knots], dtype=np.int64),
+        np.array([k[2] for k in knots], dtype=np.float64),
     )
 
 
-def _anchor_times_s(planned: FloatArray, kind: NDArray[np.int64], leads: FloatArray) -> FloatArray:
+def _anchor_times_s(
+    planned: FloatArray, kind: NDArray[np.int64], scale: FloatArray, leads: FloatArray
+) -> FloatArray:
     """(K, k) real times of the anchors at `planned` (K,) for k DOFs whose corner, stop and
-    rest leads are the rows of `leads` (3, k): τ − lead, but never faster than `MAX_RATE`
-    from the anchor before (where there is no room, the anchor is led less)."""
-    real = planned[:, None] - leads[kind]
+    rest leads are the rows of `leads` (3, k), each scaled by the anchor's `scale` (K,):
+    τ − lead, but never faster than `MAX_RATE` from the anchor before (where there is no
+    room, the anchor is led less)."""
+    real = planned[:, None] - leads[kind] * scale[:, None]
     for i in range(1, planned.shape[0]):
         floor = real[i - 1] + (planned[i] - planned[i - 1]) / MAX_RATE
         np.maximum(real[i], floor, out=real[i])
@@ -140,10 +183,12 @@ def warped_times_s(
     corner_lead_s: FloatArray,
     stop_lead_s: FloatArray,
     rest_lead_s: FloatArray,
+    strokes_s: Iterable[StrokeSpan] = (),
 ) -> FloatArray:
     """(N, D) τ(t): the planned instant each DOF's set point shows at `times_s` (N,), for
-    per-DOF leads (D,) at corners and before stops (see the module doc)."""
-    gestures = gesture_phases(spans_s)
+    per-DOF leads (D,) at corners and before stops (see the module doc); the inner stroke ends
+    of `strokes_s` are anchors too, and its lag scales lead its stroke ends."""
+    gestures = gesture_phases(spans_s, strokes_s)
     dof_count = corner_lead_s.shape[0]
     out = times_s[:, None] + corner_lead_s[None, :]
     # DOFs that share their gestures share the anchors' planned times
@@ -157,9 +202,9 @@ def warped_times_s(
         groups.setdefault(tuple(indices), []).append(d)
     leads = np.stack((corner_lead_s, stop_lead_s, rest_lead_s))  # (3, D)
     for shared, dofs in groups.items():
-        planned, kind = _knots([gestures[i] for i in shared])
+        planned, kind, scale = _knots([gestures[i] for i in shared])
         cols = np.array(dofs, dtype=np.int64)
-        real = _anchor_times_s(planned, kind, leads[:, cols])  # (K, k)
+        real = _anchor_times_s(planned, kind, scale, leads[:, cols])  # (K, k)
         # slope 1 beyond the first and last anchors
         planned_ext = np.concatenate(([planned[0] - _FAR_S], planned, [planned[-1] + _FAR_S]))
         for j, d in enumerate(dofs):
