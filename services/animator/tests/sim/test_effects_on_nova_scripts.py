@@ -42,11 +42,12 @@ def test_stroke_ends_overshoot_at_the_elbow(
     measured: EffectsTally,
 ) -> None:
     """Table X: 'small oscillations/overshoot at the end of movements'; §6.6's tuning target
-    is a two-degree elbow overshoot of the prototypical movement at the working tension. NOVA's
-    strokes are gentler than the prototype: over all 24 evaluation scripts the median is 0.93°
-    (`effects_report`), on these two 0.64°, so this test asks for at least 0.5°."""
+    is a two-degree elbow overshoot of the prototypical movement at the working tension, and
+    the elbow's prototype is NOVA's median elbow stroke (22° in 0.33 s, target 1.5°). Over
+    all 24 evaluation scripts the median is 1.27° (`effects_report`; issue 14 asks 1-3°), on
+    these two scripts' 11 stroke ends 1.87°."""
     assert len(measured.elbow_dynamic_deg) >= 8
-    assert 0.5 <= np.median(measured.elbow_dynamic_deg) <= 3.0
+    assert 1.0 <= np.median(measured.elbow_dynamic_deg) <= 3.0
     assert np.median(measured.elbow_kinematic_deg) < 0.1
 
 

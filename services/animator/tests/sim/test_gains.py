@@ -72,10 +72,13 @@ def test_retuning_a_dof_against_the_shipped_table_finds_its_damping(sim: Charact
     assert result.overshoot_deg == pytest.approx(spec.part_of("head").overshoot_deg, abs=0.1)
 
 
-def test_the_elbow_overshoots_two_degrees_with_the_shipped_gains(sim: CharacterSim) -> None:
-    """§6.6: 'a two-degree overshoot in elbow angle at the end of the transition'."""
-    assert _prototype_overshoot(sim, "leftLowerArm.flexion") == pytest.approx(2.0, abs=1.0)
-    assert _prototype_overshoot(sim, "rightLowerArm.flexion") == pytest.approx(2.0, abs=1.0)
+def test_the_elbow_overshoots_its_target_with_the_shipped_gains(sim: CharacterSim) -> None:
+    """§6.6: 'a two-degree overshoot in elbow angle at the end of the transition'; the spec's
+    elbow target is 1.5° on NOVA's median elbow stroke (README "Kinematic and dynamic")."""
+    target = load_spec().part_of("leftLowerArm").overshoot_deg
+    assert 1.0 <= target <= 3.0
+    assert _prototype_overshoot(sim, "leftLowerArm.flexion") == pytest.approx(target, abs=0.25)
+    assert _prototype_overshoot(sim, "rightLowerArm.flexion") == pytest.approx(target, abs=0.25)
 
 
 def _spec_document() -> dict[str, object]:

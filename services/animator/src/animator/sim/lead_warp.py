@@ -28,15 +28,16 @@ spans: preparation start to gesture end, and stroke start to last stroke end):
   and each after-stroke's but the last) at τ − `stop_lead_s`: each after-stroke begins with a
   hold of the previous end pose (Fig. 13), so each repetition ends in a stop. Without these
   anchors τ ran linearly from the stroke's start to its last end and the repetitions' ends
-  took whatever lead fell between the corner and the stop lead (on the evaluation scripts the
-  stroke ends inside repeated strokes were a p90 231 ms from the script, 103 ms with them;
-  as corners, at the corner lead, 193 ms).
+  took whatever lead fell between the corner and the stop lead (on the evaluation scripts,
+  measured with the elbow at ζ 0.44, a tuning not shipped: the main stroke ends and the inner
+  after-stroke ends of repeated strokes were a p90 138 and 141 ms from the script without
+  these anchors, 98 and 103 ms with them; as corners, at the corner lead, worse).
 
 A stroke runs at the lexicon's tension (Table VI), not the working one, and its PD lag scales
 with it (`StrokeSpan`'s lag scale, 1/√1.8 for a high-tension stroke): its stroke ends are led
-by its own lag times the corner or stop gain (with the working tension's lag instead, the
-high-tension strokes' ends were a signed median 26 ms late and the low ones' 38 ms late; with
-their own, 5 and 19 ms). Preparation starts, stroke starts and gesture ends keep the working
+by its own lag times the corner or stop gain (with the working tension's lag instead, and the
+elbow at ζ 0.44, the high-tension strokes' ends were a signed median 19 ms late and the low
+ones' 38 ms late; with their own, 5 and 18 ms). Preparation starts, stroke starts and gesture ends keep the working
 tension's lag: the arm arrives there from a phase at the working tension.
 
 Between anchors τ is linear: the stroke before a stop plays faster (§6.6 too shortens strokes
