@@ -33,6 +33,7 @@ from gesture_schemas.script import GestureScript
 from gesture_tools.evaluation.animatable import is_animatable
 from gesture_tools.evaluation.errors import EvaluationError
 from gesture_tools.evaluation.fidelity import Fidelity, fidelity
+from gesture_tools.evaluation.held_out_separation import PropertySeparation, separation
 from gesture_tools.evaluation.motion_study import MotionStudy, motion_study
 from gesture_tools.evaluation.recognizability import (
     LabelledScript,
@@ -51,6 +52,8 @@ from nova.planner.options import GenerationOptions
 from nova.speech import SpeechAnalyzer
 
 MODES = ("kinematic", "dynamic")
+Hands = Literal["paper", "bayes"]
+"""Handedness combination (`GenerationOptions.handedness_combination`)."""
 CLIP_TIMEOUT_S = 600.0
 TIMING_CHARACTER = "default"
 """Every timing clip uses the default character, so that speakers differ only in the script."""
@@ -75,9 +78,11 @@ class EvaluationConfig:
     """The planner's tag-lexeme estimate of the main run (`nova.planner.tag_lexemes`)."""
     theta_unit_source: Literal["fitted", "paper"] = "fitted"
     """θ_unit of the main run: fitted per speaker on the build part, or the paper's 1.5 s."""
+    handedness_combination: Hands = "paper"
+    """Handedness of the main run: §5.2.2's mixture, or "bayes" (`nova.planner.handedness`)."""
     second_speech_dir: Path | None = Path("tests/data/evaluation/speech-b")
     """The second, frozen text set (written after the first; never used for tuning)."""
-    motion_seeds: int = 2
+    motion_seeds: int = 4
     """Seeds per text and speaker whose scripts are animated for the motion observer."""
     motion_fps: int = 15
     """Frame rate of the motion observer's kinematic clips."""
@@ -106,12 +111,15 @@ class VariantFigures:
     scripts: int
     study: StudyFigures
     fidelity: tuple[Fidelity, ...]
+    motion: MotionStudy | None = None
+    """The motion observer on the clips of the first `motion_seeds` animatable seeds."""
 
 
-VARIANTS: tuple[tuple[str, Literal["paper", "pooled"], Literal["fitted", "paper"]], ...] = (
-    ("paper (P̂(l|s), θ_unit 1.5 s)", "paper", "paper"),
-    ("+ pooled P(l|s)", "pooled", "paper"),
-    ("+ fitted θ_unit", "pooled", "fitted"),
+VARIANTS: tuple[tuple[str, Literal["paper", "pooled"], Literal["fitted", "paper"], Hands], ...] = (
+    ("paper (P̂(l|s), θ_unit 1.5 s)", "paper", "paper", "paper"),
+    ("+ pooled P(l|s)", "pooled", "paper", "paper"),
+    ("+ fitted θ_unit", "pooled", "fitted", "paper"),
+    ("+ hands as evidence", "pooled", "fitted", "bayes"),
 )
 """The style changes, each added to the one before (before/after rows of the report)."""
 
@@ -136,6 +144,8 @@ class EvaluationResult:
     second_texts: tuple[EvaluationText, ...] = ()
     motion: Mapping[str, MotionStudy] = field(default_factory=dict)
     """Text set -> the motion observer's study of the main run's clips."""
+    separation: tuple[PropertySeparation, ...] = ()
+    """What separates the speakers' held-out parts, and whether set A's scripts carry it."""
 
 
 def generate_all(
@@ -274,9 +284,28 @@ def _options(
     config: EvaluationConfig,
     tag_lexemes: Literal["paper", "pooled"],
     theta: Literal["fitted", "paper"],
+    hands: Hands = "paper",
 ) -> GenerationOptions:
     return GenerationOptions(
-        selection=config.selection, tag_lexemes=tag_lexemes, theta_unit_source=theta
+        selection=config.selection,
+        tag_lexemes=tag_lexemes,
+        theta_unit_source=theta,
+        handedness_combination=hands,
+    )
+
+
+def motion_figures(
+    generated: Sequence[GeneratedScript], splits: Sequence[SpeakerSplit], config: EvaluationConfig
+) -> MotionStudy | None:
+    """The motion observer's study of the clips of the first `motion_seeds` animatable seeds
+    per text and speaker (None when `motion_seeds` is 0)."""
+    if config.motion_seeds < 1:
+        return None
+    chosen = timing_scripts(generated, config.motion_seeds)
+    return motion_study(
+        {s.speaker: s.held_out for s in splits},
+        [(g.speaker, g.trial, g.script) for g in chosen],
+        config.motion_fps,
     )
 
 
@@ -286,6 +315,7 @@ def variant_figures(
     generated: Sequence[GeneratedScript],
     splits: Sequence[SpeakerSplit],
     options: GenerationOptions,
+    config: EvaluationConfig,
 ) -> VariantFigures:
     profiles = {s.speaker: s.profile for s in splits}
     _upper, figures = style_figures(generated, profiles)
@@ -297,6 +327,7 @@ def variant_figures(
         scripts=len(generated),
         study=script_study(splits, labelled(generated)),
         fidelity=figures,
+        motion=motion_figures(generated, splits, config),
     )
 
 
@@ -309,16 +340,19 @@ def run(
     """The whole evaluation (module docstring)."""
     texts = load_texts(config.speech_dir)
     second = load_texts(config.second_speech_dir) if config.second_speech_dir else ()
-    main_options = _options(config, config.tag_lexemes, config.theta_unit_source)
+    main_options = _options(
+        config, config.tag_lexemes, config.theta_unit_source, config.handedness_combination
+    )
     splits = split_speakers(config.speakers, analyzer, fit_options=main_options)
     profiles = {s.speaker: s.profile for s in splits}
     generated = generate_all(texts, profiles, analyzer, config.seeds, main_options)
     study = script_study(splits, labelled(generated))
     recognition, figures = style_figures(generated, profiles)
     variants = []
+    motion: dict[str, MotionStudy] = {}
     for text_set, set_texts in (("A", texts), ("B", second)):
-        for name, tag_lexemes, theta in VARIANTS:
-            options = _options(config, tag_lexemes, theta)
+        for name, tag_lexemes, theta, hands in VARIANTS:
+            options = _options(config, tag_lexemes, theta, hands)
             if not set_texts:
                 continue
             same = text_set == "A" and options == main_options
@@ -327,21 +361,10 @@ def run(
                 if same
                 else generate_all(set_texts, profiles, analyzer, config.seeds, options)
             )
-            variants.append(variant_figures(name, text_set, scripts, splits, options))
-    motion: dict[str, MotionStudy] = {}
-    held_out = {s.speaker: s.held_out for s in splits}
-    for text_set, set_texts in (("A", texts), ("B", second)):
-        if not set_texts or config.motion_seeds < 1:
-            continue
-        scripts = (
-            generated
-            if text_set == "A"
-            else generate_all(set_texts, profiles, analyzer, config.seeds, main_options)
-        )
-        chosen = timing_scripts(scripts, config.motion_seeds)
-        motion[text_set] = motion_study(
-            held_out, [(g.speaker, g.trial, g.script) for g in chosen], config.motion_fps
-        )
+            figures_of = variant_figures(name, text_set, scripts, splits, options, config)
+            variants.append(figures_of)
+            if options == main_options and figures_of.motion is not None:
+                motion[text_set] = figures_of.motion
     summaries: tuple[TimingSummary, ...] = ()
     unavailable: dict[str, str] = {}
     if timing:
@@ -353,6 +376,14 @@ def run(
         speaker: sum(1 for g in generated if g.speaker == speaker and not is_animatable(g.script))
         for speaker in profiles
     }
+    separated = separation(
+        {s.speaker: [ScriptFeatures.of(x) for x in s.held_out] for s in splits},
+        profiles,
+        {
+            speaker: [ScriptFeatures.of(g.script) for g in generated if g.speaker == speaker]
+            for speaker in profiles
+        },
+    )
     return EvaluationResult(
         config,
         texts,
@@ -366,4 +397,5 @@ def run(
         tuple(variants),
         second,
         motion,
+        separated,
     )
