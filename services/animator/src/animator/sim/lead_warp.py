@@ -37,8 +37,8 @@ A stroke runs at the lexicon's tension (Table VI), not the working one, and its 
 with it (`StrokeSpan`'s lag scale, 1/√1.8 for a high-tension stroke): its stroke ends are led
 by its own lag times the corner or stop gain (with the working tension's lag instead, and the
 elbow at ζ 0.44, the high-tension strokes' ends were a signed median 19 ms late and the low
-ones' 38 ms late; with their own, 5 and 18 ms). Preparation starts, stroke starts and gesture ends keep the working
-tension's lag: the arm arrives there from a phase at the working tension.
+ones' 38 ms late; with their own, 5 and 18 ms). Preparation starts, stroke starts and gesture
+ends keep the working tension's lag: the arm arrives there from a phase at the working tension.
 
 Between anchors τ is linear: the stroke before a stop plays faster (§6.6 too shortens strokes
 for the simulation), a rest before a preparation runs faster through a constant pose, which
