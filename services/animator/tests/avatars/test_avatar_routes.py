@@ -106,8 +106,10 @@ async def test_upload_builds_a_character_that_every_mode_and_format_animates(
     # the millimetre: the relaxed arms of the dynamic mode (§6.6) swing and lag by design, and
     # the lag compensation leads a stroke before a stop by 3.2 PD lags (~0.25 s), so that the
     # simulated wrist is ahead of the kinematic one in a fast stroke (measured: 15.0 cm at
-    # worst; 10.1 cm with the earlier constant lead).
-    assert float(np.mean(gap)) < 0.05
+    # worst; 10.1 cm with the earlier constant lead). Each repetition of a repeated stroke
+    # led by the stop lead, and stroke ends by their own tension's lag, put the mean at
+    # 5.1 cm (14.2 cm at worst; it was below 5 cm before them).
+    assert float(np.mean(gap)) < 0.06
     assert max(gap) < 0.20
 
 
