@@ -8,6 +8,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+from celery import Celery
 
 from nova.jobs import worker
 from nova.jobs.queue import make_celery, publish_items, queued_messages
@@ -17,20 +18,26 @@ from nova.jobs.store import JobStore, NewItem
 JOB_ID = "0123456789abcdef0123456789abcdef"
 
 
-def test_lost_messages_are_published_again_once(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
-) -> None:
-    settings = JobSettings(data_dir=tmp_path)
+def _job_of(data_dir: Path, items: int) -> tuple[JobStore, Celery]:
+    """An embedded job store and broker in `data_dir`, holding job JOB_ID of `items` items."""
+    settings = JobSettings(data_dir=data_dir)
     store, app = JobStore(settings.effective_job_store_url), make_celery(settings)
     store.create_job(
         job_id=JOB_ID,
         owner="local",
-        new_items=[NewItem("clip", "{}")] * 3,
-        speech_s=3.0,
+        new_items=[NewItem("clip", "{}")] * items,
+        speech_s=float(items),
         callback_url=None,
         request_sha256="0" * 64,
         idempotency_key=None,
     )
+    return store, app
+
+
+def test_lost_messages_are_published_again_once(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    store, app = _job_of(tmp_path, 3)
     # Recorded as published, but the broker never got (or lost) the messages.
     store.mark_published(JOB_ID, [0, 1, 2])
     assert queued_messages(app) == 0
@@ -46,17 +53,7 @@ def test_a_queue_with_messages_is_left_alone(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     """A long job's items wait their turn behind others: not lost while messages wait."""
-    settings = JobSettings(data_dir=tmp_path)
-    store, app = JobStore(settings.effective_job_store_url), make_celery(settings)
-    store.create_job(
-        job_id=JOB_ID,
-        owner="local",
-        new_items=[NewItem("clip", "{}")] * 2,
-        speech_s=2.0,
-        callback_url=None,
-        request_sha256="0" * 64,
-        idempotency_key=None,
-    )
+    store, app = _job_of(tmp_path, 2)
     store.mark_published(JOB_ID, publish_items(app, JOB_ID, [0, 1]))
     monkeypatch.setattr(worker, "UNPUBLISHED_GRACE_S", 0.0)
     assert worker.reap_once(app, store) == 0
