@@ -165,7 +165,10 @@ def test_a_worker_killed_mid_item_loses_nothing(
     exactly once in the counts, the killed item ran twice, and the bytes are those of a run
     without the kill."""
     with make_stack(tmp_path, {}) as stack:
-        items = [animate_body(LINES[n], n, mode="dynamic") for n in range(3)]
+        # Each item simulates every line (rotated): long enough that the item caught running
+        # is still running when the kill comes right after (a one-line item can finish in
+        # between on an idle machine).
+        items = [animate_body(" ".join(LINES[n:] + LINES[:n]), n, mode="dynamic") for n in range(3)]
         job = stack.submit({"items": items}).json()
         until(lambda: _running_item(stack, job["id"]) is not None, 60, "an item to run")
         killed = _running_item(stack, job["id"])

@@ -104,8 +104,12 @@ def test_a_worker_killed_mid_item_writes_each_object_once(
     """SIGKILL the worker while it runs an item and start another: every item is counted once,
     the killed item ran twice, the bucket holds one object per item with the bytes of a run
     without the kill (a direct request), and the zip downloads them."""
-    # The first item simulated (slow enough to be caught running), the others kinematic.
-    items = [animate_body(LINES[n], n, mode="dynamic" if n == 0 else "kinematic") for n in range(3)]
+    # The first item simulated, over about a minute of speech so that it is slow enough to be
+    # caught running (a one-line simulation finished between two polls on an idle machine);
+    # the others kinematic.
+    long_speech = " ".join(LINES * 4)
+    items = [animate_body(long_speech, 0, mode="dynamic")]
+    items += [animate_body(LINES[n], n) for n in (1, 2)]
     job = s3_stack.submit({"items": items}).json()
 
     def running() -> int | None:
