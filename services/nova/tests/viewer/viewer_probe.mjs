@@ -67,8 +67,10 @@ try {
   }, pad);
 
   await page.goto(novaUrl + "/");
-  await page.waitForFunction(() => document.querySelectorAll("[data-testid=speaker] option").length > 0,
-    null, { timeout: STATE_TIMEOUT_MS });
+  // Both lists loaded (the page starts "idle" with a static "default" character option, so
+  // neither the state nor the options alone say that the character list has arrived).
+  await page.waitForFunction(() => document.querySelectorAll("[data-testid=speaker] option").length > 0
+    && window.viewer && window.viewer.charactersLoaded === true, null, { timeout: STATE_TIMEOUT_MS });
   out.loadState = await page.evaluate(() => document.body.dataset.state);
   out.speakers = await page.$$eval("[data-testid=speaker] option", (os) => os.map((o) => o.value));
   out.testids = await page.$$eval("[data-testid]", (es) => es.map((e) => e.dataset.testid));
