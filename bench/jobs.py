@@ -32,11 +32,14 @@ import contextlib
 import os
 import shutil
 import socket
+import statistics
 import subprocess
 import sys
 import tempfile
 import time
 from collections.abc import Iterator, Sequence
+from dataclasses import dataclass
+from datetime import datetime
 from pathlib import Path
 
 import httpx
@@ -44,6 +47,7 @@ import httpx
 from bench.figures import Figure, Missing, Row, render_table
 from bench.http_latency import _run, animatable_seeds, request_body
 from bench.machine import Machine
+from bench.process_cpu import self_cpu_s, tree_cpu_s
 
 ITEMS = 200
 WORKER_COUNTS = (1, 2)
@@ -66,7 +70,7 @@ def _base_env() -> dict[str, str]:
 
 
 @contextlib.contextmanager
-def _redis(directory: Path) -> Iterator[str]:
+def _redis(directory: Path) -> Iterator[tuple[str, int]]:
     port = _free_port()
     process = subprocess.Popen(
         [
@@ -94,7 +98,7 @@ def _redis(directory: Path) -> Iterator[str]:
             if time.monotonic() > deadline:
                 raise RuntimeError("redis-server did not start")
             time.sleep(0.1)
-        yield f"redis://127.0.0.1:{port}/0"
+        yield f"redis://127.0.0.1:{port}/0", process.pid
     finally:
         process.terminate()
         process.wait(timeout=20)
@@ -124,8 +128,8 @@ def _wait_ready(url: str, process: subprocess.Popen[bytes], what: str) -> None:
 
 
 @contextlib.contextmanager
-def _services(env: dict[str, str]) -> Iterator[str]:
-    """The animator and NOVA (no worker) sharing `env`; yields NOVA's URL."""
+def _services(env: dict[str, str]) -> Iterator[tuple[str, dict[str, int]]]:
+    """The animator and NOVA (no worker) sharing `env`; yields NOVA's URL and both pids."""
     animator_port, nova_port = _free_port(), _free_port()
     env = {
         **env,
@@ -147,13 +151,13 @@ def _services(env: dict[str, str]) -> Iterator[str]:
             )
             started.append(process)
             _wait_ready(f"http://127.0.0.1:{port}", process, factory)
-        yield f"http://127.0.0.1:{nova_port}"
+        yield f"http://127.0.0.1:{nova_port}", {"animator": started[0].pid, "nova": started[1].pid}
     finally:
         _stop(started[::-1])
 
 
 @contextlib.contextmanager
-def _workers(count: int, env: dict[str, str]) -> Iterator[None]:
+def _workers(count: int, env: dict[str, str]) -> Iterator[list[int]]:
     processes = [
         subprocess.Popen(
             [sys.executable, "-m", "nova.jobs.worker", "--loglevel", "WARNING"],
@@ -164,15 +168,35 @@ def _workers(count: int, env: dict[str, str]) -> Iterator[None]:
         for _ in range(count)
     ]
     try:
-        yield
+        yield [process.pid for process in processes]
     finally:
         _stop(processes)
 
 
-def _run_job(client: httpx.Client, seeds: Sequence[int]) -> float:
-    """Submit one job of one item per seed and wait for it; the wall time (s)."""
-    started = time.monotonic()
-    response = client.post("/v1/jobs", json={"items": [request_body(seed) for seed in seeds]})
+@dataclass(frozen=True)
+class JobRun:
+    """One job's timing, from the client's clock and the job store's stamps."""
+
+    wall_s: float
+    """From sending `POST /v1/jobs` to the job's `finished_at` stamp (the store's clock, the
+    same machine's): no share of the client's poll interval is counted."""
+    busy_s: tuple[float, ...]
+    """Each item's `finished_at - started_at`: from its claim to its recorded result."""
+    idle_s: float
+    """Worker-seconds with no item claimed between the first claim and the last result:
+    workers x that span - the sum of `busy_s` (the broker's hand-over, a poll's wait)."""
+
+
+def _stamp_s(iso: str) -> float:
+    return datetime.fromisoformat(iso).timestamp()
+
+
+def _run_job(client: httpx.Client, seeds: Sequence[int], workers: int) -> JobRun:
+    """Submit one job of one item per seed and wait for it (`workers` run it)."""
+    # The bodies are made before the clock starts, as the direct run makes its own.
+    job_body = {"items": [request_body(seed) for seed in seeds]}
+    sent_s, started = time.time(), time.monotonic()
+    response = client.post("/v1/jobs", json=job_body)
     if response.status_code != 202:
         raise RuntimeError(f"POST /v1/jobs answered {response.status_code}: {response.text[:300]}")
     job_id = response.json()["id"]
@@ -185,7 +209,14 @@ def _run_job(client: httpx.Client, seeds: Sequence[int]) -> float:
         time.sleep(POLL_S)
     if job["state"] != "succeeded":
         raise RuntimeError(f"the job ended {job['state']}: {job['counts']}")
-    return time.monotonic() - started
+    spans = [(_stamp_s(item["started_at"]), _stamp_s(item["finished_at"])) for item in job["items"]]
+    busy_s = tuple(end - start for start, end in spans)
+    span_s = max(end for _, end in spans) - min(start for start, _ in spans)
+    return JobRun(
+        wall_s=_stamp_s(job["finished_at"]) - sent_s,
+        busy_s=busy_s,
+        idle_s=max(0.0, workers * span_s - sum(busy_s)),
+    )
 
 
 def _load_1min() -> float:
@@ -204,12 +235,14 @@ def job_figures(items: int) -> list[Row]:
     with tempfile.TemporaryDirectory(prefix="bench-jobs-") as scratch:
         for broker in brokers:
             with contextlib.ExitStack() as stack:
+                pids: dict[str, int] = {}
                 env = {**_base_env(), "NOVA_DATA_DIR": str(Path(scratch) / broker)}
                 if broker == "redis":
                     redis_dir = Path(scratch) / "redis"
                     redis_dir.mkdir()
-                    env["NOVA_BROKER_URL"] = stack.enter_context(_redis(redis_dir))
-                nova_url = stack.enter_context(_services(env))
+                    env["NOVA_BROKER_URL"], pids["redis"] = stack.enter_context(_redis(redis_dir))
+                nova_url, service_pids = stack.enter_context(_services(env))
+                pids.update(service_pids)
                 asyncio.run(_run(nova_url, warmup_seeds, 1))
                 worker_env = {**env, "NOVA_URL": nova_url, "NOVA_WORKER_HEALTH_PORT": "0"}
                 direct: dict[int, float] = {}
@@ -218,12 +251,20 @@ def job_figures(items: int) -> list[Row]:
                     for count in WORKER_COUNTS:
                         # Like with like, back to back on the same services: `count` direct
                         # clients, then a job of the same items run by `count` workers.
-                        _, wall_s = asyncio.run(_run(nova_url, seeds, count))
+                        before = _cpu_s(pids, [])
+                        latencies, wall_s = asyncio.run(_run(nova_url, seeds, count))
+                        direct_cpu = _minus(_cpu_s(pids, []), before)
                         direct[count] = len(seeds) / wall_s
-                        with _workers(count, worker_env):
-                            _run_job(client, warmup_seeds[:count])  # every worker started
-                            per_s[count] = len(seeds) / _run_job(client, seeds)
+                        with _workers(count, worker_env) as worker_pids:
+                            _run_job(client, warmup_seeds[:count], count)  # every worker started
+                            before = _cpu_s(pids, worker_pids)
+                            run = _run_job(client, seeds, count)
+                            job_cpu = _minus(_cpu_s(pids, worker_pids), before)
+                        per_s[count] = len(seeds) / run.wall_s
                         rows += _pair_rows(broker, count, items, direct[count], per_s[count])
+                        rows += _breakdown_rows(
+                            broker, count, len(seeds), latencies, run, direct_cpu, job_cpu
+                        )
                 rows += [
                     Figure(
                         f"jobs_{broker}_direct_scaling",
@@ -247,6 +288,60 @@ def job_figures(items: int) -> list[Row]:
         Figure("jobs_load_1min_after", "load average (1 min) after the job figures",
                _load_1min(), ""),
     )  # fmt: skip
+    return rows
+
+
+def _cpu_s(pids: dict[str, int], worker_pids: Sequence[int]) -> dict[str, float]:
+    """CPU seconds so far of each process group: the services (with their worker processes),
+    redis-server, the batch workers, and this process (the direct clients, or the job's
+    submitter and poller)."""
+    used = tree_cpu_s({**pids, **{f"worker{k}": pid for k, pid in enumerate(worker_pids)}})
+    groups = {name: used[name] for name in pids}
+    groups["workers"] = sum(used[f"worker{k}"] for k in range(len(worker_pids)))
+    groups["client"] = self_cpu_s()
+    return groups
+
+
+def _minus(after: dict[str, float], before: dict[str, float]) -> dict[str, float]:
+    return {name: after[name] - before.get(name, 0.0) for name in after}
+
+
+def _breakdown_rows(
+    broker: str,
+    count: int,
+    items: int,
+    latencies: Sequence[float],
+    run: JobRun,
+    direct_cpu: dict[str, float],
+    job_cpu: dict[str, float],
+) -> list[Row]:
+    """Where a job item's extra time goes, in figures the machine's load hardly moves: CPU
+    milliseconds per item of each process group, job minus direct, and the job's idle
+    worker time per item."""
+    key = f"jobs_{broker}_{count}w"
+    rows: list[Row] = [
+        Figure(f"{key}_direct_cpu_ms", "    CPU per item, direct (all processes)",
+               1000.0 * sum(direct_cpu.values()) / items, "ms"),
+        Figure(f"{key}_job_cpu_ms", "    CPU per item, job (all processes)",
+               1000.0 * sum(job_cpu.values()) / items, "ms"),
+    ]  # fmt: skip
+    for group in sorted(job_cpu):
+        rows.append(
+            Figure(
+                f"{key}_extra_cpu_{group}_ms",
+                f"      of which {group}: job - direct",
+                1000.0 * (job_cpu[group] - direct_cpu.get(group, 0.0)) / items,
+                "ms",
+            )
+        )
+    rows += [
+        Figure(f"{key}_direct_latency_ms", "    direct request, mean",
+               1000.0 * statistics.fmean(latencies), "ms"),
+        Figure(f"{key}_item_busy_ms", "    job item, claim to recorded result, mean",
+               1000.0 * statistics.fmean(run.busy_s), "ms"),
+        Figure(f"{key}_idle_ms", "    idle worker time per item (hand-over between items)",
+               1000.0 * run.idle_s / items, "ms"),
+    ]  # fmt: skip
     return rows
 
 
