@@ -63,10 +63,10 @@ def test_a_queue_with_messages_is_left_alone(
 def test_counting_the_queue_holds_no_database_connection(tmp_path: Path) -> None:
     """The reaper counts the queue every lease_s / 2: with the embedded broker each count once
     kept a pooled SQLite connection, and the worker died when the pool (15) ran out."""
-    from kombu.transport.sqlalchemy import Channel
-
     app = make_celery(JobSettings(data_dir=tmp_path))
     for _ in range(20):
         assert queued_messages(app) == 0
-    (engine, _session) = Channel._engines[f"sqlite:///{tmp_path / 'jobs-broker.sqlite'}"]
+    with app.connection_for_read() as connection:
+        channel_class = connection.transport.Channel  # the embedded broker's (our subclass)
+    (engine, _session) = channel_class._engines[f"sqlite:///{tmp_path / 'jobs-broker.sqlite'}"]
     assert engine.pool.checkedout() == 0

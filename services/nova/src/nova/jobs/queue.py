@@ -11,15 +11,17 @@ from __future__ import annotations
 import contextlib
 import sqlite3
 from collections.abc import Iterable
-from typing import Final
+from typing import Any, Final
 
 from celery import Celery
 
+from nova.jobs.broker_sqlalchemy import URL_PREFIX, transport_class
 from nova.jobs.settings import JobSettings
 
 RUN_ITEM_TASK: Final = "nova.jobs.run_item"
 DELIVER_WEBHOOK_TASK: Final = "nova.jobs.deliver_webhook"
 QUEUE_NAME: Final = "nova-jobs"
+SQLITE_BROKER_PREFIX: Final = "sqla+sqlite:///"
 REDIS_SOCKET_CONNECT_TIMEOUT_S: Final = 5.0
 REDIS_SOCKET_TIMEOUT_S: Final = 30.0
 """Above kombu's BRPOP timeout (1 s), so a waiting worker's read never times out by itself."""
@@ -27,8 +29,18 @@ REDIS_SOCKET_TIMEOUT_S: Final = 30.0
 
 def make_celery(settings: JobSettings) -> Celery:
     settings.data_dir.mkdir(parents=True, exist_ok=True)
-    _sqlite_broker_in_wal_mode(settings.effective_broker_url)
-    app = Celery("nova.jobs", broker=settings.effective_broker_url, set_as_current=False)
+    broker_url = settings.effective_broker_url
+    _sqlite_broker_in_wal_mode(broker_url)
+    transport: type[Any] | None = None
+    if broker_url.startswith(SQLITE_BROKER_PREFIX):
+        # Our subclass of kombu's SQLAlchemy transport (its polling interval and SQLite
+        # commits, `broker_sqlalchemy`), given as the transport of the bare database URL: a
+        # `sqla+` prefix would name kombu's own class.
+        transport = transport_class(settings.broker_poll_s, settings.sqlite_synchronous)
+        broker_url = broker_url.removeprefix(URL_PREFIX)
+    app = Celery("nova.jobs", broker=broker_url, set_as_current=False)
+    if transport is not None:
+        app.conf.broker_transport = transport
     app.conf.update(
         task_acks_late=True,
         task_reject_on_worker_lost=True,
@@ -58,7 +70,7 @@ def make_celery(settings: JobSettings) -> Celery:
             "socket_keepalive": True,
         }
     # (The SQLAlchemy transport has no visibility timeout: the store's leases cover a worker
-    # that died. Its options all go to `create_engine`, so its polling interval, 1 s, stays.)
+    # that died.)
     return app
 
 
@@ -67,10 +79,9 @@ def _sqlite_broker_in_wal_mode(broker_url: str) -> None:
     connections get it): in its default rollback-journal mode every commit costs several
     fsyncs, and kombu commits twice per message (take, ack): about 45 ms between two items
     here, against one fsync per commit in WAL mode."""
-    prefix = "sqla+sqlite:///"
-    if not broker_url.startswith(prefix):
+    if not broker_url.startswith(SQLITE_BROKER_PREFIX):
         return
-    path = broker_url.removeprefix(prefix)
+    path = broker_url.removeprefix(SQLITE_BROKER_PREFIX)
     with contextlib.closing(sqlite3.connect(path, timeout=30)) as connection:
         connection.execute("PRAGMA journal_mode=WAL")
 

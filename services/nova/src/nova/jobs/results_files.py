@@ -1,9 +1,9 @@
 """Result bytes as files under one folder: `<root>/<job id>/<n>.<extension>`.
 
-A write goes to a temporary file beside its target, is flushed to disk and renamed over it
-(`os.replace`, atomic on POSIX), so a reader sees the old file or the new one, never half; a
-failed write removes its temporary file. A missing file is `ResultMissingError` (it was
-deleted: reading again will not help), any other failure to read `ResultStoreError`.
+A write goes to a temporary file beside its target, is flushed to disk (`fdatasync`) and
+renamed over it (`os.replace`, atomic on POSIX), so a reader sees the old file or the new one,
+never half; a failed write removes its temporary file. A missing file is `ResultMissingError`
+(it was deleted: reading again will not help), any other failure to read `ResultStoreError`.
 """
 
 from __future__ import annotations
@@ -35,7 +35,9 @@ class FileResultStore:
             with os.fdopen(descriptor, "wb") as file:
                 file.write(content)
                 file.flush()
-                os.fsync(file.fileno())
+                # The data (and the size needed to read it) on disk before the rename, and so
+                # before the item is recorded succeeded; fdatasync skips the timestamps.
+                os.fdatasync(file.fileno())
             os.replace(temporary, path)
         except BaseException:
             Path(temporary).unlink(missing_ok=True)

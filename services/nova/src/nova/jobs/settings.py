@@ -65,6 +65,23 @@ class JobSettings(BaseSettings):
         description="`path` (`endpoint/bucket/key`) or `virtual` (`bucket.endpoint/key`); unset: "
         "path with an s3_endpoint_url (what self-hosted servers answer), else botocore's auto.",
     )
+    broker_poll_s: float = Field(
+        default=0.1,
+        gt=0,
+        le=60,
+        allow_inf_nan=False,
+        description="How long an idle worker waits between two looks into the embedded "
+        "(SQLite) broker's queue; kombu's own default is 1 s, which a job's first item waited "
+        "for. Each look is a short transaction; Redis needs none (it pushes).",
+    )
+    sqlite_synchronous: Literal["normal", "full"] = Field(
+        default="normal",
+        description="SQLite's `synchronous` for the embedded broker and the worker's job-store "
+        "connections (both WAL): `normal` commits without an fsync (a killed process loses "
+        "nothing; a power loss may undo the last commits, which the reaper redoes), `full` "
+        "fsyncs each of the three commits an item makes. NOVA's own job-store commits (a job "
+        "accepted, published) always fsync.",
+    )
     url: str = Field(
         default="http://127.0.0.1:8001",
         description="NOVA's base URL, which the worker asks for each item.",

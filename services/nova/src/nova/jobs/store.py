@@ -162,9 +162,15 @@ def _now() -> float:
 
 
 class JobStore:
-    """The job store on one SQLAlchemy engine (thread-safe: a connection per operation)."""
+    """The job store on one SQLAlchemy engine (thread-safe: a connection per operation).
 
-    def __init__(self, url: str) -> None:
+    `synchronous` is SQLite's for this process's connections (WAL mode): `full`, an fsync per
+    commit, for NOVA, whose commits (a job accepted) nothing could redo; `normal`, no fsync, is
+    for the worker, whose commits a power loss may undo and the reaper redoes (a claim or a
+    result lost leaves the item queued or its lease running out). Other databases ignore it.
+    """
+
+    def __init__(self, url: str, *, synchronous: Literal["normal", "full"] = "full") -> None:
         connect_args: dict[str, Any] = {}
         database = sa.engine.make_url(url).database
         if url.startswith("sqlite") and database:
@@ -174,7 +180,7 @@ class JobStore:
             connect_args = {"timeout": 30, "check_same_thread": False}
         self.engine: Engine = sa.create_engine(url, connect_args=connect_args, pool_pre_ping=True)
         if url.startswith("sqlite"):
-            sa.event.listen(self.engine, "connect", _sqlite_pragmas)
+            sa.event.listen(self.engine, "connect", _sqlite_pragmas(synchronous))
         metadata.create_all(self.engine)
 
     @contextmanager
@@ -290,7 +296,7 @@ class JobStore:
             if row is None:
                 return None
             rows = connection.execute(
-                sa.select(items).where(items.c.job_id == job_id).order_by(items.c.n)
+                sa.select(*_VIEW_COLUMNS).where(items.c.job_id == job_id).order_by(items.c.n)
             ).all()
         return _job_view(row, rows)
 
@@ -374,7 +380,9 @@ class JobStore:
         cancelled, or leased by another worker): a duplicate delivery then does nothing."""
         now = _now()
         with self._transaction() as connection:
-            claimed = connection.execute(
+            # One statement (UPDATE ... RETURNING: SQLite 3.35+, PostgreSQL), not an UPDATE
+            # and a SELECT: the claim is made once per item.
+            row = connection.execute(
                 items.update()
                 .where(items.c.job_id == job_id, items.c.n == n, items.c.state == "queued")
                 .values(
@@ -383,14 +391,10 @@ class JobStore:
                     attempts=items.c.attempts + 1,
                     started_at=sa.func.coalesce(items.c.started_at, now),
                 )
-            ).rowcount
-            if claimed != 1:
-                return None
-            row = connection.execute(
-                sa.select(items.c.kind, items.c.body, items.c.attempts).where(
-                    items.c.job_id == job_id, items.c.n == n
-                )
-            ).one()
+                .returning(items.c.kind, items.c.body, items.c.attempts)
+            ).first()
+        if row is None:
+            return None
         return ClaimedItem(job_id, n, row.kind, row.body, int(row.attempts))
 
     def count_attempt(self, job_id: str, n: int) -> int | None:
@@ -488,6 +492,16 @@ class JobStore:
                     expired.append((str(row.job_id), int(row.n)))
         return expired
 
+    @property
+    def serializes_writes(self) -> bool:
+        """Whether two write transactions never overlap (SQLite: one writer at a time, each
+        seeing every commit before it). Then the transaction that finishes an item and the one
+        that cancels its job each see the other's commit or come first, and stamping the job
+        finished inside them (`_finish`, then `cancel` + `finish_job_if_done`) misses no
+        finished job. On PostgreSQL (read committed) both can commit unseen by the other, and
+        the worker stamps again after its commit (`finish_job_if_done`)."""
+        return self.engine.dialect.name == "sqlite"
+
     def finish_job_if_done(self, job_id: str) -> bool:
         """Stamp the job finished when no item is queued or running; True for the one call
         that stamped it (so its webhook goes out once)."""
@@ -511,11 +525,19 @@ def _stamp_if_done(connection: Connection, job_id: str) -> bool:
     return bool(stamped == 1)
 
 
-def _sqlite_pragmas(dbapi_connection: Any, _record: Any) -> None:
-    cursor = dbapi_connection.cursor()
-    cursor.execute("PRAGMA journal_mode=WAL")
-    cursor.execute("PRAGMA busy_timeout=30000")
-    cursor.close()
+_VIEW_COLUMNS: Final = tuple(column for column in items.c if column.name != "body")
+"""An item's columns but its request body (a few kB each: a job's view does not show them)."""
+
+
+def _sqlite_pragmas(synchronous: Literal["normal", "full"]) -> Any:
+    def set_pragmas(dbapi_connection: Any, _record: Any) -> None:
+        cursor = dbapi_connection.cursor()
+        cursor.execute("PRAGMA journal_mode=WAL")
+        cursor.execute("PRAGMA busy_timeout=30000")
+        cursor.execute(f"PRAGMA synchronous={synchronous.upper()}")
+        cursor.close()
+
+    return set_pragmas
 
 
 def _job_view(row: Any, rows: Sequence[Any]) -> JobView:
