@@ -1,11 +1,12 @@
 """The Celery tasks: run one item, deliver one webhook.
 
 `run_item(job_id, n)` claims the item (a lease in the store; a duplicate delivery or a finished
-item does nothing), keeps the lease alive while it works, runs it through NOVA's API
-(`execute`), writes the result under its key (`results`: files or a bucket) and records the
-outcome. A transient failure (of NOVA, the animator or the result store) is tried again by the
-same call, under the same lease, after doubling delays (`retry_delay_s`), up to `max_attempts`
-tries in all; then the item fails with the last error as its problem. The retry is not a new
+item does nothing), keeps the lease alive while it works (`lease_keeper`), runs it through
+NOVA's API (`execute`), writes the result under its key (`results`: files or a bucket) and
+records the outcome. A transient failure (of NOVA, the animator or the result store) is tried
+again by the same call, under the same lease, after doubling delays (`retry_delay_s`), up to
+`max_attempts` tries in all; then the item fails with the last error as its problem. The retry
+is not a new
 Celery message with a countdown: such a message waits in the worker's memory, unacknowledged,
 and Celery drops it when the broker connection is lost (a Redis restart), leaving it in Redis's
 unacknowledged set until the visibility timeout (twenty minutes); nor can a retry be published
@@ -16,10 +17,7 @@ own task, retried).
 from __future__ import annotations
 
 import logging
-import threading
 import time
-from collections.abc import Iterator
-from contextlib import contextmanager
 from dataclasses import dataclass
 from functools import cache
 from typing import Any, Final
@@ -28,6 +26,7 @@ from celery import Celery, Task
 
 from nova.jobs.errors import ResultStoreError
 from nova.jobs.execute import Failed, ItemExecutor, TransientError
+from nova.jobs.lease_keeper import LeaseKeeper
 from nova.jobs.queue import DELIVER_WEBHOOK_TASK, RUN_ITEM_TASK
 from nova.jobs.resource import job_resource
 from nova.jobs.results import ResultStore, open_result_store, result_key
@@ -46,37 +45,21 @@ class WorkerContext:
     store: JobStore
     results: ResultStore
     executor: ItemExecutor
+    leases: LeaseKeeper
 
 
 @cache
 def worker_context() -> WorkerContext:
     """The worker process's store, results and NOVA client, made at first use."""
     settings = JobSettings()
+    store = JobStore(settings.effective_job_store_url, synchronous=settings.sqlite_synchronous)
     return WorkerContext(
         settings=settings,
-        store=JobStore(settings.effective_job_store_url),
+        store=store,
         results=open_result_store(settings),
         executor=ItemExecutor(settings.url, settings.worker_api_key, settings.item_timeout_s),
+        leases=LeaseKeeper(store, settings.lease_s),
     )
-
-
-@contextmanager
-def _leased(store: JobStore, job_id: str, n: int, lease_s: float) -> Iterator[None]:
-    """Extend the item's lease every lease_s / 4 while the body runs."""
-    stop = threading.Event()
-
-    def beat() -> None:
-        while not stop.wait(lease_s / 4):
-            if not store.heartbeat(job_id, n, lease_s):
-                return
-
-    thread = threading.Thread(target=beat, name=f"lease-{job_id}-{n}", daemon=True)
-    thread.start()
-    try:
-        yield
-    finally:
-        stop.set()
-        thread.join()
 
 
 def retry_delay_s(attempt: int) -> float:
@@ -91,12 +74,15 @@ def run_item(task: Task, job_id: str, n: int) -> str:
     claimed = store.claim(job_id, n, settings.lease_s)
     if claimed is None:
         return "skipped"
-    with _leased(store, job_id, n, settings.lease_s):
+    with context.leases.held(job_id, n):
         recorded = _run_claimed(context, claimed)
     if recorded is None:
         return "lost the lease"
-    # Stamped with the last item (`recorded`), or by this call after a cancel emptied the queue.
-    if recorded.job_finished or store.finish_job_if_done(job_id):
+    # Stamped with the last item (`recorded`), or by this call after a cancel emptied the queue
+    # beside it (on a database where the two can overlap, `JobStore.serializes_writes`) or after
+    # another call recorded this item.
+    stamp_again = not recorded.item or not store.serializes_writes
+    if recorded.job_finished or (stamp_again and store.finish_job_if_done(job_id)):
         view = store.job(job_id)
         if view is not None and view.callback_url and settings.webhook_secret:
             task.app.send_task(DELIVER_WEBHOOK_TASK, args=[job_id])
