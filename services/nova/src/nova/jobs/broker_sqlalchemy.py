@@ -1,4 +1,4 @@
-"""kombu's SQLAlchemy transport (the embedded broker), with two of its costs set by us.
+"""kombu's SQLAlchemy transport (the embedded broker), with three of its costs set by us.
 
 * **Polling interval.** An idle consumer of this transport sleeps `polling_interval` between
   two empty polls; kombu's default, 1 s, is how long a job's first item waited after the job was
@@ -13,15 +13,27 @@
   in the OS's cache); a power loss may undo the last commits, which the store's reaper redoes
   (a message taken but not run is published again, a message published but lost likewise; see
   `nova.jobs.worker`).
+* **One statement a message.** kombu publishes a message as an ORM object (a query for its
+  queue's row, a unit-of-work flush) and takes one with an ORM query and a versioned update:
+  about 4 ms of CPU per message published, in NOVA, and as much again in the worker. Here the
+  queue's row id is looked up once per channel, a message is published with one INSERT and
+  taken with one `UPDATE ... WHERE id = (oldest visible) RETURNING payload` (SQLite 3.35+), on
+  kombu's own tables and with its columns' meaning (a message taken is kept, `visible` false,
+  `timestamp` when, `version` + 1), in kombu's order (timestamp, then id). One statement takes
+  a message atomically under SQLite's single writer, as kombu's `BEGIN IMMEDIATE` did.
 """
 
 from __future__ import annotations
 
+import datetime
+import json
 from functools import cache
+from queue import Empty
 from typing import Any, Final, Literal
 
 import sqlalchemy as sa
 from kombu.transport import sqlalchemy as kombu_sqlalchemy
+from sqlalchemy.exc import OperationalError
 
 SqliteSynchronous = Literal["normal", "full"]
 URL_PREFIX: Final = "sqla+"
@@ -45,6 +57,63 @@ def transport_class(poll_s: float, synchronous: SqliteSynchronous) -> type[Any]:
 
     class Channel(kombu_sqlalchemy.Channel):
         _engines: dict[str, Any] = {}  # noqa: RUF012 (kombu's per-class engine cache)
+
+        def __init__(self, connection: Any, **kwargs: Any) -> None:
+            super().__init__(connection, **kwargs)  # type: ignore[no-untyped-call]
+            self._queue_ids: dict[str, int] = {}
+
+        def _queue_id(self, queue: str) -> int:
+            """The queue's row id, looked up (or the row made) once per channel: kombu never
+            deletes a queue's row."""
+            queue_id = self._queue_ids.get(queue)
+            if queue_id is None:
+                queue_id = int(self._get_or_create(queue).id)  # type: ignore[no-untyped-call]
+                self._queue_ids[queue] = queue_id
+            return queue_id
+
+        def _put(self, queue: Any, payload: Any, **kwargs: Any) -> Any:  # type: ignore[override]
+            table = self.message_cls.__table__
+            session = self.session
+            try:
+                session.execute(
+                    table.insert().values(
+                        payload=json.dumps(payload),
+                        queue_id=self._queue_id(queue),
+                        visible=True,
+                        version=1,
+                    )
+                )
+                session.commit()
+            except OperationalError:
+                session.rollback()  # as kombu's: the publish fails, and can be retried
+                raise
+
+        def _get(self, queue: Any, timeout: Any = None) -> Any:
+            table = self.message_cls.__table__
+            oldest_visible = (
+                sa.select(table.c.id)
+                .where(table.c.queue_id == self._queue_id(queue), table.c.visible == sa.true())
+                .order_by(table.c.timestamp, table.c.id)
+                .limit(1)
+                .scalar_subquery()
+            )
+            session = self.session
+            try:
+                payload = session.execute(
+                    table.update()
+                    .where(table.c.id == oldest_visible, table.c.visible == sa.true())
+                    .values(
+                        visible=False,
+                        timestamp=datetime.datetime.now(),
+                        version=table.c.version + 1,
+                    )
+                    .returning(table.c.payload)
+                ).scalar()
+            finally:
+                session.commit()
+            if payload is None:
+                raise Empty()
+            return json.loads(payload)  # kombu's own (de)serializer: the stdlib's json
 
         def _engine_from_config(self) -> sa.engine.Engine:
             engine: sa.engine.Engine = super()._engine_from_config()  # type: ignore[no-untyped-call]
