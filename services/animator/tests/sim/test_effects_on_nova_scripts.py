@@ -8,7 +8,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from gesture_tools.sim.effects_report import EffectsTally, tally
+from gesture_schemas import GestureScript
+from gesture_tools.sim.effects_report import TENSION_LEVELS, EffectsTally, tally
 
 FIXTURES = Path(__file__).parents[1] / "data" / "nova_scripts"
 SCRIPTS = ("cooking-instructions.en.jl.json", "customer-support.en.mr.json")
@@ -44,7 +45,7 @@ def test_stroke_ends_overshoot_at_the_elbow(
     """Table X: 'small oscillations/overshoot at the end of movements'; §6.6's tuning target
     is a two-degree elbow overshoot of the prototypical movement at the working tension, and
     the elbow's prototype is NOVA's median elbow stroke (22° in 0.33 s, target 1.5°). Over
-    all 24 evaluation scripts the median is 1.27° (`effects_report`; issue 14 asks 1-3°), on
+    all 24 evaluation scripts the median is 1.42° (`effects_report`; issue 14 asks 1-3°), on
     these two scripts' 11 stroke ends 1.87°."""
     assert len(measured.elbow_dynamic_deg) >= 8
     assert 1.0 <= np.median(measured.elbow_dynamic_deg) <= 3.0
@@ -79,3 +80,20 @@ def test_stroke_ends_stay_in_time_with_the_script(measured: EffectsTally) -> Non
     errors = measured.timing("lag")
     assert errors.size >= 15
     assert np.median(errors) <= 0.060
+
+
+def test_the_tension_breakdown_pairs_each_scripted_stroke_end_of_both_clips(
+    measured: EffectsTally,
+) -> None:
+    """The per-tension rows and the dynamic-minus-kinematic offset pair the same stroke end of
+    the two clips: one row per scripted stroke end, its matched errors those of the timing."""
+    scripted = 0
+    for name in SCRIPTS:
+        script = GestureScript.model_validate_json((FIXTURES / name).read_text("utf-8"))
+        scripted += sum(1 + len(g.stroke.after_stroke_ends) for g in script.gestures() if g.stroke)
+    kinematic, dynamic = measured.by_tension()
+    assert kinematic.size == dynamic.size == scripted
+    for errors, mode in ((kinematic, "kinematic"), (dynamic, "lag")):
+        matched = np.sort(np.abs(errors[~np.isnan(errors)]))
+        assert np.array_equal(matched, np.sort(measured.timing(mode)))
+    assert sum(measured.by_tension(level)[1].size for level in TENSION_LEVELS.values()) == scripted

@@ -40,15 +40,27 @@ def test_a_stroke_the_retraction_follows_at_once_is_led_by_the_stop_lead_and_hel
     assert np.allclose(tau[:, 0], TIMES + CORNER)  # a DOF in no gesture: the constant lead
 
 
-def test_a_stroke_the_next_gesture_follows_at_once_is_led_by_the_corner_lead() -> None:
+def test_a_stroke_the_next_gesture_follows_at_once_holds_its_end_pose_before_the_turn() -> None:
+    """§6.6: a pause lets the motion complete "before a direction change begins": the end pose
+    is reached a stop lead early and held until the next preparation starts, a rest lead
+    early, as before a retraction."""
     # gesture A 1.0-2.0 (stroke from 1.5), gesture B at once 2.0-2.6 (stroke from 2.2), retraction
     spans = [(1.0, 2.0, DOFS), (1.5, 2.0, DOFS), (2.0, 2.6, DOFS), (2.2, 2.6, DOFS)]
     phases = sorted(gesture_phases(spans), key=lambda g: g.start_s)
-    assert [g.stop_follows for g in phases] == [False, True]
+    found = [(g.start_s, g.stroke_start_s, g.end_s) for g in phases]
+    assert found == [(1.0, 1.5, 2.0), (2.0, 2.2, 2.6)]
     tau = _warp(spans)
-    turning = (TIMES >= 1.5 - CORNER) & (TIMES <= 2.2 - CORNER)
-    assert np.allclose(tau[turning, 3], TIMES[turning] + CORNER)  # no hold at A's end
+    assert abs(_at(tau, 1.5 - CORNER) - 1.5) < 1e-9  # A's stroke starts CORNER early
+    held = (TIMES >= 2.0 - STOP) & (TIMES <= 2.0 - REST)
+    assert np.allclose(tau[held, 3], 2.0)  # A's end pose, reached STOP early, held...
+    assert tau[TIMES > 2.0 - REST + 1e-3, 3].min() > 2.0  # ...until B's preparation starts
+    assert abs(_at(tau, 2.2 - CORNER) - 2.2) < 1e-9  # B's stroke starts CORNER early
     assert abs(_at(tau, 2.6 - STOP) - 2.6) < 1e-9
+    # a DOF that only A moves (A with both hands, B with one): the same hold, then the rest lead
+    one_sided = _warp([(1.0, 2.0, DOFS), (1.5, 2.0, DOFS), (2.0, 2.6, (3,)), (2.2, 2.6, (3,))])
+    assert np.allclose(one_sided[held, 4], 2.0)
+    after = TIMES > 2.0 - REST
+    assert np.allclose(one_sided[after, 4], TIMES[after] + REST)
 
 
 def test_a_hold_keeps_the_pose_and_ends_on_time() -> None:

@@ -129,3 +129,18 @@ def test_a_prep_over_a_short_distance_keeps_its_duration() -> None:
     preparation runs into the stroke)."""
     _, arrived, stroke_start = _prep_arrival_s(two_gesture_script(0.3, NEAR), None)
     assert arrived is None or arrived >= stroke_start - 0.08
+
+
+def test_a_stroke_that_turns_at_once_into_a_fast_preparation_comes_to_rest_on_time() -> None:
+    """§6.6: the pause lets the motion complete "before a direction change begins". The first
+    stroke ends where a 0.2 s preparation to a far pose begins at once; the lead warp holds its
+    end pose until the preparation starts (`animator.sim.lead_warp`), so the wrist comes to
+    rest within 60 ms of the scripted end (led as a corner it rounded the turn and its speed
+    minimum came 240 ms late)."""
+    script = two_gesture_script(0.2, FAR)
+    tracks = plan_dynamic(script, load_character("default"), seed=0, max_duration_s=30.0)
+    motion = simulate_tracks(tracks, character_sim("default"), 60).motion
+    errors = movement_end_errors_s(motion, script)
+    assert errors.size == 2
+    assert abs(errors[0]) <= 0.060
+    assert np.all(np.abs(errors) <= TIMING_BOUND_S)

@@ -20,6 +20,7 @@ from typing import Final, Literal
 import numpy as np
 
 from animator.character.character import load_character
+from animator.lexicon.animation_lexicon import Tension, load_animation_lexicon
 from animator.motion.sampled import SampledMotion
 from animator.planning.planner import plan_tracks
 from animator.quaternion import FloatArray
@@ -29,12 +30,19 @@ from animator.sim.gain_table import DEFAULT_GAIN_SET, GAIN_SETS, GainSet
 from animator.sim.working_tension import TensionOption
 from gesture_schemas import GestureScript
 from gesture_tools.sim import effects
-from gesture_tools.sim.report import foot_drift_m, movement_end_errors_s
+from gesture_tools.sim.report import (
+    foot_drift_m,
+    movement_end_errors_s,
+    scripted_stroke_ends,
+    stroke_end_matches_s,
+)
 
 NOVA_SCRIPTS: Final = Path("services/animator/tests/data/nova_scripts")
 """NOVA's scripts for the evaluation texts, relative to the repository root."""
 FPS: Final = 60
 """The evaluation's timing frame rate."""
+TENSION_LEVELS: Final = {Tension.LOW: "low", Tension.MEDIUM: "medium", Tension.HIGH: "high"}
+"""The animation lexicon's stroke tension levels (Table VI 'tension changes') by name."""
 
 
 @dataclass
@@ -56,6 +64,16 @@ class EffectsTally:
     hips_range_m: list[float] = field(default_factory=list)
     timing_s: dict[tuple[str, str], list[float]] = field(default_factory=dict)
     """(compensation or 'kinematic', speaker) -> signed stroke-end errors."""
+    paired_s: list[tuple[str, float, float]] = field(default_factory=list)
+    """Every scripted stroke end: (its lexeme's tension level, signed error in the kinematic
+    clip, in the dynamic clip of the first compensation), NaN where no movement end matched."""
+
+    def by_tension(self, level: str | None = None) -> tuple[FloatArray, FloatArray]:
+        """(kinematic, dynamic) signed errors of the stroke ends of one tension level (or
+        all), NaN where unmatched."""
+        rows = [(k, d) for t, k, d in self.paired_s if level is None or t == level]
+        pairs = np.array(rows, dtype=np.float64).reshape(-1, 2)
+        return pairs[:, 0], pairs[:, 1]
 
     def fast_peak_ratio(self) -> float:
         """Median dynamic/kinematic peak wrist speed over the strokes whose kinematic peak is
@@ -93,6 +111,7 @@ def tally(
     are measured with the first compensation; timing with each."""
     character = load_character(character_id)
     sim = character_sim(character_id, gain_set)
+    lexicon = load_animation_lexicon(character.lexicon_layers)
     out = EffectsTally()
     for path in paths:
         script = GestureScript.model_validate_json(path.read_text("utf-8"))
@@ -117,6 +136,16 @@ def tally(
             )
             if k == 0:
                 _measure(out, dynamic, kinematic, script)
+                levels = [
+                    TENSION_LEVELS[lexicon.get(g.lexeme).tension]
+                    for g, _ in scripted_stroke_ends(script)
+                ]
+                out.paired_s += zip(
+                    levels,
+                    stroke_end_matches_s(kinematic, script).tolist(),
+                    stroke_end_matches_s(dynamic, script).tolist(),
+                    strict=True,
+                )
     return out
 
 
@@ -223,7 +252,40 @@ def render(t: EffectsTally, compensations: Sequence[str], speakers: Sequence[str
                 f"{'  ' + mode + ', ' + who:<46}{np.median(errors) * 1000:>9.0f}"
                 f"{np.percentile(errors, 90) * 1000:>11.0f}  {errors.size}"
             )
+    if t.paired_s:
+        lines += _tension_breakdown(t, compensations[0])
     return "\n".join(lines)
+
+
+def _tension_breakdown(t: EffectsTally, compensation: str) -> list[str]:
+    """The stroke-end timing per lexicon tension level, and the dynamic-minus-kinematic offset
+    of the stroke ends both clips have (the lag the simulation adds; not the issue's figure,
+    which is against the script)."""
+    lines = [
+        "",
+        f"{'by stroke tension, ' + compensation + ' |error|, ms':<46}{'median':>9}{'p90':>11}"
+        "  n  > 120 ms",
+    ]
+    offsets = [f"{'dynamic - kinematic stroke end, ms':<46}{'median':>9}{'p90':>11}  n  signed"]
+    for level in (*TENSION_LEVELS.values(), None):
+        kinematic, dynamic = t.by_tension(level)
+        found = np.abs(dynamic[~np.isnan(dynamic)])
+        if not found.size:
+            continue
+        name = level or "all"
+        lines.append(
+            f"{'  ' + name:<46}{np.median(found) * 1000:>9.0f}"
+            f"{np.percentile(found, 90) * 1000:>11.0f}  {found.size}  {int(np.sum(found > 0.12))}"
+        )
+        both = ~np.isnan(dynamic) & ~np.isnan(kinematic)
+        lag = dynamic[both] - kinematic[both]
+        if lag.size:
+            offsets.append(
+                f"{'  ' + name:<46}{np.median(np.abs(lag)) * 1000:>9.0f}"
+                f"{np.percentile(np.abs(lag), 90) * 1000:>11.0f}  {lag.size}"
+                f"  {np.median(lag) * 1000:+.0f}"
+            )
+    return [*lines, "", *offsets]
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -34,7 +34,7 @@ from animator.quaternion import FloatArray
 from animator.sim.characters import character_sim
 from animator.sim.dynamic import plan_dynamic, simulate_tracks
 from animator.sim.model import BODY_PARTS, body_part
-from gesture_schemas import GestureScript, Handedness
+from gesture_schemas import Gesture, GestureScript, Handedness
 
 ARRIVAL_FRACTION: Final = 0.15
 """A stroke has arrived when the wrist is within this fraction of the stroke's travel of its end
@@ -167,6 +167,14 @@ def movement_end_errors_s(motion: SampledMotion, script: GestureScript) -> Float
     end (`movement_ends_s`) of its hand within `MOVEMENT_MATCH_WINDOW_S`: the left wrist for LH,
     the right for RH, the mean speed of both for 2H. Unmatched stroke ends are left out.
     """
+    errors = stroke_end_matches_s(motion, script)
+    return np.asarray(errors[~np.isnan(errors)], dtype=np.float64)
+
+
+def stroke_end_matches_s(motion: SampledMotion, script: GestureScript) -> FloatArray:
+    """(E,) signed errors (s) of every main stroke end and after-stroke end of `script`, in
+    the order of `scripted_stroke_ends`, NaN where no movement end matched (see
+    `movement_end_errors_s`): the same stroke end of two clips of a script at the same index."""
     positions = motion.world_positions()
     speed = {
         side: np.linalg.norm(
@@ -182,17 +190,25 @@ def movement_end_errors_s(motion: SampledMotion, script: GestureScript) -> Float
     }
     ends = {hand: movement_ends_s(v, motion.fps) for hand, v in by_hand.items()}
     errors: list[float] = []
-    for gesture in script.gestures():
-        if gesture.stroke is None:
-            continue
+    for gesture, scripted in scripted_stroke_ends(script):
         found = ends[gesture.handedness]
-        if found.size == 0:
-            continue
-        for scripted in (gesture.stroke.end, *gesture.stroke.after_stroke_ends):
-            nearest = found[int(np.argmin(np.abs(found - scripted)))] - scripted
-            if abs(nearest) <= MOVEMENT_MATCH_WINDOW_S:
-                errors.append(float(nearest))
+        nearest = (
+            float(found[int(np.argmin(np.abs(found - scripted)))] - scripted)
+            if found.size
+            else np.inf
+        )
+        errors.append(nearest if abs(nearest) <= MOVEMENT_MATCH_WINDOW_S else np.nan)
     return np.asarray(errors, dtype=np.float64)
+
+
+def scripted_stroke_ends(script: GestureScript) -> list[tuple[Gesture, float]]:
+    """(gesture, scripted time) of every main stroke end and after-stroke end, in order."""
+    return [
+        (gesture, end)
+        for gesture in script.gestures()
+        if gesture.stroke is not None
+        for end in (gesture.stroke.end, *gesture.stroke.after_stroke_ends)
+    ]
 
 
 def pendular_overshoot_m(motion: SampledMotion, side: str, after_s: float) -> float:

@@ -152,6 +152,28 @@ def stroke_lag_scale(tension_scale: float) -> float:
     return float(1.0 / np.sqrt(tension_scale))
 
 
+STROKE_LEAD_FIT: Final = {Tension.LOW: 1.0, Tension.MEDIUM: 1.0, Tension.HIGH: 0.75}
+"""A stroke's stroke-end lead, per lexicon tension level, over its PD lag at that tension
+(`stroke_lag_scale`), measured on NOVA's scripts for the evaluation texts, both speakers
+(`gesture_tools.sim.effects_report`'s detector; default character and tension). The high
+level's 41 stroke ends were a median 49 ms, p90 114 ms from the script with the lag of their
+tension (1/√1.8 of the working tension's; all stroke ends p90 120 ms); that lead times 0.45,
+0.6 and 0.75 gave 37/157, 20/111 and 35/101 ms (all stroke ends p90 120, 118 and 115 ms; 0.75:
+the best p90, and the high strokes' median offset from the kinematic clip's ends -3 ms, the
+stroke ends the kinematic clip has within 60 ms of the script). The low level's 25
+did not follow the lead (measured before the turn anchors of `animator.sim.lead_warp`: times
+0.6, 0.8, 1.25, 1.5 and 2.0 gave a median 96, 50, 62, 62 and 64 ms against 77 ms, p90 192 to
+243 ms, and the tail's count of ends over 120 ms between 6 and 9 against 7) and keep the lag of
+their tension."""
+
+
+def stroke_lead_scale(level: Tension, tension_scale: float) -> float:
+    """How far a stroke at lexicon tension `level` (`tension_scale` times the working tension)
+    leads its stroke ends, over the working tension's lead: its PD lag's scale times the
+    measured `STROKE_LEAD_FIT`."""
+    return stroke_lag_scale(tension_scale) * STROKE_LEAD_FIT[level]
+
+
 def targets_from_tracks(
     tracks: MotionTracks,
     gains: GainTable,
@@ -170,7 +192,8 @@ def targets_from_tracks(
     relaxation are taken at its warped instants (`animator.sim.lead_warp`, leads at stops
     and rests in proportion, `STOP_LEAD_GAIN`, `REST_LEAD_GAIN`; every stroke end of a
     stroke with after-strokes is an anchor, and stroke ends are led by the PD lag at the
-    stroke's own tension, `stroke_lag_scale`); the root is not led.
+    stroke's own tension, `stroke_lag_scale`, times the measured `STROKE_LEAD_FIT`); the root
+    is not led.
     """
     sample_hz = TRACK_SAMPLE_HZ
     desired = tracks.desired_angles(sample_hz)
@@ -221,7 +244,9 @@ def targets_from_tracks(
                         t.end_s,
                         t.dof_indices,
                         t.inner_stroke_ends_s,
-                        stroke_lag_scale(gains.spec.tension_scale[TENSION_NAMES[t.tension]]),
+                        stroke_lead_scale(
+                            t.tension, gains.spec.tension_scale[TENSION_NAMES[t.tension]]
+                        ),
                     )
                     for t in tracks.tension_spans
                 ],

@@ -12,18 +12,34 @@ detector, default character and tension) that fits no stroke end well:
   the target (+49 to +64 ms with 1.6 lags, +15 to +30 ms with 2.4);
 * a stroke end that turns at once into the next movement (the next gesture, or the return of
   an after-stroke) is early with much lead (the corner is rounded about one lag behind the
-  set point: -23 ms with 1.6 lags, -55 ms with 2.4).
+  set point: -23 ms with 1.6 lags, -55 ms with 2.4);
+* a stroke end led by the corner lead that turns at once into the next gesture's preparation
+  (a *turn*, led so by the previous build): the soft arm rounds the corner and its speed
+  minimum melts into the next movement; those 27 stroke ends (last stroke ends of a gesture
+  whose side's next gesture starts at its end) were a median 94 ms from the script, p90
+  238 ms, 11 of them over 120 ms (§6.6: the movement has no "time to reach the desired
+  end-point before the control trajectory changes direction").
 
 So each DOF's set point follows the planned curve at a warped instant τ(t), piecewise linear
 through anchors (real time, planned time) per gesture of the DOF's side (the planner's tension
 spans: preparation start to gesture end, and stroke start to last stroke end):
 
 * preparation start and stroke start at τ − `corner_lead_s`;
-* the last stroke end at τ − `stop_lead_s` if a stop follows (a hold, or the retraction: no
-  gesture of the side starts at the gesture's end), else at τ − `corner_lead_s`;
-* the gesture's end, if a stop follows, at τ itself: the set point holds the end pose until the
-  hold ends or the retraction begins on schedule; retractions and rests are not led, so the
-  arm relaxes on time;
+* the last stroke end at τ − `stop_lead_s`, and the gesture's end at τ − `rest_lead_s`: the
+  set point holds the end pose until the hold ends or the retraction starts, a rest lead
+  early; retractions and rests are otherwise not led, so the arm relaxes on time;
+* a turn too, a stroke end without a hold that the next gesture of the side follows at once:
+  the end pose is reached a stop lead early and held until a rest lead early, where the next
+  preparation starts (it plays faster up to its stroke start, at most `MAX_RATE`). That is
+  §6.6's pause ("the pauses allow time for the motion to complete before a direction change
+  begins") made by the lead rather than by shorter phases: the scripted durations stay.
+  Stroke-end p90 / median on the evaluation scripts: 127 / 49 ms with the turns led as
+  corners (the previous build), 120 / 49 ms held until the corner lead (the next preparation
+  led as a corner), 115 / 46 ms so and with the high-tension strokes' measured lead
+  (`animator.sim.dynamic.STROKE_LEAD_FIT`), 114 / 43 ms held until the rest lead (this
+  build). Held only until the corner lead the turns stayed a signed median 64 to 80 ms early
+  whatever the stop lead at their end (2.0 to 4.0 lags); the low-tension strokes' 25 ends,
+  a median 77 ms and p90 200 ms then, are 48 and 148 ms now;
 * every stroke end before the last of a stroke with after-strokes (§6.5: the main stroke's end
   and each after-stroke's but the last) at τ − `stop_lead_s`: each after-stroke begins with a
   hold of the previous end pose (Fig. 13), so each repetition ends in a stop. Without these
@@ -35,9 +51,10 @@ spans: preparation start to gesture end, and stroke start to last stroke end):
 
 A stroke runs at the lexicon's tension (Table VI), not the working one, and its PD lag scales
 with it (`StrokeSpan`'s lag scale, 1/√1.8 for a high-tension stroke): its stroke ends are led
-by its own lag times the corner or stop gain (with the working tension's lag instead, and the
-elbow at ζ 0.44, the high-tension strokes' ends were a signed median 19 ms late and the low
-ones' 38 ms late; with their own, 5 and 18 ms). Preparation starts, stroke starts and gesture
+by its own lag times the stop gain and the measured `animator.sim.dynamic.STROKE_LEAD_FIT`
+(with the working tension's lag instead, and the elbow at ζ 0.44, the high-tension strokes'
+ends were a signed median 19 ms late and the low ones' 38 ms late; with their own, 5 and
+18 ms). Preparation starts, stroke starts and gesture
 ends keep the working tension's lag: the arm arrives there from a phase at the working tension.
 
 Between anchors τ is linear: the stroke before a stop plays faster (§6.6 too shortens strokes
@@ -85,8 +102,6 @@ class GesturePhases:
     last_stroke_end_s: float
     end_s: float
     """The gesture's end (after its hold, if any)."""
-    stop_follows: bool
-    """A hold or a retraction follows the last stroke end (no gesture of the set at once)."""
     inner_stroke_ends_s: tuple[float, ...] = ()
     """The stroke ends before the last (main stroke and after-strokes, §6.5): each ends in a
     hold of its pose (Fig. 13), an anchor at the stop lead."""
@@ -128,13 +143,8 @@ def gesture_phases(
             found.append((dofs, start, stroke_start, stroke_end, end, inner, scale))
     out: list[GesturePhases] = []
     for dofs, start, stroke_start, stroke_end, end, inner, scale in found:
-        # the next movement of these DOFs begins at once: a gesture sharing a DOF starts here
-        at_once = any(
-            abs(other[1] - end) < 1e-6 and not set(other[0]).isdisjoint(dofs) for other in found
-        )
-        stop = end > stroke_end + 1e-6 or not at_once
         inside = tuple(e for e in inner if stroke_start + 1e-6 < e < stroke_end - 1e-6)
-        out.append(GesturePhases(dofs, start, stroke_start, stroke_end, end, stop, inside, scale))
+        out.append(GesturePhases(dofs, start, stroke_start, stroke_end, end, inside, scale))
     return out
 
 
@@ -151,11 +161,9 @@ def _knots(gestures: list[GesturePhases]) -> tuple[FloatArray, NDArray[np.int64]
         knots.append((g.start_s, CORNER, 1.0))
         knots.append((g.stroke_start_s, CORNER, 1.0))
         knots += [(e, STOP, scale) for e in g.inner_stroke_ends_s]
-        if g.stop_follows:
-            knots.append((g.last_stroke_end_s, STOP, scale))
-            knots.append((g.end_s, REST, 1.0))
-        else:
-            knots.append((g.last_stroke_end_s, CORNER, scale))
+        # every last stroke end is a stop, a turn into the next gesture too (module doc)
+        knots.append((g.last_stroke_end_s, STOP, scale))
+        knots.append((g.end_s, REST, 1.0))
     knots.sort(key=lambda k: k[0])  # stable: a stop's end before the next gesture's start
     return (
         np.array([k[0] for k in knots], dtype=np.float64),
