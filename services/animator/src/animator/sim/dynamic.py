@@ -155,16 +155,14 @@ def stroke_lag_scale(tension_scale: float) -> float:
 STROKE_LEAD_FIT: Final = {Tension.LOW: 1.0, Tension.MEDIUM: 1.0, Tension.HIGH: 0.75}
 """A stroke's stroke-end lead, per lexicon tension level, over its PD lag at that tension
 (`stroke_lag_scale`), measured on NOVA's scripts for the evaluation texts, both speakers
-(`gesture_tools.sim.effects_report`'s detector; default character and tension). The high
-level's 41 stroke ends were a median 49 ms, p90 114 ms from the script with the lag of their
-tension (1/√1.8 of the working tension's; all stroke ends p90 120 ms); that lead times 0.45,
-0.6 and 0.75 gave 37/157, 20/111 and 35/101 ms (all stroke ends p90 120, 118 and 115 ms; 0.75:
-the best p90, and the high strokes' median offset from the kinematic clip's ends -3 ms, the
-stroke ends the kinematic clip has within 60 ms of the script). The low level's 25
-did not follow the lead (measured before the turn anchors of `animator.sim.lead_warp`: times
-0.6, 0.8, 1.25, 1.5 and 2.0 gave a median 96, 50, 62, 62 and 64 ms against 77 ms, p90 192 to
-243 ms, and the tail's count of ends over 120 ms between 6 and 9 against 7) and keep the lag of
-their tension."""
+(`gesture_tools.sim.effects_report`'s detector; default character and tension): median / p90
+ms from the script of the level's stroke ends at factors of their own lag. High (41 ends):
+×1 (1/√1.8 of the working tension's lag) 49 / 114, ×0.75 34 / 108, ×0.6 21 / 111 (all
+stroke ends' p90 115, 114, 114 ms; on the build before the turns were held ×0.45 gave
+37 / 157, ×0.3 50 / 125); 0.75, whose median offset from the kinematic clip's ends is -3 ms.
+Low (25 ends): ×0.75 69 / 300, ×1 48 / 148, ×1.33 54 / 149: their own lag. (Before the
+turns of `animator.sim.lead_warp` were held no lead fitted the low strokes: ×0.6 to ×2 gave
+medians of 50 to 96 ms against 77 ms at ×1, p90s of 192 to 243 ms.)"""
 
 
 def stroke_lead_scale(level: Tension, tension_scale: float) -> float:
