@@ -129,7 +129,7 @@ class GenerationOptions(BaseModel):
             "theta_unit. 'paper': the profile's theta_unit (§5.2.3's 1.5 s as built)."
         ),
     )
-    rest_poses: Literal["paper", "matched"] = Field(
+    rest_poses: Literal["paper", "matched", "matched_time"] = Field(
         default="paper",
         description=(
             "'paper': §5.2.4's rule, the rest pose by the gap to the next unit with the "
@@ -137,8 +137,10 @@ class GenerationOptions(BaseModel):
             "to in-pockets). 'matched' (beyond the paper): the same order (shorter gap, nearer "
             "to clasped; the last unit farthest), with thresholds at the quantiles of the "
             "corpus's pose shares among the script's own gaps, so that the mix of poses is the "
-            "speaker's although generated gaps are longer than the corpus's "
-            "(nova.planner.rest_poses)."
+            "speaker's although generated gaps are longer than the corpus's. 'matched_time' "
+            "(beyond the paper): the same order, with the shares of the corpus's rest *time* "
+            "between units in each pose instead of its units, so that the time an onlooker "
+            "sees in each pose is the speaker's (nova.planner.rest_poses)."
         ),
     )
     rotations: bool = Field(default=True, description="Generate head and body rotations (§5.3).")

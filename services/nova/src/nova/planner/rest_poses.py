@@ -15,6 +15,18 @@ positions q_r = (r + u) / U, r = 0..U-1, with one offset u ~ U[0, 1) drawn from 
 (systematic sampling: each pose's expected share over scripts is exactly its corpus share,
 whatever U); a unit takes clasped when q_r < share(clasped), at-side when q_r < share(clasped) +
 share(at-side), else in pockets.
+
+`matched_time`: the same order, but the shares are of rest *time*, not of units. An onlooker
+sees time: a frame in a pose counts, not a unit, so a long gap weighs more than a short one.
+Generated gaps are longer and fewer than the corpus's, and their lengths spread differently,
+so the unit shares of `matched` give another mix of time in each pose (jl's build part: 12 % of
+its units but 27 % of its rest time in the pockets, 21 % of its units but 6 % of its time
+clasped). The target is each pose's share of the corpus's rest time between units (Σ of the
+gaps after the units in that pose / Σ of all gaps; the last unit has no gap and no weight). The
+units ranked by gap lay their gaps end to end on [0, G), G = Σ gaps; unit r covers [C_r, C_r +
+g_r) and takes the pose of the point (C_r + u·g_r) / G, with one u ~ U[0, 1) from the seeded
+rng. Each unit's point is uniform on its own stretch, so the expected time in each pose is
+exactly its share of G (Σ_r |stretch_r ∩ band| = the band's length), whatever the gaps.
 """
 
 from __future__ import annotations
@@ -44,6 +56,52 @@ def pose_shares(samples: Sequence[RetractionSample]) -> dict[RestPose, float]:
     if total == 0:
         return {pose: 1.0 / len(POSE_ORDER) for pose in POSE_ORDER}
     return {pose: n / total for pose, n in counts.items()}
+
+
+def rest_time_shares(samples: Sequence[RetractionSample]) -> dict[RestPose, float]:
+    """Each pose's share of the corpus's rest time between units (`matched_time`).
+
+    A retraction without a next unit (the corpus's last) has no gap and so no weight. Without
+    any rest time, the unit shares (`pose_shares`).
+    """
+    times = dict.fromkeys(POSE_ORDER, 0.0)
+    for sample in samples:
+        if sample.gap_to_next_unit is not None:
+            times[sample.pose] += float(sample.gap_to_next_unit)
+    total = sum(times.values())
+    if total <= 0.0:
+        return pose_shares(samples)
+    return {pose: t / total for pose, t in times.items()}
+
+
+def time_matched_rest_poses(
+    gaps_s: Sequence[float], shares: Mapping[RestPose, float], offset: float
+) -> tuple[RestPose, ...]:
+    """The rest pose of each unit so that the expected time in each pose is its share of the
+    total gap (module docstring, `matched_time`).
+
+    Args:
+        gaps_s: (U,) rest in s after each unit (to the next unit's start; for the last unit,
+            until the script ends), each >= 0. Equal gaps keep the units' order.
+        shares: each pose's share of rest time, summing to 1.
+        offset: u in [0, 1).
+    Without any rest (all gaps 0) every unit weighs the same (`matched_rest_poses`).
+    """
+    if not 0.0 <= offset < 1.0:
+        raise ValueError(f"offset must be in [0, 1), got {offset}")
+    gaps = np.asarray(gaps_s, dtype=np.float64)  # (U,)
+    if gaps.size and float(gaps.min()) < 0.0:
+        raise ValueError(f"gaps must be >= 0, got {gaps.min()}")
+    total = float(gaps.sum())
+    if gaps.size == 0 or total <= 0.0:
+        return matched_rest_poses(list(gaps_s), shares, offset)
+    order = np.argsort(gaps, kind="stable")  # (U,) unit indices by gap
+    before = np.concatenate([[0.0], np.cumsum(gaps[order])[:-1]])  # (U,) C_r in rank order
+    point = np.empty(gaps.size)
+    point[order] = (before + offset * gaps[order]) / total  # (U,) in [0, 1)
+    bounds = np.cumsum([shares.get(pose, 0.0) for pose in POSE_ORDER])  # (3,)
+    which = np.searchsorted(bounds[:-1], point, side="right")  # (U,) in 0..2
+    return tuple(POSE_ORDER[int(k)] for k in which)
 
 
 def matched_rest_poses(

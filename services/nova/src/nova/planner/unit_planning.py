@@ -33,8 +33,8 @@ Gestures of a unit are planned in order, each against the one before it (`G_{i-1
 The phase structures that result are stroke, prep+stroke, prep+hold, prep+stroke+hold and
 stroke+hold. The retraction after a unit goes by the gap to the next unit (profile's
 `retraction_thresholds`): small -> clasped, medium -> at-side, large or last unit -> in-pockets;
-or, beyond the paper, with thresholds matched to the corpus's pose shares
-(`nova.planner.rest_poses`).
+or, beyond the paper, with thresholds matched to the corpus's pose shares of units or of rest
+time (`nova.planner.rest_poses`).
 """
 
 from __future__ import annotations
@@ -55,7 +55,12 @@ from nova.planner.errors import ProfileMismatchError
 from nova.planner.frames import SpecifiedFrame
 from nova.planner.graph import GenerationGraph
 from nova.planner.positions import distances_to
-from nova.planner.rest_poses import matched_rest_poses, pose_shares
+from nova.planner.rest_poses import (
+    matched_rest_poses,
+    pose_shares,
+    rest_time_shares,
+    time_matched_rest_poses,
+)
 from nova.planner.units import Unit
 
 PREPARATION_ROOM_S: Final = 0.5
@@ -88,7 +93,7 @@ MAX_STROKE_COUNT: Final = 50
 """Largest stroke count the contract accepts."""
 
 SampleChoice = Literal["random", "best-match"]
-RestPoseRule = Literal["paper", "matched"]
+RestPoseRule = Literal["paper", "matched", "matched_time"]
 """How retractions pick their rest pose (`GenerationOptions.rest_poses`)."""
 
 
@@ -552,7 +557,8 @@ def plan_units(
     """Plan every unit in order, then choose each unit's retraction by the gap to the next:
     §5.2.4's thresholds (`rest_poses` "paper"; the last unit has no next one and goes to
     in-pockets), or thresholds at the quantiles of the corpus's pose shares among this
-    script's gaps ("matched", `nova.planner.rest_poses`; draws one number from `ctx.rng`),
+    script's gaps ("matched", or "matched_time" for shares of rest time;
+    `nova.planner.rest_poses`; draws one number from `ctx.rng`),
     where the last unit's gap is the rest until the script ends (`end_s`; the speech's
     duration, default the last word's end) — the time the onlooker sees in that pose."""
     planned: list[tuple[PlannedGesture, ...]] = []
@@ -567,12 +573,17 @@ def plan_units(
         planned[index + 1][0].start_s - gestures[-1].end_s if index + 1 < len(planned) else None
         for index, gestures in enumerate(planned)
     ]
-    if rest_poses == "matched":
+    if rest_poses in ("matched", "matched_time"):
         if planned:
             script_end_s = ctx.graph.duration_s if end_s is None else end_s
             gaps[-1] = max(script_end_s - planned[-1][-1].end_s, 0.0)
-        shares = pose_shares(ctx.profile.retractions)
-        poses = matched_rest_poses(gaps, shares, float(ctx.rng.random()))
+        if rest_poses == "matched":
+            shares = pose_shares(ctx.profile.retractions)
+            poses = matched_rest_poses(gaps, shares, float(ctx.rng.random()))
+        else:
+            rest_s = [0.0 if g is None else g for g in gaps]  # only the last was None
+            shares = rest_time_shares(ctx.profile.retractions)
+            poses = time_matched_rest_poses(rest_s, shares, float(ctx.rng.random()))
     else:
         poses = tuple(retraction_pose(g, ctx.profile.retraction_thresholds) for g in gaps)
     return tuple(
