@@ -95,3 +95,36 @@ def test_gesture_space_and_rest_poses_are_compared_with_the_profile() -> None:
     assert result.rest_pose_shares == {"in-pockets": 1.0}
     assert ScriptFeatures(("Cup",), ("RH",), (1,)).heights == ()
     assert fidelity([ScriptFeatures(("Cup",), ("RH",), (1,))], [60.0], profile).height_tv is None
+
+
+def test_rest_time_weighs_each_unit_by_its_rest_and_the_corpus_by_its_gaps() -> None:
+    # corpus: clasped after 1 s gaps, at-side after a 6 s gap: by units 2/3 clasped, by time
+    # 1/4; the last unit has no gap and no weight
+    retractions = (
+        RetractionSample(pose=RestPose.CLASPED, gap_to_next_unit=1.0),
+        RetractionSample(pose=RestPose.AT_SIDE, gap_to_next_unit=6.0),
+        RetractionSample(pose=RestPose.CLASPED, gap_to_next_unit=1.0),
+        RetractionSample(pose=RestPose.IN_POCKETS, gap_to_next_unit=None),
+    )
+    profile = synthetic_profile().model_copy(update={"retractions": retractions})
+    script = ScriptFeatures(
+        ("Cup", "Cup", "Cup"),
+        ("RH",) * 3,
+        (1, 1, 1),
+        rest_poses=("clasped", "at-side", "clasped"),
+        rest_times_s=(1.0, 6.0, 1.0),
+    )
+    result = fidelity([script], [60.0], profile)
+    assert result.profile_rest_time_shares == pytest.approx(
+        {"clasped": 0.25, "at-side": 0.75, "in-pockets": 0.0}
+    )
+    assert result.rest_time_shares == pytest.approx({"clasped": 0.25, "at-side": 0.75})
+    assert result.rest_time_tv == pytest.approx(0.0, abs=1e-12)
+    swapped = ScriptFeatures(
+        ("Cup",) * 3,
+        ("RH",) * 3,
+        (1, 1, 1),
+        rest_poses=("at-side", "clasped", "at-side"),
+        rest_times_s=(1.0, 6.0, 1.0),
+    )
+    assert fidelity([swapped], [60.0], profile).rest_time_tv == pytest.approx(0.5)

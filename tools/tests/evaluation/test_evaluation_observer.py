@@ -126,3 +126,27 @@ def test_bootstrap_interval_brackets_the_mean_and_repeats() -> None:
     assert (low, high) == bootstrap_interval(scores)
     assert bootstrap_interval([1.0] * 5) == (1.0, 1.0)
     assert all(math.isnan(x) for x in bootstrap_interval([]))
+
+
+def test_the_factor_split_finds_the_planted_factor_and_sums_to_the_likelihood() -> None:
+    from gesture_tools.evaluation.observer_terms import term_signals
+    from gesture_tools.evaluation.script_observer import TERMS
+
+    rng = np.random.default_rng(11)
+    skew = (0.5, 0.1, 0.1, 0.1, 0.1, 0.1)
+    observers = {
+        "a": ScriptObserver.learn(_scripts(rng, 60, lexeme_p=skew)),
+        "b": ScriptObserver.learn(_scripts(rng, 60)),
+    }
+    tested = _paired(_scripts(rng, 40, lexeme_p=skew), _scripts(rng, 40))
+    signals = {t.speaker: t for t in term_signals(observers, tested)}
+    lexemes = TERMS.index("lexemes")
+    for speaker in ("a", "b"):
+        ratio = signals[speaker].mean_log_ratio
+        assert ratio[lexemes] > 1.0
+        assert max(abs(r) for k, r in enumerate(ratio) if k != lexemes) < ratio[lexemes] / 3
+        assert signals[speaker].alone_correct[lexemes] > 0.75
+    one = tested[0].features
+    terms = observers["a"].log_likelihood_terms(one)
+    assert set(terms) == set(TERMS)
+    assert math.isclose(observers["a"].log_likelihood(one), sum(terms.values()))

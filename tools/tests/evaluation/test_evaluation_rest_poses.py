@@ -5,7 +5,9 @@ Two copies of a profile whose corpora differ only in which rest pose each unit r
 the hands hang at the sides. With `rest_poses="matched"` the generated scripts take each
 speaker's mix, and the rendered clips (the animator's kinematic core, read as the motion
 observer reads them) show the hands together at rest for the one and apart for the other. The
-paper's rule, which reads only the thresholds, gives both speakers the same poses.
+paper's rule, which reads only the thresholds, gives both speakers the same poses. With
+`rest_poses="matched_time"` the share of rest *time* in each pose is the corpus's
+(`fidelity`'s rest-time figure), where unit shares put most of the time in the pockets.
 """
 
 from __future__ import annotations
@@ -20,15 +22,17 @@ import pytest
 from gesture_schemas.enums import RestPose
 from gesture_schemas.profile import GestureProfile, RetractionSample
 from gesture_schemas.script import GestureScript
+from gesture_tools.evaluation.fidelity import fidelity
 from gesture_tools.evaluation.motion_features import MOTION_FEATURES
 from gesture_tools.evaluation.motion_study import clip_features
+from gesture_tools.evaluation.style_model import ScriptFeatures
 from gesture_tools.synthetic.speech import bench_speech
 from nova.pipeline import generate_script
 from nova.planner.options import GenerationOptions
 from nova.profile.shipped import shipped_profiles
 from nova.speech import SpeechAnalyzer
 
-Rule = Literal["paper", "matched"]
+Rule = Literal["paper", "matched", "matched_time"]
 FPS = 15
 SEEDS = range(4)
 CLASPER = {RestPose.CLASPED: 7, RestPose.AT_SIDE: 2, RestPose.IN_POCKETS: 1}
@@ -98,3 +102,18 @@ def test_the_rendered_rest_shows_the_clasper_with_the_hands_together() -> None:
 
     assert mean("clasper", together) > mean("hanger", together) + 0.1
     assert mean("clasper", width) < mean("hanger", width) - 0.03
+
+
+def _rest_time_tv(name: str, rule: Rule) -> float:
+    scripts = [_script(name, seed, rule) for seed in SEEDS]
+    figures = fidelity(
+        [ScriptFeatures.of(s) for s in scripts], [s.duration for s in scripts], _profile(name)
+    )
+    assert figures.rest_time_tv is not None
+    return figures.rest_time_tv
+
+
+@pytest.mark.parametrize("name", ["clasper", "hanger"])
+def test_time_matched_rest_poses_take_the_speakers_share_of_rest_time(name: str) -> None:
+    assert _rest_time_tv(name, "matched_time") <= 0.15
+    assert _rest_time_tv(name, "matched_time") < _rest_time_tv(name, "matched")

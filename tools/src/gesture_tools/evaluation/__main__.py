@@ -12,10 +12,13 @@ Run from the repository root (the texts are in `tests/data/evaluation`). Options
     --tag-lexemes MODE  'pooled' (default) or 'paper' P(l|s) for the main run
     --theta-unit SRC    'fitted' (default: per speaker, on the build part) or 'paper' (1.5 s)
     --hands MODE        'paper' (default: §5.2.2's mixture) or 'bayes' handedness for the main run
-    --rest-poses RULE   'matched' (default: thresholds at the corpus's pose shares) or 'paper'
-                        (§5.2.4's thresholds) for the main run
+    --rest-poses RULE   'matched_time' (default: thresholds at the corpus's shares of rest
+                        time), 'matched' (shares of units) or 'paper' (§5.2.4's thresholds)
+                        for the main run
     --motion-seeds N    seeds per text and speaker animated for the motion observer (default 4)
     --motion-fps N      frame rate of the motion observer's clips (default 15)
+    --split RULE        'alternate' (default: segments of three g-units, 3 of every 5 to the
+                        build part) or 'contiguous' (the first 60 % of the words)
     --no-second-set     skip text set B (tests/data/evaluation/speech-b)
     --write-speech      regenerate both sets' speech from the .txt files and exit
 """
@@ -71,9 +74,12 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("--tag-lexemes", choices=("pooled", "paper"), default="pooled")
     parser.add_argument("--theta-unit", choices=("fitted", "paper"), default="fitted")
     parser.add_argument("--hands", choices=("paper", "bayes"), default="paper")
-    parser.add_argument("--rest-poses", choices=("matched", "paper"), default="matched")
+    parser.add_argument(
+        "--rest-poses", choices=("matched_time", "matched", "paper"), default="matched_time"
+    )
     parser.add_argument("--motion-seeds", type=int, default=4)
     parser.add_argument("--motion-fps", type=int, default=15)
+    parser.add_argument("--split", choices=("alternate", "contiguous"), default="alternate")
     parser.add_argument("--write-speech", action="store_true")
     return parser
 
@@ -114,6 +120,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             second_speech_dir=None if args.no_second_set else args.second_speech_dir,
             motion_seeds=args.motion_seeds,
             motion_fps=args.motion_fps,
+            split=args.split,
         )
         from nova.speech import SpeechAnalyzer
 
@@ -135,7 +142,8 @@ def _jsonable(result: EvaluationResult) -> dict[str, Any]:
         "split": [
             {
                 "speaker": s.speaker,
-                "boundary_s": s.split.boundary_s,
+                "rule": s.split.rule,
+                "build_spans_s": s.split.build_spans_s,
                 "held_out_windows_s": s.split.held_out_windows_s,
             }
             for s in result.splits
@@ -147,6 +155,8 @@ def _jsonable(result: EvaluationResult) -> dict[str, Any]:
         "variants": [dataclasses.asdict(v) for v in result.variants],
         "motion": {k: dataclasses.asdict(m) for k, m in result.motion.items()},
         "held_out_separation": [dataclasses.asdict(p) for p in result.separation],
+        "split_balance": [dataclasses.asdict(b) for b in result.balance],
+        "split_balance_chance": dict(result.chance),
         "second_texts": [t.name for t in result.second_texts],
         "unit_formation": {
             s.speaker: None

@@ -11,7 +11,10 @@ minute of speech (all scripts' gestures over all their durations) against the pr
 (§4.2, used by selection in §5.2.2). Gesture space: the heights of the gestures' start
 positions (Table III) against those of the profile's GestureDB samples, which unit planning
 draws from (§5.2.4). Rest poses: the units' retraction poses against the corpus units' (the
-profile's `retractions`; §5.2.4 chooses them by the gap to the next unit).
+profile's `retractions`; §5.2.4 chooses them by the gap to the next unit), and each pose's
+share of the rest *time* (from a unit's retraction to the next unit, the last one to the
+script's end) against the corpus's rest time between units (`nova.planner.rest_poses`): what
+an onlooker sees, since a long gap in one pose shows longer than a short one.
 """
 
 from __future__ import annotations
@@ -27,6 +30,7 @@ from gesture_tools.evaluation.paper_results import (
     unit_size_bucket,
 )
 from gesture_tools.evaluation.style_model import ScriptFeatures
+from nova.planner.rest_poses import rest_time_shares
 
 
 def total_variation(p: Mapping[str, float], q: Mapping[str, float]) -> float:
@@ -97,6 +101,11 @@ class Fidelity:
     """Retraction poses against the corpus units' (None: no units or no retractions)."""
     rest_pose_shares: Mapping[str, float] | None = None
     profile_rest_pose_shares: Mapping[str, float] | None = None
+    rest_time_tv: float | None = None
+    """Each pose's share of the rest time against the corpus's rest time between units (None:
+    no rest time)."""
+    rest_time_shares: Mapping[str, float] | None = None
+    profile_rest_time_shares: Mapping[str, float] | None = None
 
 
 def fidelity(
@@ -126,6 +135,23 @@ def fidelity(
     profile_heights = distribution(g.start_position.height.value for g in profile.gesture_db)
     rests = distribution(r for s in speaker_scripts for r in s.rest_poses)
     profile_rests = distribution(r.pose.value for r in profile.retractions)
+    rest_time_by_pose: dict[str, float] = {}
+    for script in speaker_scripts:
+        if len(script.rest_times_s) != len(script.rest_poses):
+            continue  # features made without rest times (e.g. by hand): no rest time to add
+        for pose, rest_s in zip(script.rest_poses, script.rest_times_s, strict=True):
+            rest_time_by_pose[pose] = rest_time_by_pose.get(pose, 0.0) + rest_s
+    rest_total_s = sum(rest_time_by_pose.values())
+    rest_times = (
+        {pose: t / rest_total_s for pose, t in rest_time_by_pose.items()}
+        if rest_total_s > 0
+        else {}
+    )
+    profile_rest_times = (
+        {pose.value: share for pose, share in rest_time_shares(profile.retractions).items()}
+        if profile.retractions
+        else {}
+    )
     return Fidelity(
         speaker=profile.speaker,
         scripts=len(speaker_scripts),
@@ -153,4 +179,9 @@ def fidelity(
         rest_pose_tv=total_variation(rests, profile_rests) if rests and profile_rests else None,
         rest_pose_shares=rests or None,
         profile_rest_pose_shares=profile_rests or None,
+        rest_time_tv=total_variation(rest_times, profile_rest_times)
+        if rest_times and profile_rest_times
+        else None,
+        rest_time_shares=rest_times or None,
+        profile_rest_time_shares=profile_rest_times or None,
     )

@@ -1,6 +1,6 @@
 """Where the lexeme mix moves: the profile's Table II shares traced through every planner stage.
 
-    python -m gesture_tools.evaluation.lexeme_mix [--seeds N] [--speech-dir DIR]
+    python -m gesture_tools.evaluation.lexeme_mix [--seeds N] [--speech-dir DIR] [--split RULE]
 
 For each speaker (build-part profile, `study.split_speakers`) and each `tag_lexemes` mode, over
 the evaluation texts:
@@ -124,13 +124,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--seeds", type=int, default=5)
     parser.add_argument("--speech-dir", type=Path, default=SPEECH_DIRECTORY)
     parser.add_argument("--speakers", default="jl,mr")
+    parser.add_argument("--split", choices=("alternate", "contiguous"), default="alternate")
     args = parser.parse_args(argv)
     from gesture_tools.evaluation.study import split_speakers
     from nova.speech import SpeechAnalyzer
 
     analyzer = SpeechAnalyzer.load()
     texts = load_texts(args.speech_dir)
-    splits = split_speakers(tuple(args.speakers.split(",")), analyzer)
+    splits = split_speakers(tuple(args.speakers.split(",")), analyzer, rule=args.split)
     traces = [
         trace(texts, s.profile, analyzer, mode=mode, seeds=args.seeds)
         for s in splits

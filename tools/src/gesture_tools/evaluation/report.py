@@ -7,6 +7,8 @@ from collections.abc import Mapping
 
 from gesture_tools.evaluation.paper_results import paper_results
 from gesture_tools.evaluation.run import EvaluationResult
+from gesture_tools.evaluation.script_observer import TERMS
+from gesture_tools.evaluation.split_balance import NULL_DRAWS, PROPERTIES
 
 
 def _num(value: float | None, digits: int = 2) -> str:
@@ -70,6 +72,7 @@ def render(result: EvaluationResult) -> str:
             [_num(f.height_tv) for f in figures],
         ),
         row("rest poses (§5.2.4) vs the corpus's units", [_num(f.rest_pose_tv) for f in figures]),
+        row("rest time by pose vs the corpus's rest time", [_num(f.rest_time_tv) for f in figures]),
         row("gesture rate per min, generated", [_num(f.gesture_rate_per_min, 1) for f in figures]),
         row(
             "gesture rate per min, profile",
@@ -102,25 +105,51 @@ def _interval(low_high: tuple[float, float]) -> str:
     return f"[{_num(low_high[0])}, {_num(low_high[1])}]"
 
 
+def _balance_rows(result: EvaluationResult) -> list[str]:
+    """How alike the two parts are under each rule, against random segment splits."""
+    if not result.balance:
+        return []
+    lines = [
+        "  How alike the parts are (TV build part vs held-out part, from the annotation; chance:",
+        f"  median / 90th percentile over {NULL_DRAWS} seeded random splits of whole segments)",
+        "  speaker  split        " + "".join(p.rjust(12) for p in PROPERTIES),
+    ]
+    for b in result.balance:
+        lines.append(f"  {b.speaker:<8} {b.rule:<12} " + "".join(_num(x).rjust(12) for x in b.tv))
+    for speaker, (median, p90) in result.chance.items():
+        cells = "".join(f"{_num(m)}/{_num(p)}".rjust(12) for m, p in zip(median, p90, strict=True))
+        lines.append(f"  {speaker:<8} {'chance':<12} " + cells)
+    return lines
+
+
 def _study_rows(result: EvaluationResult) -> list[str]:
     """§7.1's study: split, observer training, Test 1 / Test 2 with 95 % intervals."""
     paper, study = paper_results(), result.study
     r = study.recognition
-    lines = ["", "Split of each demo corpus (build part -> profile; held-out part -> observer)"]
+    rule = result.config.split
+    lines = [
+        "",
+        f"Split of each demo corpus, rule '{rule}' (build part -> profile; held-out part -> "
+        "observer)",
+    ]
     for s in result.splits:
         c = s.corpus
         whole = (
-            f"{s.split.build_segments} monologue segments whole"
+            f"{s.split.build_segments} / {s.split.held_out_segments} monologue segments whole"
             if c.monologue_segments
             else "the corpus has no monologue segments"
         )
+        spans = s.split.build_spans_s
+        where = (
+            f"0-{spans[0][1]:.1f} s"
+            if len(spans) == 1 and spans[0][0] == 0.0
+            else f"{len(spans)} segments"
+        )
         lines.append(
-            f"  {s.speaker}: build 0-{s.split.boundary_s:.1f} s of {c.media_duration:.0f} s "
-            f"({s.profile.gesture_count} gestures, {s.profile.unit_count} g-units, "
-            f"{whole}); held out "
-            f"{s.split.boundary_s:.1f}-{c.media_duration:.0f} s ({s.split.held_out_segments} "
-            f"segments whole) re-created as {len(s.held_out)} scripts with "
-            f"{sum(len(x.gestures()) for x in s.held_out)} gestures"
+            f"  {s.speaker}: build {where}, {s.split.build_duration_s:.1f} s of "
+            f"{c.media_duration:.0f} s ({s.profile.gesture_count} gestures, "
+            f"{s.profile.unit_count} g-units); held out re-created as {len(s.held_out)} "
+            f"scripts with {sum(len(x.gestures()) for x in s.held_out)} gestures; {whole}"
         )
         fit = s.profile.unit_formation
         if fit is not None:
@@ -129,6 +158,7 @@ def _study_rows(result: EvaluationResult) -> list[str]:
                 f"its re-planned text vs its annotation: TV {fit.unit_size_tv:.2f}; at the "
                 f"paper's {s.profile.theta_unit:.1f} s: {fit.paper_unit_size_tv:.2f})"
             )
+    lines += _balance_rows(result)
     lines += [
         "",
         "Study (§7.1): an observer that learned each speaker from held-out re-created scripts",
@@ -144,6 +174,18 @@ def _study_rows(result: EvaluationResult) -> list[str]:
         + f"{_num(r.pair_accuracy)}  {_interval(study.pair_interval)}   "
         + f"{paper.side_by_side_recognition:.2f}",
     ]
+    if study.terms:
+        lines += [
+            "  What each factor of the script observer gives, by true speaker (mean log ratio",
+            "  own - other per script / share of scripts the factor alone names right)",
+            "  speaker  scripts" + "".join(t.rjust(15) for t in TERMS),
+        ]
+        for t in study.terms:
+            cells = "".join(
+                f"{m:+.2f} / {_num(a)}".rjust(15)
+                for m, a in zip(t.mean_log_ratio, t.alone_correct, strict=True)
+            )
+            lines.append(f"  {t.speaker:<8} {t.scripts:>7}" + cells)
     for text_set, m in result.motion.items():
         mr = m.figures.recognition
         trained = ", ".join(f"{k} {v}" for k, v in m.figures.training_scripts.items())
@@ -256,4 +298,11 @@ def _distribution_rows(result: EvaluationResult) -> list[str]:
                 for pose in ("at-side", "clasped", "in-pockets")
             ]
             lines.append(f"  {f.speaker} rest poses: " + ", ".join(rests))
+        if f.rest_time_shares is not None and f.profile_rest_time_shares is not None:
+            generated, corpus = f.rest_time_shares, f.profile_rest_time_shares
+            times = [
+                f"{pose} {100 * generated.get(pose, 0.0):.1f}/{100 * corpus.get(pose, 0.0):.1f}"
+                for pose in ("at-side", "clasped", "in-pockets")
+            ]
+            lines.append(f"  {f.speaker} rest time: " + ", ".join(times))
     return lines

@@ -31,6 +31,7 @@ import numpy as np
 from gesture_schemas.profile import GestureProfile
 from gesture_schemas.script import GestureScript
 from gesture_tools.evaluation.animatable import is_animatable
+from gesture_tools.evaluation.corpus_split import SplitRule, split_corpus
 from gesture_tools.evaluation.errors import EvaluationError
 from gesture_tools.evaluation.fidelity import Fidelity, fidelity
 from gesture_tools.evaluation.held_out_separation import PropertySeparation, separation
@@ -40,6 +41,7 @@ from gesture_tools.evaluation.recognizability import (
     Recognizability,
     recognizability,
 )
+from gesture_tools.evaluation.split_balance import SplitBalance, chance_balance, split_balance
 from gesture_tools.evaluation.stroke_timing import StrokeTimingErrors, stroke_end_errors
 from gesture_tools.evaluation.study import SpeakerSplit, StudyFigures, script_study, split_speakers
 from gesture_tools.evaluation.style_model import ScriptFeatures, StyleModel
@@ -54,8 +56,10 @@ from nova.speech import SpeechAnalyzer
 MODES = ("kinematic", "dynamic")
 Hands = Literal["paper", "bayes"]
 """Handedness combination (`GenerationOptions.handedness_combination`)."""
-RestPoses = Literal["paper", "matched"]
+RestPoses = Literal["paper", "matched", "matched_time"]
 """Rest-pose rule (`GenerationOptions.rest_poses`)."""
+SPLIT_RULES: tuple[SplitRule, ...] = ("contiguous", "alternate")
+"""The split rules whose balance is printed (`split_balance`)."""
 CLIP_TIMEOUT_S = 600.0
 TIMING_CHARACTER = "default"
 """Every timing clip uses the default character, so that speakers differ only in the script."""
@@ -82,14 +86,17 @@ class EvaluationConfig:
     """θ_unit of the main run: fitted per speaker on the build part, or the paper's 1.5 s."""
     handedness_combination: Hands = "paper"
     """Handedness of the main run: §5.2.2's mixture, or "bayes" (`nova.planner.handedness`)."""
-    rest_poses: RestPoses = "matched"
-    """Rest poses of the main run: matched to the corpus's shares, or §5.2.4's "paper" rule."""
+    rest_poses: RestPoses = "matched_time"
+    """Rest poses of the main run: matched to the corpus's shares of rest time
+    ("matched_time"), of units ("matched"), or §5.2.4's "paper" rule."""
     second_speech_dir: Path | None = Path("tests/data/evaluation/speech-b")
     """The second, frozen text set (written after the first; never used for tuning)."""
     motion_seeds: int = 4
     """Seeds per text and speaker whose scripts are animated for the motion observer."""
     motion_fps: int = 15
     """Frame rate of the motion observer's kinematic clips."""
+    split: SplitRule = "alternate"
+    """How each corpus is split into build and held-out parts (`corpus_split`)."""
 
 
 @dataclass(frozen=True)
@@ -126,7 +133,8 @@ VARIANTS: tuple[
     ("+ pooled P(l|s)", "pooled", "paper", "paper", "paper"),
     ("+ fitted θ_unit", "pooled", "fitted", "paper", "paper"),
     ("+ matched rest poses", "pooled", "fitted", "paper", "matched"),
-    ("+ hands as evidence", "pooled", "fitted", "bayes", "matched"),
+    ("+ rest poses by time", "pooled", "fitted", "paper", "matched_time"),
+    ("+ hands as evidence", "pooled", "fitted", "bayes", "matched_time"),
 )
 """The style changes, each added to the one before (before/after rows of the report); the
 last one is measured beside the main run, not in it."""
@@ -154,6 +162,10 @@ class EvaluationResult:
     """Text set -> the motion observer's study of the main run's clips."""
     separation: tuple[PropertySeparation, ...] = ()
     """What separates the speakers' held-out parts, and whether set A's scripts carry it."""
+    balance: tuple[SplitBalance, ...] = ()
+    """Per speaker and split rule, how alike the build and held-out parts are."""
+    chance: Mapping[str, tuple[tuple[float, ...], tuple[float, ...]]] = field(default_factory=dict)
+    """Speaker -> (median, 90th percentile) of the same distances over random segment splits."""
 
 
 def generate_all(
@@ -357,7 +369,13 @@ def run(
         config.handedness_combination,
         config.rest_poses,
     )
-    splits = split_speakers(config.speakers, analyzer, fit_options=main_options)
+    splits = split_speakers(config.speakers, analyzer, fit_options=main_options, rule=config.split)
+    balance = tuple(
+        split_balance(s.corpus, split_corpus(s.corpus, rule))
+        for s in splits
+        for rule in SPLIT_RULES
+    )
+    chance = {s.speaker: chance_balance(s.corpus) for s in splits}
     profiles = {s.speaker: s.profile for s in splits}
     generated = generate_all(texts, profiles, analyzer, config.seeds, main_options)
     study = script_study(splits, labelled(generated))
@@ -412,4 +430,6 @@ def run(
         second,
         motion,
         separated,
+        balance,
+        chance,
     )

@@ -37,6 +37,8 @@ MIN_RATE_PER_S = 1e-3
 """Floor of the learned rate, so that a speaker seen without gestures still scores finitely."""
 SPACE_PSEUDO_COUNT = 0.5
 """Added to the count of every height and distance bucket (ours, as for the unit sizes)."""
+TERMS = ("lexemes", "handedness", "unit sizes", "rate", "space")
+"""The factors of log L, by name (`ScriptObserver.log_likelihood_terms`)."""
 HEIGHTS = tuple(h.value for h in Height)
 DISTANCES = tuple(d.value for d in Distance)
 
@@ -103,6 +105,10 @@ class ScriptObserver:
 
     def log_likelihood(self, features: ScriptFeatures) -> float:
         """log L(script | observer), natural log (module docstring)."""
+        return sum(self.log_likelihood_terms(features).values())
+
+    def log_likelihood_terms(self, features: ScriptFeatures) -> dict[str, float]:
+        """The factors of log L (module docstring) by name (`TERMS`), natural log."""
         sizes = sum(
             math.log(self.unit_size_probability[unit_size_bucket(n)]) for n in features.unit_sizes
         )
@@ -112,10 +118,10 @@ class ScriptObserver:
         space = sum(math.log(self.height_probability[h]) for h in features.heights) + sum(
             math.log(self.distance_probability[d]) for d in features.distances
         )
-        return (
-            self.lexemes.log_likelihood(features.lexemes)
-            + self.hands.log_likelihood(features.hands)
-            + sizes
-            + rate
-            + space
-        )
+        return {
+            "lexemes": self.lexemes.log_likelihood(features.lexemes),
+            "handedness": self.hands.log_likelihood(features.hands),
+            "unit sizes": sizes,
+            "rate": rate,
+            "space": space,
+        }

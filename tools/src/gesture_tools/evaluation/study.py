@@ -22,8 +22,9 @@ from gesture_schemas.speech import TaggedSpeech
 from gesture_tools.demo.build import build_speaker_profile
 from gesture_tools.demo.data_files import load_demo_spec
 from gesture_tools.evaluation.bootstrap import bootstrap_interval
-from gesture_tools.evaluation.corpus_split import CorpusSplit, split_corpus
+from gesture_tools.evaluation.corpus_split import CorpusSplit, SplitRule, split_corpus
 from gesture_tools.evaluation.errors import EvaluationError
+from gesture_tools.evaluation.observer_terms import TermSignal, term_signals
 from gesture_tools.evaluation.recognizability import (
     LabelledScript,
     Recognizability,
@@ -58,6 +59,8 @@ class StudyFigures:
     single_interval: tuple[float, float]
     pair_interval: tuple[float, float]
     training_scripts: Mapping[str, int]
+    terms: tuple[TermSignal, ...] = ()
+    """The script observer's factors one by one (`observer_terms`); empty for motion."""
 
 
 def demo_corpus(corpus_id: str) -> AnnotatedCorpus:
@@ -86,6 +89,7 @@ def split_speakers(
     speakers: Sequence[str],
     analyzer: SpeechAnalyzer,
     fit_options: GenerationOptions | None = None,
+    rule: SplitRule = "alternate",
 ) -> tuple[SpeakerSplit, ...]:
     """Per profile id (e.g. 'jl'): the split demo corpus, build-part profile, held-out scripts.
 
@@ -102,7 +106,7 @@ def split_speakers(
     for speaker in speakers:
         speaker_spec = by_profile[speaker]
         corpus = demo_corpus(speaker_spec.corpus_id)
-        split = split_corpus(corpus)
+        split = split_corpus(corpus, rule)
         profile = build_speaker_profile(speaker_spec, split.build, analyzer)
         if fit_options is not None:
             fit = fit_theta_unit(
@@ -135,4 +139,5 @@ def script_study(
         single_interval=bootstrap_interval(result.single_scores),
         pair_interval=bootstrap_interval(result.pair_scores),
         training_scripts={s.speaker: len(s.held_out) for s in splits},
+        terms=term_signals(observers, tested) if len(observers) == 2 else (),
     )

@@ -57,6 +57,9 @@ class ScriptFeatures:
     """Per gesture, the hand-body distance of its start position (Table III)."""
     rest_poses: tuple[str, ...] = ()
     """Per g-unit, the rest pose it retracts to (§5.2.4; fidelity only)."""
+    rest_times_s: tuple[float, ...] = ()
+    """Per g-unit, the time from its retraction's start to the next unit's start (the last
+    unit: to the script's end), s: how long an onlooker sees its rest pose (fidelity only)."""
 
     @classmethod
     def of(cls, script: GestureScript) -> ScriptFeatures:
@@ -75,6 +78,13 @@ class ScriptFeatures:
             heights=tuple(p.height.value for p in starts if p is not None),
             distances=tuple(p.distance.value for p in starts if p is not None),
             rest_poses=tuple(u.retraction.pose.value for u in script.units),
+            rest_times_s=tuple(
+                max(
+                    (nxt.start if nxt is not None else script.duration) - u.retraction.start,
+                    0.0,
+                )
+                for u, nxt in zip(script.units, (*script.units[1:], None), strict=True)
+            ),
         )
 
     @property
