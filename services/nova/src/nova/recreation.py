@@ -31,7 +31,7 @@ from __future__ import annotations
 
 import bisect
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from importlib.metadata import version
 from typing import Literal
 
@@ -107,13 +107,13 @@ def recreate(
     except ProfileBuildError as error:
         raise RecreationError(error.detail) from None
     selected = [k for k, u in enumerate(corpus.units) if u.start < end_s and u.end > start_s]
-    t0, t1 = _window(corpus, selected, start_s, end_s)
-    offset = t0 if time_origin == "segment" else 0.0
-    tags = _profile_tags(corpus, speaker_profile)
     by_unit: dict[int, list[AnnotatedGesture]] = {}
     for g in gestures:
         if g.unit_index is not None:
             by_unit.setdefault(g.unit_index, []).append(g)
+    t0, t1 = _window(corpus, selected, start_s, end_s, by_unit)
+    offset = t0 if time_origin == "segment" else 0.0
+    tags = _profile_tags(corpus, speaker_profile)
     retractions = _RetractionPhases(corpus)
     units = tuple(_unit(corpus, k, by_unit.get(k, []), offset, tags, retractions) for k in selected)
     words = tuple(
@@ -149,10 +149,23 @@ def _check_range(corpus: AnnotatedCorpus, start_s: float, end_s: float) -> None:
 
 
 def _window(
-    corpus: AnnotatedCorpus, selected: Sequence[int], start_s: float, end_s: float
+    corpus: AnnotatedCorpus,
+    selected: Sequence[int],
+    start_s: float,
+    end_s: float,
+    by_unit: Mapping[int, Sequence[AnnotatedGesture]],
 ) -> tuple[float, float]:
+    """[t0, t1]: the range, its units, the words overlapping it and the lexical affiliates of
+    the units' gestures (an affiliate may begin before its unit; its words must be in the
+    script, and its trigger time must not fall before the script's start)."""
     starts = [start_s, *(corpus.units[k].start for k in selected)]
     ends = [end_s, *(corpus.units[k].end for k in selected)]
+    for k in selected:
+        for g in by_unit.get(k, ()):
+            span = g.phrase.lexical_affiliate
+            if span is not None:
+                starts.append(corpus.words[span.start_word].start)
+                ends.append(corpus.words[span.end_word - 1].end)
     overlapping = [w for w in corpus.words if w.start < end_s and w.end > start_s]
     if overlapping:
         starts.append(overlapping[0].start)

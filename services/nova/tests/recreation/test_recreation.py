@@ -12,6 +12,7 @@ import pytest
 from gesture_schemas.corpus import AnnotatedCorpus, PhaseKind
 from gesture_schemas.enums import Handshape, PhaseStructure, RestPose
 from gesture_schemas.script import GestureScript
+from gesture_schemas.speech import WordSpan
 from nova.corpus.load import import_corpus
 from nova.planner.lexicon import gesture_lexicon
 from nova.profile.builder import build_profile
@@ -118,6 +119,28 @@ def test_segment_selects_overlapping_units_and_shifts_times() -> None:
     assert early.units[0].retraction.start == pytest.approx(2.2 - 0.5)
     empty = recreate(corpus, start_s=3.7, end_s=5.5)
     assert empty.units == ()
+
+
+def test_an_affiliate_before_the_range_widens_the_window() -> None:
+    # A gesture's affiliate may begin before its unit (and before the range asked for): its
+    # words come along and its trigger time is not before the script's start.
+    corpus = import_corpus((FIXTURES / "tiny.anvil").read_bytes(), file_name="tiny.anvil")
+    phrases = tuple(
+        p.model_copy(update={"lexical_affiliate": WordSpan(start_word=0, end_word=1)})
+        if p.lexeme == "RaisedIndexfinger"
+        else p
+        for p in corpus.phrases
+    )
+    moved = corpus.model_copy(update={"phrases": phrases})
+    first = corpus.words[0]
+    assert first.start < 5.6
+    script = recreate(moved, start_s=5.6, end_s=7.0)
+    (finger,) = script.gestures()
+    assert finger.provenance.trigger_words == first.text
+    assert finger.provenance.trigger_start == pytest.approx(0.0)
+    assert script.words[0].text == first.text
+    # the hold starts at 6.0 s in the corpus (test above)
+    assert finger.hold.start == pytest.approx(6.0 - first.start)  # type: ignore[union-attr]
 
 
 def test_semantic_tags_come_from_a_profile_of_the_same_corpus() -> None:
