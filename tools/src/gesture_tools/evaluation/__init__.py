@@ -5,9 +5,11 @@
 Modules, one idea each:
 
     texts            the novel texts (tests/data/evaluation; set B in texts-b, frozen)
-    corpus_split     a demo corpus split into a build part and a held-out part
+    corpus_split     a demo corpus split by segment into a build part and a held-out part
+    split_balance    how alike the two parts are, against random segment splits
     study            §7.1's study: build-part profiles, observer learned from held-out scripts
     script_observer  a speaker learned from scripts: lexemes, hands, unit sizes, rate, space
+    observer_terms   which of the script observer's factors carry the signal (a diagnosis)
     motion_features  what an onlooker sees of a clip: wrists' space, amplitude, hands, rate, rest
     motion_observer  a speaker learned from clips' motion features (per-feature Gaussians)
     motion_study     the study by the motion observer (kinematic clips from the animator core)
