@@ -100,3 +100,50 @@ def test_pooled_generation_keeps_each_tags_probability_of_a_gesture(profile) -> 
         ), (lexeme, pooled_shares, {k: v / total for k, v in expected.items()})
     paper_shares = shares("paper")
     assert "Cup" not in paper_shares  # the gate: 0.075 < 0.1 on every "and"
+
+
+def test_a_focus_copy_shares_its_tags_chance_of_a_gesture(profile) -> None:
+    """§5.2.1 copies each frame onto the nearest focus; the copy is another place for the same
+    tag's gesture, not a second chance. Counted whole for both, the candidates' gesture
+    probabilities summed to about twice N and the exact-N selection became a contest won by
+    the tags of highest w̃ (PointingPerson here). Shared, the mix follows the tag model."""
+    from gesture_tools.synthetic.lookup_analyzer import LookupAnalyzer
+
+    case = _with_tags(
+        profile,
+        {"CONJ_SEQ": 40, "ADDRESSEE": 20},
+        {"CONJ_SEQ": {"Beat": 0.25, "Cup": 0.075}, "ADDRESSEE": {"PointingPerson": 0.9}},
+    )
+    utterances = ["and we and they saw you today"] * 12
+    # each utterance one rheme, its focus on "today" (nearest focus of every tag, no overlap)
+    information = [
+        span
+        for k in range(12)
+        for span in (("rheme", 7 * k, 7 * k + 7), ("focus", 7 * k + 6, 7 * k + 7))
+    ]
+    speech = make_speech(utterances, word_s=0.3, gap_s=0.05, pause_s=0.6, information=information)
+    pooled = pooled_tag_lexemes(case)
+    expected = Counter[str]()
+    for tag, n in (("CONJ_SEQ", 2), ("ADDRESSEE", 1)):
+        for lexeme, p in pooled.row(tag).items():
+            expected[lexeme] += 12 * n * p
+    total = sum(expected.values())
+    rate = total / speech.duration * 60.0
+    analyzer = LookupAnalyzer({"and": "CONJ_SEQ", "you": "ADDRESSEE"})
+    got = Counter[str]()
+    copies = 0
+    for seed in range(20):
+        options = GenerationOptions(
+            selection="sample", tag_lexemes="pooled", focus_copies=True, gesture_rate_per_min=rate
+        )
+        trace = plan(speech, case, analyzer, seed=seed, options=options)
+        copies += sum(1 for c in trace.candidates if c.sync == "focus")
+        got.update(f.lexeme for f in trace.selected)
+    assert copies > 0
+    n = sum(got.values())
+    for lexeme in ("Beat", "PointingPerson"):
+        assert got[lexeme] / n == pytest.approx(expected[lexeme] / total, abs=0.05), (
+            lexeme,
+            {k: v / n for k, v in got.items()},
+            {k: v / total for k, v in expected.items()},
+        )

@@ -113,10 +113,14 @@ def create_frames(
                 if not (drawn or share > threshold):
                     continue
                 on_tag = Arc(tag.start_word, tag.end_word, ArcKind.GESTURE, lexeme)
-                frames.append(CandidateFrame(lexeme, tag, on_tag, "lexical-affiliate", p, w, drawn))
-                if focus is not None and not focus.same_words(tag):
+                copied = focus is not None and not focus.same_words(tag)
+                n = 2 if copied else 1
+                frames.append(
+                    CandidateFrame(lexeme, tag, on_tag, "lexical-affiliate", p, w, drawn, n)
+                )
+                if focus is not None and copied:
                     on_focus = Arc(focus.start_word, focus.end_word, ArcKind.GESTURE, lexeme)
-                    frames.append(CandidateFrame(lexeme, tag, on_focus, "focus", p, w, drawn))
+                    frames.append(CandidateFrame(lexeme, tag, on_focus, "focus", p, w, drawn, n))
     frames.sort(
         key=lambda f: (f.arc.start_word, f.arc.end_word, f.lexeme, f.tag.start_word, f.sync)
     )

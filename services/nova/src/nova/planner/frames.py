@@ -33,6 +33,8 @@ class CandidateFrame:
             probability that the tag carries a gesture at all; None for the paper's creation.
         drawn: the lexeme was drawn from P̃(·|s) at creation (pooled, sampling), so the draw
             has already weighted it by its share and selection must not weight it again.
+        placements: how many candidates carry this tag's frame (2 with a focus copy): the
+            tag's one chance w̃ of a gesture is shared among them (`gesture_odds`).
     """
 
     lexeme: str
@@ -42,6 +44,7 @@ class CandidateFrame:
     p_lexeme_given_tag: float
     p_gesture_given_tag: float | None = None
     drawn: bool = False
+    placements: int = 1
 
     @property
     def lexeme_share(self) -> float:
@@ -54,10 +57,14 @@ class CandidateFrame:
 
     @property
     def gesture_odds(self) -> float:
-        """w̃/(1 − w̃), the conditional-Bernoulli weight of a gesture at s; 1 for the paper's."""
+        """w/(1 − w) with w = w̃/placements, the conditional-Bernoulli weight of a gesture at s;
+        1 for the paper's. A tag's frame and its focus copy share the tag's w̃: counted whole
+        for both, the candidates' total gesture probability was twice the tags' (so the
+        exact-N selection became a contest that the tags of highest w̃ won)."""
         if self.p_gesture_given_tag is None:
             return 1.0
-        return self.p_gesture_given_tag / (1.0 - self.p_gesture_given_tag)
+        w = self.p_gesture_given_tag / self.placements
+        return w / (1.0 - w)
 
 
 @dataclass(frozen=True)
