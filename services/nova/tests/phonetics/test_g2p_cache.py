@@ -57,6 +57,9 @@ def _reference(speech: TaggedSpeech) -> TaggedSpeech:
     voice = voice_for(speech.language)
     words = []
     for word in speech.words:
+        if word.phonemes is not None:  # given phonemes are kept
+            words.append(word)
+            continue
         try:
             phones = g2p.transcribe(word.text, voice)
         except IpaError:
@@ -95,6 +98,46 @@ def test_the_cached_vectorized_path_gives_the_definitions_phonemes(
             for a, b in zip(got.phonemes or (), want.phonemes or (), strict=True):
                 assert (_bits(a.start), _bits(a.end)) == (_bits(b.start), _bits(b.end))
     assert sum(w.phonemes is not None for w in cold.words) > 0.8 * len(speech.words)
+
+
+def _with_given_phonemes(speech: TaggedSpeech, every: int) -> TaggedSpeech:
+    """`speech` with every `every`-th word carrying one vendor phoneme over its span."""
+    words = [
+        word.model_copy(
+            update={
+                "phonemes": (Phoneme(symbol="a", start=word.start, end=word.end),),
+                "phoneme_source": "vendor",
+            }
+        )
+        if i % every == 0
+        else word
+        for i, word in enumerate(speech.words)
+    ]
+    return speech.model_copy(update={"words": tuple(words)})
+
+
+@pytest.mark.parametrize("language", sorted(TEXTS))
+def test_words_with_given_phonemes_keep_them_and_the_others_get_the_definitions(
+    language: str,
+) -> None:
+    for seed, every in ((0, 3), (1, 2), (2, 1)):
+        speech = _with_given_phonemes(_speech(language, seed), every)
+        done = with_phonemes(speech)
+        expected = _reference(speech)
+        assert done == expected
+        assert done.model_dump_json() == expected.model_dump_json()
+        assert all(got is given for got, given in zip(done.words[::every], speech.words[::every]))
+
+
+def test_a_speech_of_words_without_phones_is_only_marked_1_1() -> None:
+    speech = TaggedSpeech.model_validate(
+        {"schema_version": "1.0", "language": "en",
+         "words": [{"text": "—", "start": 0.0, "end": 0.1}, {"text": "…", "start": 0.1, "end": 0.2}]}
+    )  # fmt: skip
+    done = with_phonemes(speech)
+    assert done.schema_version == "1.1"
+    assert done.words == speech.words
+    assert all(word.phonemes is None for word in done.words)
 
 
 def _bits(x: float) -> bytes:

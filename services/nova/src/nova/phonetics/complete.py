@@ -3,27 +3,37 @@
 Words that already carry phonemes (vendor visemes, espeak-ng synthesis, a client's aligner)
 keep them; the others get their G2P phones (`g2p.pronunciation`, cached per voice and word)
 spread over their measured span (`phoneme_source` 'g2p'), all words in one vectorized pass
-(`spread_batch`), identical to `timing.spread` word by word. A word G2P gives no phones
-(punctuation, a symbol) stays without phonemes.
+(`spread_batch`), identical to `timing.spread` word by word, the phonemes and words built
+without validation (`trusted`). A word G2P gives no phones (punctuation, a symbol) stays
+without phonemes.
 """
 
 from __future__ import annotations
 
 from collections import Counter
 from collections.abc import Sequence
+from itertools import chain, islice, repeat
+from operator import attrgetter
+from typing import Final
 
 from gesture_schemas.phonemes import PHONEME_SOURCES
 from gesture_schemas.speech import TaggedSpeech, Word
 from nova.phonetics.errors import IpaError
 from nova.phonetics.g2p import Pronunciation, pronunciation
-from nova.phonetics.spread_batch import spread_words
-from nova.phonetics.trusted import trusted_words
+from nova.phonetics.spread_batch import spread_times
+from nova.phonetics.trusted import trusted_phonemes, trusted_words
 from nova.phonetics.voices import voice_for
 
 NO_PHONEMES = "none"
 """`phoneme_source_summary` when no word has phonemes."""
 _UNKNOWN = Pronunciation.of(())
 """What a word gets whose transcription has a sound outside the inventory."""
+_phonemes: Final = attrgetter("phonemes")
+_text: Final = attrgetter("text")
+_start: Final = attrgetter("start")
+_end: Final = attrgetter("end")
+_symbols: Final = attrgetter("symbols")
+_stresses: Final = attrgetter("stresses")
 
 
 def _entry(text: str, voice: str) -> Pronunciation:
@@ -35,35 +45,69 @@ def _entry(text: str, voice: str) -> Pronunciation:
         return _UNKNOWN
 
 
+def _entries(texts: Sequence[str], voice: str) -> list[Pronunciation]:
+    """`[_entry(text, voice) for text in texts]`: the lexicon lookups in one `map` (a C loop
+    over the cache) unless a word has a sound outside the inventory."""
+    try:
+        return list(map(pronunciation, texts, repeat(voice)))
+    except IpaError:
+        return [_entry(text, voice) for text in texts]
+
+
 def with_phonemes(speech: TaggedSpeech) -> TaggedSpeech:
     """`speech` with G2P phonemes on every word that lacks them (see module docstring).
 
     Raises:
         UnsupportedPhoneticsLanguageError: a word lacks phonemes and the language has no G2P.
     """
-    missing = [i for i, word in enumerate(speech.words) if word.phonemes is None]
-    if not missing:
+    words = speech.words
+    given = list(map(_phonemes, words))
+    if None not in given:
         return speech
     voice = voice_for(speech.language, needed_for="G2P")
-    targets = [speech.words[i] for i in missing]
-    spread = spread_words(
-        [_entry(word.text, voice) for word in targets],
-        [word.start for word in targets],
-        [word.end for word in targets],
+    # Every word or the words without phonemes, by their index in `words`.
+    missing = range(len(words)) if given.count(None) == len(words) else _nones(given)
+    targets: Sequence[Word] = words if len(missing) == len(words) else [words[i] for i in missing]
+    entries = _entries(list(map(_text, targets)), voice)
+    counts = list(map(len, map(_symbols, entries)))
+    if 0 in counts:  # words G2P gives no phones keep theirs (none)
+        voiced = [k for k, count in enumerate(counts) if count]
+        if not voiced:
+            return speech.model_copy(update={"words": words, "schema_version": "1.1"})
+        missing = [missing[k] for k in voiced]
+        targets = [targets[k] for k in voiced]
+        entries = [entries[k] for k in voiced]
+        counts = [counts[k] for k in voiced]
+    starts_s = list(map(_start, targets))
+    ends_s = list(map(_end, targets))
+    phone_starts_s, phone_ends_s = spread_times(entries, starts_s, ends_s)
+    # The phonemes lie inside their word by construction: no re-validation per phoneme.
+    phonemes = trusted_phonemes(
+        list(chain.from_iterable(map(_symbols, entries))),
+        phone_starts_s,
+        phone_ends_s,
+        list(chain.from_iterable(map(_stresses, entries))),
     )
-    voiced = [k for k, phonemes in enumerate(spread) if phonemes]
-    # The phonemes lie inside their word by construction: no re-validation per word.
+    shared = iter(phonemes)  # cut into the words' tuples in order, `counts[k]` each
     built = trusted_words(
-        [targets[k].text for k in voiced],
-        [targets[k].start for k in voiced],
-        [targets[k].end for k in voiced],
-        [spread[k] for k in voiced],
+        list(map(_text, targets)),
+        starts_s,
+        ends_s,
+        list(map(tuple, map(islice, repeat(shared), counts))),
         "g2p",
     )
-    words = list(speech.words)
-    for k, word in zip(voiced, built, strict=True):
-        words[missing[k]] = word
-    return speech.model_copy(update={"words": tuple(words), "schema_version": "1.1"})
+    if len(built) == len(words):
+        new_words = tuple(built)
+    else:
+        replaced = list(words)
+        for i, word in zip(missing, built, strict=True):
+            replaced[i] = word
+        new_words = tuple(replaced)
+    return speech.model_copy(update={"words": new_words, "schema_version": "1.1"})
+
+
+def _nones(values: Sequence[object]) -> list[int]:
+    return [i for i, value in enumerate(values) if value is None]
 
 
 def phoneme_source_summary(words: Sequence[Word]) -> str:

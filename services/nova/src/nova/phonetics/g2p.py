@@ -13,6 +13,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import Final
+
+import numpy as np
 
 from gesture_schemas.phonemes import Stress
 from nova.phonetics.espeak_engine import PHONEME_SEPARATOR, text_to_ipa
@@ -36,6 +39,13 @@ def transcribe(word: str, voice: str) -> tuple[Phone, ...]:
     return parse_phonemes(joined, PHONEME_SEPARATOR, voice)
 
 
+EDGE_FIRST: Final = 0
+EDGE_INNER: Final = 1
+EDGE_LAST: Final = 2
+"""`Pronunciation.edge_kinds`: a word's first edge (its start), an edge between two phones,
+its last edge (its end)."""
+
+
 @dataclass(frozen=True)
 class Pronunciation:
     """One lexicon entry: a word's phones and their cumulative duration fractions.
@@ -46,21 +56,31 @@ class Pronunciation:
             `phones` is.
         symbols, stresses: the phones' symbols and stresses, shape (P,) each (what spreading
             reads per phone, kept apart so that a request reads no attribute per phone).
+        fraction_bytes: `fractions` as native float64 bytes, 8 * (P + 1) bytes, and
+            edge_kinds: each of those edges' `EDGE_*` kind as one byte, P + 1 bytes (so that
+            a request joins the words' bytes into numpy arrays instead of converting floats
+            one by one; `spread_batch`).
     """
 
     phones: tuple[Phone, ...]
     fractions: tuple[float, ...]
     symbols: tuple[str, ...]
     stresses: tuple[Stress, ...]
+    fraction_bytes: bytes
+    edge_kinds: bytes
 
     @classmethod
     def of(cls, phones: tuple[Phone, ...]) -> Pronunciation:
         """The entry of `phones` (its fractions computed; () for no phones)."""
+        fractions = duration_fractions(phones) if phones else ()
+        kinds = [EDGE_FIRST, *[EDGE_INNER] * (len(phones) - 1), EDGE_LAST] if phones else []
         return cls(
             phones,
-            duration_fractions(phones) if phones else (),
+            fractions,
             tuple(p.symbol for p in phones),
             tuple(p.stress for p in phones),
+            np.asarray(fractions, dtype=np.float64).tobytes(),
+            bytes(kinds),
         )
 
 

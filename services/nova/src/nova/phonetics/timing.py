@@ -3,7 +3,7 @@
 `spread` divides a word's span among its phones in proportion to their inherent durations
 (`durations.json`, after Klatt 1979): vowels longer than consonants, long and stressed vowels
 longer still. The phones fill the span exactly, so the word's measured times stay the truth.
-It is the definition, one word at a time; `spread_batch.spread_words` computes the same for
+It is the definition, one word at a time; `spread_batch.spread_times` computes the same for
 every word of a speech at once (what planning runs).
 
 `transfer_stress` puts the lexical stress of a G2P transcription onto phones that came without

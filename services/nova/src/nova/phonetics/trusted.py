@@ -11,8 +11,12 @@ model's validators.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-from typing import Final
+from collections import deque
+from collections.abc import Iterable, Sequence
+from itertools import repeat
+from typing import Any, Final, TypeVar
+
+from pydantic import BaseModel
 
 from gesture_schemas.phonemes import Phoneme, PhonemeSource, Stress
 from gesture_schemas.speech import Word
@@ -24,6 +28,7 @@ from nova.trusted_models import set_private as _set_private
 
 PHONEME_FIELDS: Final = ("symbol", "start", "end", "stress")
 WORD_FIELDS: Final = ("text", "start", "end", "phonemes", "phoneme_source")
+_M = TypeVar("_M", bound=BaseModel)
 _PHONEME_FIELDS_SET: Final = set(PHONEME_FIELDS)
 _WORD_FIELDS_SET: Final = set(WORD_FIELDS)
 """One fields set shared by the objects of the batch constructors (a set per phoneme was a
@@ -61,31 +66,38 @@ def trusted_word(
     return word
 
 
+def _consume(results: Iterable[None]) -> None:
+    """Run an iterator to its end in C, keeping nothing (the setters return None)."""
+    deque(results, maxlen=0)
+
+
+def _build_batch(cls: type[_M], values: list[dict[str, Any]], fields_set: set[str]) -> list[_M]:
+    """`[trusted_model(cls, v) for v in values]` with one shared `fields_set`, slot by slot.
+
+    Each slot of all the objects is set in one `map` (a C loop) instead of five Python calls
+    per object in a Python loop: the per-object interpreter work was most of building them."""
+    objects = list(map(_new, repeat(cls, len(values))))
+    _consume(map(_set_dict, objects, values))
+    _consume(map(_set_fields_set, objects, repeat(fields_set)))
+    _consume(map(_set_extra, objects, repeat(None)))
+    _consume(map(_set_private, objects, repeat(None)))
+    return objects
+
+
 def trusted_phonemes(
     symbols: Sequence[str],
     starts_s: Sequence[float],
     ends_s: Sequence[float],
     stresses: Sequence[Stress],
 ) -> list[Phoneme]:
-    """`[trusted_phoneme(*args) for args in zip(symbols, starts_s, ends_s, stresses)]`, in one
-    loop without a call per phoneme (planning builds hundreds per request); P phonemes, shape
-    (P,) each. The same preconditions as `trusted_phoneme`."""
-    out: list[Phoneme] = []
-    append, new, cls = out.append, _new, Phoneme
-    set_dict, set_fields_set, set_extra, set_private = (
-        _set_dict,
-        _set_fields_set,
-        _set_extra,
-        _set_private,
-    )
-    for symbol, start, end, stress in zip(symbols, starts_s, ends_s, stresses, strict=True):
-        phoneme = new(cls)
-        set_dict(phoneme, {"symbol": symbol, "start": start, "end": end, "stress": stress})
-        set_fields_set(phoneme, _PHONEME_FIELDS_SET)
-        set_extra(phoneme, None)
-        set_private(phoneme, None)
-        append(phoneme)
-    return out
+    """`[trusted_phoneme(*args) for args in zip(symbols, starts_s, ends_s, stresses)]`, without
+    a Python call per phoneme (planning builds hundreds per request); P phonemes, shape (P,)
+    each. The same preconditions as `trusted_phoneme`."""
+    values = [
+        {"symbol": symbol, "start": start, "end": end, "stress": stress}
+        for symbol, start, end, stress in zip(symbols, starts_s, ends_s, stresses, strict=True)
+    ]
+    return _build_batch(Phoneme, values, _PHONEME_FIELDS_SET)
 
 
 def trusted_words(
@@ -95,30 +107,16 @@ def trusted_words(
     phonemes: Sequence[tuple[Phoneme, ...]],
     source: PhonemeSource,
 ) -> list[Word]:
-    """`trusted_word` of each (text, start, end, phonemes) with one `source`, in one loop;
-    W words, shape (W,) each. The same preconditions as `trusted_word`."""
-    out: list[Word] = []
-    append, new, cls = out.append, _new, Word
-    set_dict, set_fields_set, set_extra, set_private = (
-        _set_dict,
-        _set_fields_set,
-        _set_extra,
-        _set_private,
-    )
-    for text, start, end, word_phonemes in zip(texts, starts_s, ends_s, phonemes, strict=True):
-        word = new(cls)
-        set_dict(
-            word,
-            {
-                "text": text,
-                "start": start,
-                "end": end,
-                "phonemes": word_phonemes,
-                "phoneme_source": source,
-            },
-        )
-        set_fields_set(word, _WORD_FIELDS_SET)
-        set_extra(word, None)
-        set_private(word, None)
-        append(word)
-    return out
+    """`trusted_word` of each (text, start, end, phonemes) with one `source`, without a Python
+    call per word; W words, shape (W,) each. The same preconditions as `trusted_word`."""
+    values = [
+        {
+            "text": text,
+            "start": start,
+            "end": end,
+            "phonemes": word_phonemes,
+            "phoneme_source": source,
+        }
+        for text, start, end, word_phonemes in zip(texts, starts_s, ends_s, phonemes, strict=True)
+    ]
+    return _build_batch(Word, values, _WORD_FIELDS_SET)
