@@ -126,14 +126,15 @@ def test_words_with_given_phonemes_keep_them_and_the_others_get_the_definitions(
         expected = _reference(speech)
         assert done == expected
         assert done.model_dump_json() == expected.model_dump_json()
-        assert all(got is given for got, given in zip(done.words[::every], speech.words[::every]))
+        kept = zip(done.words[::every], speech.words[::every], strict=True)
+        assert all(got is given for got, given in kept)
 
 
 def test_a_speech_of_words_without_phones_is_only_marked_1_1() -> None:
+    words = [{"text": "—", "start": 0.0, "end": 0.1}, {"text": "…", "start": 0.1, "end": 0.2}]
     speech = TaggedSpeech.model_validate(
-        {"schema_version": "1.0", "language": "en",
-         "words": [{"text": "—", "start": 0.0, "end": 0.1}, {"text": "…", "start": 0.1, "end": 0.2}]}
-    )  # fmt: skip
+        {"schema_version": "1.0", "language": "en", "words": words}
+    )
     done = with_phonemes(speech)
     assert done.schema_version == "1.1"
     assert done.words == speech.words
