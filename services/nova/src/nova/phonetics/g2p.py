@@ -11,11 +11,10 @@ word of every request).
 
 from __future__ import annotations
 
+from array import array
 from dataclasses import dataclass
 from functools import lru_cache
 from typing import Final
-
-import numpy as np
 
 from gesture_schemas.phonemes import Stress
 from nova.phonetics.espeak_engine import PHONEME_SEPARATOR, text_to_ipa
@@ -79,7 +78,7 @@ class Pronunciation:
             fractions,
             tuple(p.symbol for p in phones),
             tuple(p.stress for p in phones),
-            np.asarray(fractions, dtype=np.float64).tobytes(),
+            array("d", fractions).tobytes(),  # native doubles: numpy's float64
             bytes(kinds),
         )
 
