@@ -1,5 +1,5 @@
 """Issue 14: what the dynamic mode adds, at the default tension, on scripts NOVA planned for novel
-text (the committed fixtures of `tests/tools/nova_scripts_for_animator.py`: one per speaker)."""
+text (the committed fixtures of `tests/test_nova_scripts_for_animator.py`: one per speaker)."""
 
 from __future__ import annotations
 

@@ -1,7 +1,7 @@
 """The dynamic mode's effects and timing on NOVA scripts for novel text, as one table.
 
 For each script (GestureScript JSON files, by default the NOVA-planned scripts of the evaluation
-texts committed with the animator's tests, `tests/tools/nova_scripts_for_animator.py`), the
+texts committed with the animator's tests, `tests/test_nova_scripts_for_animator.py`), the
 script is realized kinematically and dynamically on one character (the evaluation's timing
 character, `default`) at the working tension asked for, and every measure of
 `gesture_tools.sim.effects` is pooled over the scripts; the stroke timing is the wrist-speed
