@@ -77,7 +77,7 @@ def make_celery(settings: JobSettings) -> Celery:
 def _sqlite_broker_in_wal_mode(broker_url: str) -> None:
     """Put an SQLite broker file in WAL mode (a setting the file keeps, so kombu's own
     connections get it): in its default rollback-journal mode every commit costs several
-    fsyncs, and kombu commits twice per message (take, ack): about 45 ms between two items
+    fsyncs, and kombu commits twice per message (published, taken): about 45 ms between two items
     here, against one fsync per commit in WAL mode."""
     if not broker_url.startswith(SQLITE_BROKER_PREFIX):
         return

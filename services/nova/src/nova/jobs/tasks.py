@@ -6,12 +6,11 @@ NOVA's API (`execute`), writes the result under its key (`results`: files or a b
 records the outcome. A transient failure (of NOVA, the animator or the result store) is tried
 again by the same call, under the same lease, after doubling delays (`retry_delay_s`), up to
 `max_attempts` tries in all; then the item fails with the last error as its problem. The retry
-is not a new
-Celery message with a countdown: such a message waits in the worker's memory, unacknowledged,
-and Celery drops it when the broker connection is lost (a Redis restart), leaving it in Redis's
-unacknowledged set until the visibility timeout (twenty minutes); nor can a retry be published
-while the broker is down. The call that finishes a job's last item sends the job's webhook (its
-own task, retried).
+is not a new Celery message with a countdown: such a message waits in the worker's memory,
+unacknowledged, and Celery drops it when the broker connection is lost (a Redis restart),
+leaving it in Redis's unacknowledged set until the visibility timeout (twenty minutes); nor can
+a retry be published while the broker is down. The call that finishes a job's last item sends
+the job's webhook (its own task, retried).
 """
 
 from __future__ import annotations
