@@ -17,6 +17,8 @@ Run from the repository root (the texts are in `tests/data/evaluation`). Options
                         for the main run
     --motion-seeds N    seeds per text and speaker animated for the motion observer (default 4)
     --motion-fps N      frame rate of the motion observer's clips (default 15)
+    --motion-cut RULE   'units' (default: every clip, held out and generated, from its first
+                        unit's start to its last unit's end) or 'script' (whole scripts)
     --split RULE        'alternate' (default: segments of three g-units, 3 of every 5 to the
                         build part) or 'contiguous' (the first 60 % of the words)
     --no-second-set     skip text set B (tests/data/evaluation/speech-b)
@@ -79,6 +81,7 @@ def _parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--motion-seeds", type=int, default=4)
     parser.add_argument("--motion-fps", type=int, default=15)
+    parser.add_argument("--motion-cut", choices=("units", "script"), default="units")
     parser.add_argument("--split", choices=("alternate", "contiguous"), default="alternate")
     parser.add_argument("--write-speech", action="store_true")
     return parser
@@ -120,6 +123,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             second_speech_dir=None if args.no_second_set else args.second_speech_dir,
             motion_seeds=args.motion_seeds,
             motion_fps=args.motion_fps,
+            motion_cut=args.motion_cut,
             split=args.split,
         )
         from nova.speech import SpeechAnalyzer

@@ -36,11 +36,16 @@ class MotionObserver:
     variance: FloatArray
     """(F,) pooled within-speaker variances (shared by every speaker of one study)."""
 
-    def log_likelihood(self, features: MotionFeatures) -> float:
+    def log_likelihood_terms(self, features: MotionFeatures) -> FloatArray:
+        """(F,) each feature's log N(x_f; μ_f, σ²_f), in `MOTION_FEATURES` order."""
         x = features.as_array()
-        return float(
-            -0.5 * np.sum((x - self.mean) ** 2 / self.variance + np.log(2 * np.pi * self.variance))
+        terms: FloatArray = -0.5 * (
+            (x - self.mean) ** 2 / self.variance + np.log(2 * np.pi * self.variance)
         )
+        return terms
+
+    def log_likelihood(self, features: MotionFeatures) -> float:
+        return float(np.sum(self.log_likelihood_terms(features)))
 
 
 def learn_observers(training: Mapping[str, Sequence[MotionFeatures]]) -> dict[str, MotionObserver]:

@@ -7,10 +7,16 @@ positions reach the observer (`motion_features`, `motion_observer`). The observe
 speaker from the clips of its held-out re-created scripts and names the speaker of clips of
 novel-text scripts: Test 1 and Test 2 as for the script observer, with bootstrap intervals. A
 script the animator cannot realize (a lexeme it does not model) is left out and counted.
+
+Every clip, held out and generated alike, is cut by one rule (`clip_cut`; the study's `cut`,
+"units" by default). Each clip is realized once and measured under every rule of `CLIP_CUTS`,
+so the study also prints its figures under the other rule, beside it, with the rest share of
+both kinds of clip under each; and what each motion feature gives (`observer_terms`).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -20,8 +26,14 @@ from animator.planning.realize import realize_kinematic
 from gesture_schemas.script import GestureScript
 from gesture_tools.evaluation.animatable import animatable_part, is_animatable
 from gesture_tools.evaluation.bootstrap import bootstrap_interval
-from gesture_tools.evaluation.motion_features import MotionFeatures, motion_features
+from gesture_tools.evaluation.clip_cut import CLIP_CUTS, ClipCut, clip_span_s, cut_frames
+from gesture_tools.evaluation.motion_features import (
+    MOTION_FEATURES,
+    MotionFeatures,
+    motion_features,
+)
 from gesture_tools.evaluation.motion_observer import learn_observers
+from gesture_tools.evaluation.observer_terms import TermSignal, motion_term_signals
 from gesture_tools.evaluation.recognizability import LabelledScript, recognizability
 from gesture_tools.evaluation.study import StudyFigures
 
@@ -34,11 +46,27 @@ def _character() -> Character:
     return load_character(CHARACTER)
 
 
-def clip_features(script: GestureScript, fps: int) -> MotionFeatures:
-    """The motion features of the kinematic clip of `script` at `fps` (animator core, seed 0)."""
+def clip_features(script: GestureScript, fps: int, cut: ClipCut = "script") -> MotionFeatures:
+    """The motion features of the kinematic clip of `script` at `fps` (animator core, seed 0),
+    cut by `cut`."""
+    return clip_features_by_cut(script, fps, (cut,))[cut]
+
+
+def clip_features_by_cut(
+    script: GestureScript, fps: int, cuts: Sequence[ClipCut] = CLIP_CUTS
+) -> dict[ClipCut, MotionFeatures]:
+    """Cut -> the features of the clip of `script` cut by it (realized once)."""
     character = _character()
     motion = realize_kinematic(script, character, fps=fps, seed=0, face=False)
-    return motion_features(motion.world_positions(), motion.skeleton.joint_names, fps)
+    positions_w = motion.world_positions()
+    names = motion.skeleton.joint_names
+    return {
+        cut: motion_features(cut_frames(positions_w, fps, clip_span_s(script, cut)), names, fps)
+        for cut in cuts
+    }
+
+
+REST_SHARE = MOTION_FEATURES.index("rest_share")
 
 
 @dataclass(frozen=True)
@@ -50,39 +78,78 @@ class MotionStudy:
     training_gestures_left_out: Mapping[str, int]
     """Speaker -> held-out gestures of lexemes the animator does not model (not shown)."""
     fps: int
+    cut: ClipCut = "units"
+    """The rule every clip of this study is cut by (`clip_cut`)."""
+    by_cut: Mapping[str, StudyFigures] = dataclasses.field(default_factory=dict)
+    """Cut -> the same study with every clip cut by that rule (`CLIP_CUTS`)."""
+    rest_share: Mapping[str, Mapping[str, tuple[float, float]]] = dataclasses.field(
+        default_factory=dict
+    )
+    """Cut -> speaker -> mean rest share of its (held-out, generated) clips."""
+    held_out_scripts: Mapping[str, int] = dataclasses.field(default_factory=dict)
+    """Speaker -> held-out re-created scripts (one per held-out segment) before the filter."""
+    terms: tuple[TermSignal, ...] = ()
+    """Each motion feature on its own (`observer_terms`), under `cut`."""
 
 
 def motion_study(
     held_out: Mapping[str, Sequence[GestureScript]],
     tested: Sequence[tuple[str, str, GestureScript]],
     fps: int,
+    cut: ClipCut = "units",
 ) -> MotionStudy:
     """Learn from `held_out` (speaker -> re-created scripts), judge `tested` (speaker, trial,
-    script) clips; only animatable scripts are realized."""
+    script) clips, every clip cut by `cut` (and, beside it, by every rule of `CLIP_CUTS`); only
+    animatable scripts are realized."""
     shown = {
         speaker: [p for p in (animatable_part(s) for s in scripts) if p is not None]
         for speaker, scripts in held_out.items()
     }
-    training = {speaker: [clip_features(s, fps) for s in v] for speaker, v in shown.items()}
-    observers = learn_observers(training)
-    labelled = [
-        LabelledScript(speaker, trial, clip_features(script, fps))
+    training = {speaker: [clip_features_by_cut(s, fps) for s in v] for speaker, v in shown.items()}
+    tested_features = [
+        (speaker, trial, clip_features_by_cut(script, fps))
         for speaker, trial, script in tested
         if is_animatable(script)
     ]
-    result = recognizability(labelled, observers)
-    return MotionStudy(
-        figures=StudyFigures(
+    by_cut: dict[str, StudyFigures] = {}
+    rest_share: dict[str, dict[str, tuple[float, float]]] = {}
+    terms: tuple[TermSignal, ...] = ()
+    for c in CLIP_CUTS:
+        learned = {s: [f[c] for f in v] for s, v in training.items()}
+        observers = learn_observers(learned)
+        labelled = [LabelledScript(s, trial, f[c]) for s, trial, f in tested_features]
+        result = recognizability(labelled, observers)
+        by_cut[c] = StudyFigures(
             observer="motion",
             recognition=result,
             single_interval=bootstrap_interval(result.single_scores),
             pair_interval=bootstrap_interval(result.pair_scores),
-            training_scripts={s: len(v) for s, v in training.items()},
-        ),
-        tested_clips=len(labelled),
+            training_scripts={s: len(v) for s, v in learned.items()},
+        )
+        rest_share[c] = {
+            s: (
+                _mean_rest(learned[s]),
+                _mean_rest([x.features for x in labelled if x.speaker == s]),
+            )
+            for s in learned
+        }
+        if c == cut and len(observers) == 2:
+            terms = motion_term_signals(observers, labelled)
+    return MotionStudy(
+        figures=by_cut[cut],
+        tested_clips=len(tested_features),
         training_gestures_left_out={
             s: sum(len(x.gestures()) for x in scripts) - sum(len(x.gestures()) for x in shown[s])
             for s, scripts in held_out.items()
         },
         fps=fps,
+        cut=cut,
+        by_cut=by_cut,
+        rest_share=rest_share,
+        held_out_scripts={s: len(v) for s, v in held_out.items()},
+        terms=terms,
     )
+
+
+def _mean_rest(clips: Sequence[MotionFeatures]) -> float:
+    return sum(c.values[REST_SHARE] for c in clips) / len(clips) if clips else float("nan")

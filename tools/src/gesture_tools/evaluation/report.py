@@ -5,6 +5,8 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 
+from gesture_tools.evaluation.motion_features import MOTION_FEATURES
+from gesture_tools.evaluation.motion_study import MotionStudy
 from gesture_tools.evaluation.paper_results import paper_results
 from gesture_tools.evaluation.run import EvaluationResult
 from gesture_tools.evaluation.script_observer import TERMS
@@ -187,23 +189,64 @@ def _study_rows(result: EvaluationResult) -> list[str]:
             )
             lines.append(f"  {t.speaker:<8} {t.scripts:>7}" + cells)
     for text_set, m in result.motion.items():
-        mr = m.figures.recognition
-        trained = ", ".join(f"{k} {v}" for k, v in m.figures.training_scripts.items())
-        left = ", ".join(f"{k} {v}" for k, v in m.training_gestures_left_out.items())
+        lines += _motion_rows(text_set, m, paper.single_recognition, paper.side_by_side_recognition)
+    return lines
+
+
+def _motion_rows(text_set: str, m: MotionStudy, paper_1: float, paper_2: float) -> list[str]:
+    """One text set's motion observer: its tests under its cut and the other, the rest shares
+    of both kinds of clip, the counts and what each feature gives."""
+    mr = m.figures.recognition
+    trained = ", ".join(f"{k} {v}" for k, v in m.figures.training_scripts.items())
+    segments = ", ".join(f"{k} {v}" for k, v in m.held_out_scripts.items())
+    left = ", ".join(f"{k} {v}" for k, v in m.training_gestures_left_out.items())
+    lines = [
+        "",
+        f"Motion observer, text set {text_set}: joint positions only (kinematic clips, "
+        f"{m.fps} fps, default character); learned from held-out re-creation clips, one per "
+        f"held-out segment ({segments} segments; clips shown {trained}; gestures of lexemes "
+        f"the animator does not model left out: {left}); every clip cut by '{m.cut}'",
+        f"  Test 1, one clip ({mr.single_count} clips)".ljust(70)
+        + f"{_num(mr.single_accuracy)}  {_interval(m.figures.single_interval)}   "
+        + f"{paper_1:.2f}",
+        "    by true speaker: "
+        + ", ".join(f"{k} {_num(v)}" for k, v in mr.single_by_speaker.items()),
+        f"  Test 2, side by side ({mr.pair_count} pairs)".ljust(70)
+        + f"{_num(mr.pair_accuracy)}  {_interval(m.figures.pair_interval)}   "
+        + f"{paper_2:.2f}",
+    ]
+    if m.by_cut:
         lines += [
-            "",
-            f"Motion observer, text set {text_set}: joint positions only (kinematic clips, "
-            f"{m.fps} fps, default character); learned from held-out re-creation clips "
-            f"({trained}; gestures of lexemes the animator does not model left out: {left})",
-            f"  Test 1, one clip ({mr.single_count} clips)".ljust(70)
-            + f"{_num(mr.single_accuracy)}  {_interval(m.figures.single_interval)}   "
-            + f"{paper.single_recognition:.2f}",
-            "    by true speaker: "
-            + ", ".join(f"{k} {_num(v)}" for k, v in mr.single_by_speaker.items()),
-            f"  Test 2, side by side ({mr.pair_count} pairs)".ljust(70)
-            + f"{_num(mr.pair_accuracy)}  {_interval(m.figures.pair_interval)}   "
-            + f"{paper.side_by_side_recognition:.2f}",
+            "  Both kinds of clip cut by one rule ('units': first unit's start to last unit's",
+            "  end; 'script': whole scripts, the first round's stimulus); rest share held out /",
+            "  generated per speaker",
+            "  cut      Test 1              Test 2              rest share",
         ]
+        for cut, f in m.by_cut.items():
+            rest = ", ".join(
+                f"{s} {_num(h)}/{_num(g)}" for s, (h, g) in m.rest_share.get(cut, {}).items()
+            )
+            lines.append(
+                f"  {cut:<8} {_num(f.recognition.single_accuracy)} "
+                f"{_interval(f.single_interval):<14} {_num(f.recognition.pair_accuracy)} "
+                f"{_interval(f.pair_interval):<14} {rest}"
+            )
+    if m.terms:
+        lines += [
+            f"  What each motion feature gives under '{m.cut}', by true speaker (mean log ratio",
+            "  own - other per clip / share of clips the feature alone names right)",
+            "  "
+            + "feature".ljust(20)
+            + "".join(f"{t.speaker} ({t.scripts} clips)".rjust(22) for t in m.terms),
+        ]
+        for k, name in enumerate(MOTION_FEATURES):
+            lines.append(
+                f"  {name:<20}"
+                + "".join(
+                    f"{t.mean_log_ratio[k]:+.2f} / {_num(t.alone_correct[k])}".rjust(22)
+                    for t in m.terms
+                )
+            )
     return lines
 
 

@@ -31,6 +31,7 @@ import numpy as np
 from gesture_schemas.profile import GestureProfile
 from gesture_schemas.script import GestureScript
 from gesture_tools.evaluation.animatable import is_animatable
+from gesture_tools.evaluation.clip_cut import ClipCut
 from gesture_tools.evaluation.corpus_split import SplitRule, split_corpus
 from gesture_tools.evaluation.errors import EvaluationError
 from gesture_tools.evaluation.fidelity import Fidelity, fidelity
@@ -95,6 +96,8 @@ class EvaluationConfig:
     """Seeds per text and speaker whose scripts are animated for the motion observer."""
     motion_fps: int = 15
     """Frame rate of the motion observer's kinematic clips."""
+    motion_cut: ClipCut = "units"
+    """How every motion-observer clip, held out and generated alike, is cut (`clip_cut`)."""
     split: SplitRule = "alternate"
     """How each corpus is split into build and held-out parts (`corpus_split`)."""
 
@@ -328,6 +331,7 @@ def motion_figures(
         {s.speaker: s.held_out for s in splits},
         [(g.speaker, g.trial, g.script) for g in chosen],
         config.motion_fps,
+        config.motion_cut,
     )
 
 
