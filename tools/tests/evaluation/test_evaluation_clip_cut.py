@@ -11,6 +11,7 @@ alone. The rule's span is the first unit's start to where the last retraction re
 from __future__ import annotations
 
 import functools
+import math
 
 import numpy as np
 import pytest
@@ -40,7 +41,7 @@ def test_the_units_span_runs_from_the_first_unit_to_the_last_rest() -> None:
     assert start == pytest.approx(short.units[0].start)
     assert end == pytest.approx(short.units[-1].retraction.start + RETRACTION_S)
     assert clip_span_s(longer, "units") == (start, end)
-    assert clip_span_s(longer, "script") == (0.0, longer.duration)
+    assert clip_span_s(longer, "script") == (0.0, math.inf)
 
 
 def test_cut_frames_keeps_the_frames_inside_the_span() -> None:

@@ -10,11 +10,14 @@ observer sees, of either kind, is cut by the same rule (`ClipCut`), both fixed b
 * `units` (the default): from the first unit's start (its first gesture's start) to the last
   unit's end, where the animator's retraction reaches the rest pose (the last retraction's
   start + RETRACTION_S, `animator.planning.timing`); the rest *between* units stays;
-* `script`: the whole script, 0 to its duration (the first round's stimulus, for comparison).
+* `script`: the whole clip as the animator renders it, from 0 to its last frame (the first
+  round's stimulus, for comparison; it may run past the script's duration while the last
+  retraction finishes).
 """
 
 from __future__ import annotations
 
+import math
 from typing import Final, Literal
 
 import numpy as np
@@ -30,12 +33,13 @@ MIN_FRAMES: Final = 2
 
 
 def clip_span_s(script: GestureScript, cut: ClipCut) -> tuple[float, float]:
-    """[start, end] of the clip of `script` under `cut`, script time, s."""
+    """[start, end] of the clip of `script` under `cut`, script time, s (end inf: to the last
+    frame)."""
     if cut == "script" or not script.units:
-        return 0.0, script.duration
+        return 0.0, math.inf
     start = min(u.start for u in script.units)
     end = max(u.retraction.start for u in script.units) + RETRACTION_S
-    return start, min(end, script.duration)
+    return start, end
 
 
 def cut_frames(positions_w: FloatArray, fps: float, span_s: tuple[float, float]) -> FloatArray:
