@@ -66,3 +66,4 @@ def test_clips_that_differ_only_in_rest_after_the_last_unit_look_alike_under_uni
     assert script.recognition.pair_accuracy == 1.0
     assert study.rest_share["script"]["b"][1] > study.rest_share["units"]["b"][1]
     assert study.figures is units and study.held_out_scripts == {"a": 1, "b": 1}
+    assert study.feature_means["a"] == study.feature_means["b"]

@@ -21,6 +21,8 @@ import functools
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
+import numpy as np
+
 from animator.character.character import Character, load_character
 from animator.planning.realize import realize_kinematic
 from gesture_schemas.script import GestureScript
@@ -90,6 +92,11 @@ class MotionStudy:
     """Speaker -> held-out re-created scripts (one per held-out segment) before the filter."""
     terms: tuple[TermSignal, ...] = ()
     """Each motion feature on its own (`observer_terms`), under `cut`."""
+    feature_means: Mapping[str, tuple[tuple[float, ...], tuple[float, ...]]] = dataclasses.field(
+        default_factory=dict
+    )
+    """Speaker -> (held-out, generated) clip means of each feature under `cut`, in
+    `MOTION_FEATURES` order."""
 
 
 def motion_study(
@@ -114,6 +121,7 @@ def motion_study(
     by_cut: dict[str, StudyFigures] = {}
     rest_share: dict[str, dict[str, tuple[float, float]]] = {}
     terms: tuple[TermSignal, ...] = ()
+    means: dict[str, tuple[tuple[float, ...], tuple[float, ...]]] = {}
     for c in CLIP_CUTS:
         learned = {s: [f[c] for f in v] for s, v in training.items()}
         observers = learn_observers(learned)
@@ -133,8 +141,13 @@ def motion_study(
             )
             for s in learned
         }
-        if c == cut and len(observers) == 2:
-            terms = motion_term_signals(observers, labelled)
+        if c == cut:
+            if len(observers) == 2:
+                terms = motion_term_signals(observers, labelled)
+            means = {
+                s: (_means(learned[s]), _means([x.features for x in labelled if x.speaker == s]))
+                for s in learned
+            }
     return MotionStudy(
         figures=by_cut[cut],
         tested_clips=len(tested_features),
@@ -148,7 +161,15 @@ def motion_study(
         rest_share=rest_share,
         held_out_scripts={s: len(v) for s, v in held_out.items()},
         terms=terms,
+        feature_means=means,
     )
+
+
+def _means(clips: Sequence[MotionFeatures]) -> tuple[float, ...]:
+    """Per feature, the mean over `clips` (NaN for none)."""
+    if not clips:
+        return tuple(float("nan") for _ in MOTION_FEATURES)
+    return tuple(float(v) for v in np.mean([c.as_array() for c in clips], axis=0))
 
 
 def _mean_rest(clips: Sequence[MotionFeatures]) -> float:

@@ -232,12 +232,15 @@ def _motion_rows(text_set: str, m: MotionStudy, paper_1: float, paper_2: float) 
                 f"{_interval(f.pair_interval):<14} {rest}"
             )
     if m.terms:
+        speakers = [t.speaker for t in m.terms]
         lines += [
             f"  What each motion feature gives under '{m.cut}', by true speaker (mean log ratio",
-            "  own - other per clip / share of clips the feature alone names right)",
+            "  own - other per clip / share of clips the feature alone names right), and its",
+            "  clip means held out / generated per speaker",
             "  "
             + "feature".ljust(20)
-            + "".join(f"{t.speaker} ({t.scripts} clips)".rjust(22) for t in m.terms),
+            + "".join(f"{t.speaker} ({t.scripts} clips)".rjust(22) for t in m.terms)
+            + "".join(f"{s} held/gen".rjust(18) for s in speakers if s in m.feature_means),
         ]
         for k, name in enumerate(MOTION_FEATURES):
             lines.append(
@@ -245,6 +248,11 @@ def _motion_rows(text_set: str, m: MotionStudy, paper_1: float, paper_2: float) 
                 + "".join(
                     f"{t.mean_log_ratio[k]:+.2f} / {_num(t.alone_correct[k])}".rjust(22)
                     for t in m.terms
+                )
+                + "".join(
+                    f"{_num(m.feature_means[s][0][k])} / {_num(m.feature_means[s][1][k])}".rjust(18)
+                    for s in speakers
+                    if s in m.feature_means
                 )
             )
     return lines
