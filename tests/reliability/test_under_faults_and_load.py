@@ -33,6 +33,7 @@ import pytest
 
 from gesture_tools.launch.launched import LaunchedServices, launched_services
 from nova.animator_deadline import BASE_S
+from service_common.server_timing import parse
 
 pytestmark = pytest.mark.slow
 
@@ -313,6 +314,18 @@ def test_metrics_count_every_workers_requests(stack: Stack) -> None:
     for _ in range(20):  # new connections: the kernel spreads them over both workers
         httpx.get(stack.animator + "/v1/lexicon", timeout=30, trust_env=False)
     assert served() == before + 20
+
+
+def test_an_animate_answer_says_where_its_time_went(stack: Stack) -> None:
+    response = post(stack.nova + "/v1/animate", json=animate_body(), timeout=60, trust_env=False)
+    assert response.status_code == 200
+    timing = parse(response.headers["server-timing"])
+    # NOVA's plan lane, its call to the animator, and the animator's own phases passed on.
+    for name in ("plan-wait", "plan", "animator", "animator-kinematic", "animator-realize",
+                 "animator-encode", "animator-app", "app"):  # fmt: skip
+        assert name in timing, (name, timing)
+    assert timing["animator-realize"] <= timing["animator-app"] <= timing["animator"]
+    assert timing["plan"] + timing["animator"] <= timing["app"]
 
 
 def test_queued_mp4s_do_not_delay_a_glb(stack: Stack) -> None:

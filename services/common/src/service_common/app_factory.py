@@ -34,6 +34,7 @@ from service_common.metrics import HttpMetrics, MetricsMiddleware, metrics_route
 from service_common.openapi import document_problems
 from service_common.problems import ProblemMap, UnhandledErrorMiddleware, install_problem_handlers
 from service_common.request_id import RequestIdMiddleware
+from service_common.server_timing import ServerTimingMiddleware
 from service_common.settings import ServiceSettings
 from service_common.work_lanes import LaneSpec, WorkLanes
 
@@ -122,6 +123,7 @@ def build_app(
         openapi_url="/openapi.json",
         openapi_tags=[dict(tag) for tag in tags] + [OPERATIONS_TAG],
         middleware=[
+            Middleware(ServerTimingMiddleware),
             Middleware(RequestIdMiddleware),
             Middleware(AccessLogMiddleware),
             Middleware(MetricsMiddleware, metrics=metrics),

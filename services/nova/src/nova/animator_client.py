@@ -46,6 +46,7 @@ from pydantic import Field
 from pydantic_settings import BaseSettings, SettingsConfigDict
 
 from gesture_schemas.problem import PROBLEM_MEDIA_TYPE
+from service_common import server_timing
 from service_common.request_id import REQUEST_ID_HEADER, current_request_id
 
 logger = logging.getLogger(__name__)
@@ -266,6 +267,8 @@ class AnimatorClient:
                 "(it follows the clip's length, mode, format and fps). A shorter clip, or "
                 "kinematic mode, is faster."
             ) from None
+        # Where the animator's time went (queue, realize, encode) joins this request's timing.
+        server_timing.record_upstream("animator", response.headers.get("server-timing"))
         return _clip_of(response, attempts)
 
     async def _send_with_retries(

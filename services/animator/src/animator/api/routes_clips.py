@@ -61,6 +61,7 @@ from gesture_schemas import (
     lexeme_registry,
 )
 from gesture_schemas.text_form import parse_text_script
+from service_common import server_timing
 from service_common.api_keys import request_owner
 from service_common.errors import BadRequestError, ServiceError, UnprocessableError
 from service_common.openapi_media import CONTENT_DISPOSITION_HEADER, clip_content
@@ -357,8 +358,10 @@ def _realize_and_encode(
         if options.mode is RealizationMode.DYNAMIC
         else {}
     )
-    motion = realize(script, character, fps=options.fps, seed=seed, **extra)
-    return encode_clip(motion, options.format, options.camera, found.avatar)
+    with server_timing.timed("realize"):
+        motion = realize(script, character, fps=options.fps, seed=seed, **extra)
+    with server_timing.timed("encode"):
+        return encode_clip(motion, options.format, options.camera, found.avatar)
 
 
 _CLIP_RESPONSES: dict[int | str, dict[str, Any]] = {
@@ -441,9 +444,11 @@ async def create_clip(
     if media_type == JSON_MEDIA_TYPE or (
         media_type.startswith("application/") and media_type.endswith("+json")
     ):
-        parsed = _parse_json(body, query_options)
+        with server_timing.timed("parse"):
+            parsed = _parse_json(body, query_options)
     elif media_type == TEXT_FORM_MEDIA_TYPE:
-        parsed = _parse_text(body, query_options)
+        with server_timing.timed("parse"):
+            parsed = _parse_text(body, query_options)
     else:
         sent = f"Content-Type {media_type!r}" if media_type else "no Content-Type"
         raise UnsupportedMediaTypeError(

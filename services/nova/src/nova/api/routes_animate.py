@@ -43,6 +43,7 @@ from nova.api import routes_scripts
 from nova.api.examples import ANIMATE_EXAMPLES
 from nova.api.routes_scripts import JSON_MEDIA_TYPE, PLAN_LANE, ScriptRequest
 from nova.api.routes_speakers import UNKNOWN_SPEAKER_DOC
+from service_common import server_timing
 from service_common.errors import ServiceError, ServiceUnavailableError
 from service_common.openapi_media import CONTENT_DISPOSITION_HEADER, clip_content
 from service_common.work_lanes import work_lane
@@ -188,9 +189,10 @@ async def animate(
         cap_s=client.settings.read_timeout_s,
     )
     try:
-        clip = await client.create_clip(
-            clip_request_json(script_json, body.animation), deadline_s=deadline_s
-        )
+        with server_timing.timed("animator"):
+            clip = await client.create_clip(
+                clip_request_json(script_json, body.animation), deadline_s=deadline_s
+            )
     except AnimatorError as error:
         raise as_problem(error, client) from error
     # The planning step's own headers (which speech input, estimated or measured timing).
