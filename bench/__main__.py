@@ -28,6 +28,10 @@ from bench.viewer import LABEL, viewer_figures
 
 IN_PROCESS_PARTS = ("planning", "kinematic", "dynamic", "avatars")
 """The in-process parts of the table, in its order (`--only` picks some)."""
+HTTP_PARTS = ("animate", "admission", "viewer")
+"""The parts measured against both services started here, in the table's order: `/v1/animate`
+latency and throughput (`bench.http_latency`), admission control (`bench.admission`), the
+viewer in Chromium (`bench.viewer`)."""
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -45,10 +49,10 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument(
         "--only",
         nargs="+",
-        choices=IN_PROCESS_PARTS,
+        choices=IN_PROCESS_PARTS + HTTP_PARTS,
         default=None,
-        help="only these in-process parts (no /v1/animate or job figures), e.g. `--only "
-        "planning` for the planning rows with the face's share of them",
+        help="only these parts (no job figures), e.g. `--only planning` for the planning rows "
+        "with the face's share of them, `--only admission` for the 64-client figures",
     )
     return parser
 
@@ -67,7 +71,7 @@ def _guarded(label: str, measure: Callable[[int], list[Row]], repeats: int) -> l
         print(f"bench: {label}: {time.perf_counter() - started_s:.1f} s", file=sys.stderr)
 
 
-def _http_rows(requests: int, clicks: int) -> list[Row]:
+def _http_rows(requests: int, clicks: int, parts: Sequence[str] = HTTP_PARTS) -> list[Row]:
     from gesture_tools.launch.errors import ServicesError
     from gesture_tools.launch.launched import launched_services
 
@@ -75,18 +79,18 @@ def _http_rows(requests: int, clicks: int) -> list[Row]:
     with tempfile.TemporaryDirectory(prefix="bench-nova-") as data_dir:
         try:
             with launched_services(env={"NOVA_DATA_DIR": data_dir}) as services:
-                rows = latency_figures(services.nova_url, requests)
-                return (
-                    rows
-                    + _guarded(
+                rows = latency_figures(services.nova_url, requests) if "animate" in parts else []
+                if "admission" in parts:
+                    rows += _guarded(
                         "admission control",
                         lambda n: admission_figures(
                             services.nova_url, services.animator_url, n < 2
                         ),
                         requests,
                     )
-                    + _guarded(LABEL, lambda n: viewer_figures(services.nova_url, n), clicks)
-                )
+                if "viewer" in parts:
+                    rows += _guarded(LABEL, lambda n: viewer_figures(services.nova_url, n), clicks)
+                return rows
         except (ServicesError, RuntimeError) as error:
             return [Missing("/v1/animate latency", str(error).splitlines()[0][:300])]
 
@@ -108,8 +112,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             if part in chosen:
                 label, measure, repeats = parts[part]
                 rows += _guarded(label, measure, 1 if smoke else repeats)
+    http_parts = [part for part in HTTP_PARTS if args.only is None or part in args.only]
+    if not args.no_http and http_parts:
+        rows += _http_rows(1 if smoke else 20, 1 if smoke else 10, http_parts)
     if not args.no_http and args.only is None:
-        rows += _http_rows(1 if smoke else 20, 1 if smoke else 10)
         rows += _guarded("batch jobs", job_figures, 2 if smoke else max(1, args.job_items))
     title = (
         f"{machine.header()}\n"

@@ -5,9 +5,9 @@ sent as TaggedSpeech so the clip length is known), speaker `jl`, `selection="sam
 kinematic `.glb` at 30 fps, a different seed per request; the seeds are ones whose script the
 animator can realize (`animatable_seeds`). After `WARMUP` requests, `requests` more are sent by
 one client in turn, then `requests` more by four concurrent clients. Latency is per request
-(client side, connection kept alive); the real-time factor is clip seconds over wall seconds:
-per request at the median latency, and for the four clients together over the whole run
-(throughput).
+(client side, connection kept alive, `gesture_tools.bench_support.raw_http`); the real-time
+factor is clip seconds over wall seconds: per request at the median latency, and for the four
+clients together over the whole run (throughput).
 """
 
 from __future__ import annotations
@@ -17,10 +17,10 @@ import time
 from collections.abc import Sequence
 from typing import Any
 
-import httpx
 import numpy as np
 
 from bench.figures import Figure, Row
+from gesture_tools.bench_support.raw_http import RawConnection, post_request_bytes
 
 UTTERANCE = (
     "Good evening. Tonight we look at three small ideas that changed the way people travel. "
@@ -71,33 +71,38 @@ def animatable_seeds(count: int) -> list[int]:
     return seeds
 
 
-async def _one(client: httpx.AsyncClient, body: dict[str, Any]) -> float:
+async def _one(connection: RawConnection, request: bytes) -> float:
     start = time.perf_counter()
-    response = await client.post("/v1/animate", json=body)
-    while response.status_code == 503 and "retry-after" in response.headers:
+    response = await connection.send(request)
+    while response.status == 503 and "retry-after" in response.headers:
         # Busy (admission control): a polite client comes back as told; it counts as latency.
         await asyncio.sleep(float(response.headers["retry-after"]))
-        response = await client.post("/v1/animate", json=body)
+        response = await connection.send(request)
     elapsed = time.perf_counter() - start
-    if response.status_code != 200:
-        raise RuntimeError(
-            f"POST /v1/animate answered {response.status_code}: {response.text[:400]}"
-        )
+    if response.status != 200:
+        raise RuntimeError(f"POST /v1/animate answered {response.status}: {response.body[:400]!r}")
     return elapsed
 
 
 async def _run(nova_url: str, seeds: Sequence[int], clients: int) -> tuple[list[float], float]:
-    """Latencies (s) of one request per seed from `clients` concurrent clients, and wall time."""
-    bodies = [request_body(seed) for seed in seeds]
-    queue: asyncio.Queue[dict[str, Any]] = asyncio.Queue()
-    for body in bodies:
-        queue.put_nowait(body)
+    """Latencies (s) of one request per seed from `clients` concurrent clients, and wall time.
+
+    Each client is one keep-alive connection of `gesture_tools.bench_support.raw_http` (the
+    request bytes built before the clock starts): an httpx client spent about 10 ms of CPU per
+    request of these, on the cores the services share, four times at once with four clients."""
+    host, _, port = nova_url.removeprefix("http://").rpartition(":")
+    queue: asyncio.Queue[bytes] = asyncio.Queue()
+    for seed in seeds:
+        queue.put_nowait(post_request_bytes(host, int(port), "/v1/animate", request_body(seed)))
     latencies: list[float] = []
 
     async def worker() -> None:
-        async with httpx.AsyncClient(base_url=nova_url, timeout=TIMEOUT_S, trust_env=False) as c:
+        connection = RawConnection(host, int(port))
+        try:
             while not queue.empty():
-                latencies.append(await _one(c, queue.get_nowait()))
+                latencies.append(await _one(connection, queue.get_nowait()))
+        finally:
+            await connection.close()
 
     start = time.perf_counter()
     await asyncio.gather(*(worker() for _ in range(clients)))

@@ -38,11 +38,12 @@ import tempfile
 import time
 from collections.abc import Iterator, Sequence
 from pathlib import Path
+from typing import Any
 
 import httpx
 
 from bench.figures import Figure, Missing, Row, render_table
-from bench.http_latency import _run, animatable_seeds, request_body
+from bench.http_latency import TIMEOUT_S, animatable_seeds, request_body
 from bench.machine import Machine
 
 ITEMS = 200
@@ -51,6 +52,36 @@ POLL_S = 0.5
 DIRECT_WARMUP = 4
 READY_TIMEOUT_S = 180.0
 JOB_TIMEOUT_S = 1800.0
+
+
+async def _post_until_accepted(client: httpx.AsyncClient, body: dict[str, Any]) -> None:
+    response = await client.post("/v1/animate", json=body)
+    while response.status_code == 503 and "retry-after" in response.headers:
+        await asyncio.sleep(float(response.headers["retry-after"]))
+        response = await client.post("/v1/animate", json=body)
+    if response.status_code != 200:
+        raise RuntimeError(
+            f"POST /v1/animate answered {response.status_code}: {response.text[:400]}"
+        )
+
+
+async def _run(nova_url: str, seeds: Sequence[int], clients: int) -> tuple[None, float]:
+    """`clients` direct clients post one request per seed; (None, wall s). httpx clients, as the
+    batch workers are (`nova.jobs.execute`): the job figures compare like with like, so the
+    direct side pays the same client cost as the workers (`bench.http_latency` measures the
+    services with the cheaper `gesture_tools.bench_support.raw_http` instead)."""
+    queue: asyncio.Queue[dict[str, Any]] = asyncio.Queue()
+    for seed in seeds:
+        queue.put_nowait(request_body(seed))
+
+    async def worker() -> None:
+        async with httpx.AsyncClient(base_url=nova_url, timeout=TIMEOUT_S, trust_env=False) as c:
+            while not queue.empty():
+                await _post_until_accepted(c, queue.get_nowait())
+
+    start = time.perf_counter()
+    await asyncio.gather(*(worker() for _ in range(clients)))
+    return None, time.perf_counter() - start
 
 
 def _free_port() -> int:

@@ -15,6 +15,7 @@ from collections.abc import Iterator, Mapping
 
 from starlette.types import ASGIApp, Receive, Scope, Send
 
+from service_common import service_wide
 from service_common.errors import ServiceUnavailableError
 from service_common.problems import problem_response, service_error_response
 
@@ -79,10 +80,12 @@ class InFlightLimitMiddleware:
 
 
 class RequestGate:
-    """At most `max_in_flight` requests of one kind in this process, for work that spans more
-    than one lane or waits on another service (NOVA's `/v1/animate`: a plan, then the animator).
-    A lane bounds only its own part; without this, requests that have left the plan lane to wait
-    for the animator would make room for ever more."""
+    """At most `max_in_flight` requests of one kind per worker process, counted over the whole
+    service (`service_common.service_wide`: W workers take W × `max_in_flight`, however the
+    connections fall on them), for work that spans more than one lane or waits on another
+    service (NOVA's `/v1/animate`: a plan, then the animator). A lane bounds only its own part;
+    without this, requests that have left the plan lane to wait for the animator would make
+    room for ever more."""
 
     def __init__(self, name: str, max_in_flight: int, retry_after_s: float = 1.0) -> None:
         if max_in_flight < 1:
@@ -90,21 +93,28 @@ class RequestGate:
         self.name = name
         self.max_in_flight = max_in_flight
         self.retry_after_s = retry_after_s
-        self.in_flight = 0
+        self._counter = service_wide.counter(f"gate:{name}")
+
+    @property
+    def in_flight(self) -> int:
+        """Requests of this gate in flight in the whole service."""
+        return self._counter.total
 
     @contextlib.contextmanager
     def admitted(self) -> Iterator[None]:
         """Hold a place for the enclosed request; a 503 error when none is free."""
-        if self.in_flight >= self.max_in_flight:
+        bound = self.max_in_flight * self._counter.workers
+        in_flight = self._counter.total
+        if in_flight >= bound:
             raise ServiceUnavailableError(
-                f"The server is serving {self.in_flight} {self.name} requests, the most one "
-                f"worker takes; try again after {self.retry_after_s:g} s.",
+                f"The service is serving {in_flight} {self.name} requests, the most it takes "
+                f"({self.max_in_flight} per worker); try again after {self.retry_after_s:g} s.",
                 title="Busy",
                 retry_after_s=self.retry_after_s,
                 lane=self.name,
             )
-        self.in_flight += 1
+        self._counter.add(1)
         try:
             yield
         finally:
-            self.in_flight -= 1
+            self._counter.add(-1)

@@ -12,7 +12,9 @@ once and calls the factory module's `preload()` if it has one (so a worker start
 of a second and serves its first request at full speed: it is forked from this warm process, as
 gunicorn's `--preload` does, and only builds the app), forks `settings.workers` workers
 (`service_common.worker.serve_forever`) that all accept on the socket, and restarts a worker
-that dies (`RestartBackoff`), while the others go on serving. Each worker dies with it (Linux
+that dies (`RestartBackoff`), while the others go on serving. The workers count their admitted
+requests in shared memory it maps before the fork (`service_common.service_wide`), so the
+limits hold for the service, and it zeroes a dead worker's counts. Each worker dies with it (Linux
 `PR_SET_PDEATHSIG`). On SIGTERM or SIGINT it stops the workers (SIGTERM, then SIGKILL after the
 grace period) and exits 0. The workers write Prometheus metrics to a directory of their own
 (prometheus_client's multiprocess mode), which it creates and names in
@@ -41,8 +43,10 @@ from types import FrameType
 
 from uvicorn.importer import import_from_string
 
+from service_common import service_wide
 from service_common.logging import configure_logging
 from service_common.restart_backoff import RestartBackoff
+from service_common.service_wide import SharedCounts
 from service_common.settings import ServiceSettings
 
 MULTIPROCESS_DIR_ENV = "PROMETHEUS_MULTIPROC_DIR"
@@ -92,6 +96,8 @@ class WorkerSupervisor:
         self.listener = listener
         self.slots = [WorkerSlot(i) for i in range(count)]
         self.metrics_dir = metrics_dir
+        # Before any fork: the workers' admission counts over the service share these pages.
+        self.counts = SharedCounts(count)
 
     def start(self, slot: WorkerSlot) -> None:
         pid = os.fork()
@@ -101,6 +107,7 @@ class WorkerSupervisor:
                 die_with_parent()
                 for sig in (signal.SIGINT, signal.SIGTERM):
                     signal.signal(sig, signal.SIG_DFL)
+                service_wide.attach(self.counts, slot.index)
                 from service_common.worker import serve_forever
 
                 code = serve_forever(self.factory, self.listener)
@@ -125,6 +132,7 @@ class WorkerSupervisor:
                 done, status = os.waitpid(pid, os.WNOHANG)
                 if done:
                     self._mark_dead(pid)
+                    self.counts.clear(slot.index)  # what it held is no longer in flight
                     lived_s = now_s - slot.started_s
                     delay_s = slot.backoff.delay_s(lived_s)
                     logger.error(

@@ -9,8 +9,10 @@ priority (`nice`), so a render in progress yields the cores to short requests.
 
 `run(request, fn, *args)` also watches the client: when it disconnects, the work's
 `CancelToken` is cancelled (loops in the core call `raise_if_cancelled`) and a request still
-waiting for a thread gives up its place. The limits are per worker process: a service with W
-workers accepts W times as much.
+waiting for a thread gives up its place. The limits are set per worker process and counted over
+the whole service (`service_common.service_wide`): a service with W workers accepts W times as
+much, and refuses only when all of it is taken, so a worker that got more connections than the
+others queues their requests rather than refusing them while the others idle.
 
 Metrics (on the app's registry): `work_in_progress{lane}` (threads busy, counted from inside the
 thread, so it drops when the work has really stopped), `work_queued{lane}`,
@@ -26,6 +28,7 @@ import functools
 import logging
 import os
 import threading
+import time
 from collections.abc import Callable, Mapping
 from concurrent.futures import ThreadPoolExecutor
 from typing import Any, TypeVar
@@ -33,6 +36,7 @@ from typing import Any, TypeVar
 from prometheus_client import CollectorRegistry, Counter, Gauge
 from starlette.requests import Request
 
+from service_common import server_timing, service_wide
 from service_common.cancellation import CancelToken, WorkCancelledError, cancellable
 from service_common.errors import ServiceError, ServiceUnavailableError
 from service_common.lane_spec import LaneSpec
@@ -113,6 +117,7 @@ class WorkLane:
         )
         self._running = 0
         self._waiting = 0
+        self._admitted = service_wide.counter(f"lane:{spec.name}")
         self._loop: asyncio.AbstractEventLoop | None = None
         self._slots: asyncio.Semaphore | None = None
 
@@ -128,20 +133,33 @@ class WorkLane:
         return self._slots
 
     def _admit(self) -> None:
-        if self._running + self._waiting >= self.spec.threads + self.spec.max_queued:
+        """Room in the whole service (`service_common.service_wide`): threads + queue per
+        worker, times the workers; within it this worker queues what it cannot run yet."""
+        per_worker = self.spec.threads + self.spec.max_queued
+        admitted = self._admitted.total
+        if admitted >= per_worker * self._admitted.workers:
             self._metrics.rejected.labels(self.spec.name).inc()
             raise LaneFullError(
-                f"The server is busy with {self.spec.name} work ({self._running} running, "
-                f"{self._waiting} waiting, the most this worker accepts); try again after "
+                f"The service is busy with {self.spec.name} work ({admitted} requests; this "
+                f"worker: {self._running} running, {self._waiting} waiting), the most it "
+                f"accepts ({per_worker} per worker); try again after "
                 f"{self.spec.retry_after_s:g} s.",
                 retry_after_s=self.spec.retry_after_s,
                 lane=self.spec.name,
             )
+        self._admitted.add(1)
 
     async def run(self, request: Request | None, fn: Callable[..., T], *args: Any) -> T:
         """`fn(*args)` on this lane's pool; LaneFullError when full, ClientGoneError when the
         client of `request` left (None: nobody to watch)."""
         self._admit()
+        try:
+            return await self._run_admitted(request, fn, *args)
+        finally:
+            self._admitted.add(-1)
+
+    async def _run_admitted(self, request: Request | None, fn: Callable[..., T], *args: Any) -> T:
+        queued_s = time.perf_counter()
         token = CancelToken()
         watcher = asyncio.create_task(_wait_for_disconnect(request, token))
         slots = self._semaphore()
@@ -162,6 +180,7 @@ class WorkLane:
         finally:
             self._waiting -= 1
             self._metrics.queued.labels(self.spec.name).dec()
+            server_timing.record(f"{self.spec.name}-wait", time.perf_counter() - queued_s)
         self._running += 1
         try:
             context = contextvars.copy_context()
@@ -181,7 +200,7 @@ class WorkLane:
     def _in_thread(self, token: CancelToken, fn: Callable[..., T], *args: Any) -> T:
         self._metrics.in_progress.labels(self.spec.name).inc()
         try:
-            with cancellable(token):
+            with cancellable(token), server_timing.timed(self.spec.name):
                 return fn(*args)
         finally:
             self._metrics.in_progress.labels(self.spec.name).dec()

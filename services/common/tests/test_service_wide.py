@@ -1,0 +1,64 @@
+"""Service-wide admission counts: what one worker process admits, the others see; a dead
+worker's counts can be cleared; a gate bounds the service, not each worker."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterator
+
+import pytest
+
+from service_common import service_wide
+from service_common.admission import RequestGate
+from service_common.errors import ServiceUnavailableError
+from service_common.service_wide import SharedCounts
+
+
+def test_a_forked_workers_counts_are_seen_by_the_other_and_can_be_cleared() -> None:
+    counts = SharedCounts(workers=2)
+    counts.add(0, 3, 2)
+    read, write = os.pipe()
+    pid = os.fork()
+    if pid == 0:  # worker 1: adds to its own slot, reports the total it sees
+        counts.add(1, 3, 5)
+        os.write(write, str(counts.total(3)).encode())
+        os._exit(0)
+    os.waitpid(pid, 0)
+    assert os.read(read, 16) == b"7"
+    assert counts.total(3) == 7 and counts.total(4) == 0
+    counts.clear(1)
+    assert counts.total(3) == 2
+
+
+@pytest.fixture
+def two_workers() -> Iterator[SharedCounts]:
+    counts = SharedCounts(workers=2)
+    previous = service_wide._attached
+    service_wide.attach(counts, 0)
+    yield counts
+    service_wide._attached = previous
+
+
+def test_a_gate_admits_up_to_its_bound_times_the_workers_wherever_they_are(
+    two_workers: SharedCounts,
+) -> None:
+    gate = RequestGate("animate", max_in_flight=2)
+    index = service_wide._attached.names["gate:animate"]
+    two_workers.add(1, index, 1)  # the other worker holds one
+    with gate.admitted(), gate.admitted(), gate.admitted():  # this one takes three
+        assert gate.in_flight == 4
+        with (
+            pytest.raises(ServiceUnavailableError, match="serving 4 animate requests"),
+            gate.admitted(),
+        ):
+            pass
+    assert gate.in_flight == 1
+    two_workers.clear(1)  # the other worker died
+    assert gate.in_flight == 0
+
+
+def test_outside_the_supervisor_a_gate_counts_this_process_alone() -> None:
+    gate = RequestGate("solo", max_in_flight=1)
+    with gate.admitted(), pytest.raises(ServiceUnavailableError), gate.admitted():
+        pass
+    assert gate.in_flight == 0
