@@ -44,6 +44,7 @@ from types import FrameType
 from uvicorn.importer import import_from_string
 
 from service_common import service_wide
+from service_common.listen_backlog import LISTEN_BACKLOG
 from service_common.logging import configure_logging
 from service_common.restart_backoff import RestartBackoff
 from service_common.service_wide import SharedCounts
@@ -57,7 +58,6 @@ logger = logging.getLogger("service_common.serve")
 
 POLL_INTERVAL_S = 0.1
 GRACE_S = 8.0
-LISTEN_BACKLOG = 2048
 _PR_SET_PDEATHSIG = 1
 
 
