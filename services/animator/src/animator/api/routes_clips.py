@@ -440,7 +440,8 @@ async def create_clip(
         "camera": camera,
         "tension": _tension_query(tension),
     }
-    body = await request.body()
+    with server_timing.timed("body"):
+        body = await request.body()
     if media_type == JSON_MEDIA_TYPE or (
         media_type.startswith("application/") and media_type.endswith("+json")
     ):
@@ -458,7 +459,8 @@ async def create_clip(
     realize = realizers.get(parsed.options.mode)
     _check_length(parsed, request.app.state.settings)
     _check_lexemes(parsed)
-    character_model = await run_in_threadpool(_character, parsed, store, request_owner(request))
+    with server_timing.timed("character"):
+        character_model = await run_in_threadpool(_character, parsed, store, request_owner(request))
     lane = work_lane(request, lane_of(parsed.options))
     content = await lane.run(
         request,
