@@ -79,7 +79,11 @@ def _http_rows(requests: int, clicks: int, parts: Sequence[str] = HTTP_PARTS) ->
     with tempfile.TemporaryDirectory(prefix="bench-nova-") as data_dir:
         try:
             with launched_services(env={"NOVA_DATA_DIR": data_dir}) as services:
-                rows = latency_figures(services.nova_url, requests) if "animate" in parts else []
+                rows = (
+                    latency_figures(services.nova_url, requests, services.process.pid)
+                    if "animate" in parts
+                    else []
+                )
                 if "admission" in parts:
                     rows += _guarded(
                         "admission control",

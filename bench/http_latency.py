@@ -13,8 +13,10 @@ clients together over the whole run (throughput).
 from __future__ import annotations
 
 import asyncio
+import os
 import time
 from collections.abc import Sequence
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -31,6 +33,7 @@ WARMUP = 2
 TIMEOUT_S = 300.0
 THROUGHPUT_SCALING_TARGET = 1.7
 """Four clients get at least this many times the requests per second of one, on 2 cores."""
+_CLOCK_TICKS = os.sysconf("SC_CLK_TCK")
 
 
 SPEAKER = "jl"
@@ -109,8 +112,33 @@ async def _run(nova_url: str, seeds: Sequence[int], clients: int) -> tuple[list[
     return latencies, time.perf_counter() - start
 
 
-def latency_figures(nova_url: str, requests: int) -> list[Row]:
-    """The figures of the module docstring; `requests` per client setting."""
+def services_cpu_s(root_pid: int) -> float:
+    """CPU seconds (user + system) used so far by the live descendants of `root_pid` (Linux
+    `/proc`): the launcher's services and their worker processes."""
+    children: dict[int, list[int]] = {}
+    cpu_s: dict[int, float] = {}
+    for entry in Path("/proc").iterdir():
+        if not entry.name.isdigit():
+            continue
+        try:
+            fields = (entry / "stat").read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue  # ended meanwhile
+        pid = int(entry.name)
+        children.setdefault(int(fields[1]), []).append(pid)
+        cpu_s[pid] = (int(fields[11]) + int(fields[12])) / _CLOCK_TICKS
+    total, stack = 0.0, list(children.get(root_pid, []))
+    while stack:
+        pid = stack.pop()
+        total += cpu_s.get(pid, 0.0)
+        stack += children.get(pid, [])
+    return total
+
+
+def latency_figures(nova_url: str, requests: int, services_pid: int | None = None) -> list[Row]:
+    """The figures of the module docstring; `requests` per client setting. With `services_pid`
+    (the launcher's), also the services' CPU per request and the cores they kept busy: what the
+    four-client ratio can reach on the machine's cores whatever else runs on it."""
     clip_s = request_body(0)["speech"]["words"][-1]["end"]
     seeds = animatable_seeds(WARMUP + 2 * requests)
     asyncio.run(_run(nova_url, seeds[:WARMUP], 1))
@@ -118,9 +146,15 @@ def latency_figures(nova_url: str, requests: int) -> list[Row]:
     throughput: dict[int, float] = {}
     for k, clients in enumerate((1, 4)):
         batch = seeds[WARMUP + k * requests : WARMUP + (k + 1) * requests]
+        cpu_before_s = services_cpu_s(services_pid) if services_pid else 0.0
+        client_before_s = time.process_time()
         latencies, wall_s = asyncio.run(_run(nova_url, batch, clients))
         rows += _figures(latencies, wall_s, clients, clip_s)
         throughput[clients] = len(latencies) / wall_s
+        if services_pid:
+            cpu_s = services_cpu_s(services_pid) - cpu_before_s
+            client_s = time.process_time() - client_before_s
+            rows += _cpu_figures(clients, len(latencies), wall_s, cpu_s, client_s)
     rows.append(
         Figure(
             "animate_throughput_4c_over_1c",
@@ -132,6 +166,20 @@ def latency_figures(nova_url: str, requests: int) -> list[Row]:
         )
     )
     return rows
+
+
+def _cpu_figures(
+    clients: int, requests: int, wall_s: float, services_s: float, client_s: float
+) -> list[Row]:
+    key = f"animate_{clients}c"
+    return [
+        Figure(f"{key}_services_cpu_ms", "  CPU per request, both services (all processes)",
+               1000.0 * services_s / requests, "ms"),
+        Figure(f"{key}_client_cpu_ms", "  CPU per request, the load generator",
+               1000.0 * client_s / requests, "ms"),
+        Figure(f"{key}_cores_busy", "  cores kept busy (services + load generator CPU / wall)",
+               (services_s + client_s) / wall_s, ""),
+    ]  # fmt: skip
 
 
 def _figures(latencies: Sequence[float], wall_s: float, clients: int, clip_s: float) -> list[Row]:
