@@ -152,6 +152,26 @@ def stroke_lag_scale(tension_scale: float) -> float:
     return float(1.0 / np.sqrt(tension_scale))
 
 
+STROKE_LEAD_FIT: Final = {Tension.LOW: 1.0, Tension.MEDIUM: 1.0, Tension.HIGH: 0.75}
+"""A stroke's stroke-end lead, per lexicon tension level, over its PD lag at that tension
+(`stroke_lag_scale`), measured on NOVA's scripts for the evaluation texts, both speakers
+(`gesture_tools.sim.effects_report`'s detector; default character and tension): median / p90
+ms from the script of the level's stroke ends at factors of their own lag. High (41 ends):
+×1 (1/√1.8 of the working tension's lag) 49 / 114, ×0.75 34 / 108, ×0.6 21 / 111 (all
+stroke ends' p90 115, 114, 114 ms; on the build before the turns were held ×0.45 gave
+37 / 157, ×0.3 50 / 125); 0.75, whose median offset from the kinematic clip's ends is -3 ms.
+Low (25 ends): ×0.75 69 / 300, ×1 48 / 148, ×1.33 54 / 149: their own lag. (Before the
+turns of `animator.sim.lead_warp` were held no lead fitted the low strokes: ×0.6 to ×2 gave
+medians of 50 to 96 ms against 77 ms at ×1, p90s of 192 to 243 ms.)"""
+
+
+def stroke_lead_scale(level: Tension, tension_scale: float) -> float:
+    """How far a stroke at lexicon tension `level` (`tension_scale` times the working tension)
+    leads its stroke ends, over the working tension's lead: its PD lag's scale times the
+    measured `STROKE_LEAD_FIT`."""
+    return stroke_lag_scale(tension_scale) * STROKE_LEAD_FIT[level]
+
+
 def targets_from_tracks(
     tracks: MotionTracks,
     gains: GainTable,
@@ -170,7 +190,8 @@ def targets_from_tracks(
     relaxation are taken at its warped instants (`animator.sim.lead_warp`, leads at stops
     and rests in proportion, `STOP_LEAD_GAIN`, `REST_LEAD_GAIN`; every stroke end of a
     stroke with after-strokes is an anchor, and stroke ends are led by the PD lag at the
-    stroke's own tension, `stroke_lag_scale`); the root is not led.
+    stroke's own tension, `stroke_lag_scale`, times the measured `STROKE_LEAD_FIT`); the root
+    is not led.
     """
     sample_hz = TRACK_SAMPLE_HZ
     desired = tracks.desired_angles(sample_hz)
@@ -221,7 +242,9 @@ def targets_from_tracks(
                         t.end_s,
                         t.dof_indices,
                         t.inner_stroke_ends_s,
-                        stroke_lag_scale(gains.spec.tension_scale[TENSION_NAMES[t.tension]]),
+                        stroke_lead_scale(
+                            t.tension, gains.spec.tension_scale[TENSION_NAMES[t.tension]]
+                        ),
                     )
                     for t in tracks.tension_spans
                 ],
