@@ -4,13 +4,16 @@ worker's counts can be cleared; a gate bounds the service, not each worker."""
 from __future__ import annotations
 
 import os
+import time
 from collections.abc import Iterator
+from pathlib import Path
 
 import pytest
 
 from service_common import service_wide
 from service_common.admission import RequestGate
 from service_common.errors import ServiceUnavailableError
+from service_common.serve import WorkerSupervisor, bind_listener
 from service_common.service_wide import SharedCounts
 
 
@@ -62,3 +65,19 @@ def test_outside_the_supervisor_a_gate_counts_this_process_alone() -> None:
     with gate.admitted(), pytest.raises(ServiceUnavailableError), gate.admitted():
         pass
     assert gate.in_flight == 0
+
+
+def test_the_supervisor_forgets_what_a_dead_worker_held(tmp_path: Path) -> None:
+    listener = bind_listener("127.0.0.1", 0)
+    supervisor = WorkerSupervisor("unused:factory", listener, 2, tmp_path)
+    pid = os.fork()
+    if pid == 0:  # stands in for worker 1, which dies at once
+        os._exit(1)
+    supervisor.slots[1].pid = pid
+    supervisor.counts.add(0, 0, 2)  # worker 0 holds two requests
+    supervisor.counts.add(1, 0, 3)  # worker 1 held three when it died
+    os.waitid(os.P_PID, pid, os.WEXITED | os.WNOWAIT)  # dead, not yet reaped
+    supervisor.step(time.monotonic())
+    listener.close()
+    assert supervisor.slots[1].pid is None  # noticed, restart pending after its backoff
+    assert supervisor.counts.total(0) == 2
