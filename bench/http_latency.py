@@ -5,22 +5,24 @@ sent as TaggedSpeech so the clip length is known), speaker `jl`, `selection="sam
 kinematic `.glb` at 30 fps, a different seed per request; the seeds are ones whose script the
 animator can realize (`animatable_seeds`). After `WARMUP` requests, `requests` more are sent by
 one client in turn, then `requests` more by four concurrent clients. Latency is per request
-(client side, connection kept alive); the real-time factor is clip seconds over wall seconds:
-per request at the median latency, and for the four clients together over the whole run
-(throughput).
+(client side, connection kept alive, `gesture_tools.bench_support.raw_http`); the real-time
+factor is clip seconds over wall seconds: per request at the median latency, and for the four
+clients together over the whole run (throughput).
 """
 
 from __future__ import annotations
 
 import asyncio
+import os
 import time
 from collections.abc import Sequence
+from pathlib import Path
 from typing import Any
 
-import httpx
 import numpy as np
 
 from bench.figures import Figure, Row
+from gesture_tools.bench_support.raw_http import RawConnection, post_request_bytes
 
 UTTERANCE = (
     "Good evening. Tonight we look at three small ideas that changed the way people travel. "
@@ -31,6 +33,7 @@ WARMUP = 2
 TIMEOUT_S = 300.0
 THROUGHPUT_SCALING_TARGET = 1.7
 """Four clients get at least this many times the requests per second of one, on 2 cores."""
+_CLOCK_TICKS = os.sysconf("SC_CLK_TCK")
 
 
 SPEAKER = "jl"
@@ -71,41 +74,71 @@ def animatable_seeds(count: int) -> list[int]:
     return seeds
 
 
-async def _one(client: httpx.AsyncClient, body: dict[str, Any]) -> float:
+async def _one(connection: RawConnection, request: bytes) -> float:
     start = time.perf_counter()
-    response = await client.post("/v1/animate", json=body)
-    while response.status_code == 503 and "retry-after" in response.headers:
+    response = await connection.send(request)
+    while response.status == 503 and "retry-after" in response.headers:
         # Busy (admission control): a polite client comes back as told; it counts as latency.
         await asyncio.sleep(float(response.headers["retry-after"]))
-        response = await client.post("/v1/animate", json=body)
+        response = await connection.send(request)
     elapsed = time.perf_counter() - start
-    if response.status_code != 200:
-        raise RuntimeError(
-            f"POST /v1/animate answered {response.status_code}: {response.text[:400]}"
-        )
+    if response.status != 200:
+        raise RuntimeError(f"POST /v1/animate answered {response.status}: {response.body[:400]!r}")
     return elapsed
 
 
 async def _run(nova_url: str, seeds: Sequence[int], clients: int) -> tuple[list[float], float]:
-    """Latencies (s) of one request per seed from `clients` concurrent clients, and wall time."""
-    bodies = [request_body(seed) for seed in seeds]
-    queue: asyncio.Queue[dict[str, Any]] = asyncio.Queue()
-    for body in bodies:
-        queue.put_nowait(body)
+    """Latencies (s) of one request per seed from `clients` concurrent clients, and wall time.
+
+    Each client is one keep-alive connection of `gesture_tools.bench_support.raw_http` (the
+    request bytes built before the clock starts): an httpx client spent about 10 ms of CPU per
+    request of these, on the cores the services share, four times at once with four clients."""
+    host, _, port = nova_url.removeprefix("http://").rpartition(":")
+    queue: asyncio.Queue[bytes] = asyncio.Queue()
+    for seed in seeds:
+        queue.put_nowait(post_request_bytes(host, int(port), "/v1/animate", request_body(seed)))
     latencies: list[float] = []
 
     async def worker() -> None:
-        async with httpx.AsyncClient(base_url=nova_url, timeout=TIMEOUT_S, trust_env=False) as c:
+        connection = RawConnection(host, int(port))
+        try:
             while not queue.empty():
-                latencies.append(await _one(c, queue.get_nowait()))
+                latencies.append(await _one(connection, queue.get_nowait()))
+        finally:
+            await connection.close()
 
     start = time.perf_counter()
     await asyncio.gather(*(worker() for _ in range(clients)))
     return latencies, time.perf_counter() - start
 
 
-def latency_figures(nova_url: str, requests: int) -> list[Row]:
-    """The figures of the module docstring; `requests` per client setting."""
+def services_cpu_s(root_pid: int) -> float:
+    """CPU seconds (user + system) used so far by the live descendants of `root_pid` (Linux
+    `/proc`): the launcher's services and their worker processes."""
+    children: dict[int, list[int]] = {}
+    cpu_s: dict[int, float] = {}
+    for entry in Path("/proc").iterdir():
+        if not entry.name.isdigit():
+            continue
+        try:
+            fields = (entry / "stat").read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue  # ended meanwhile
+        pid = int(entry.name)
+        children.setdefault(int(fields[1]), []).append(pid)
+        cpu_s[pid] = (int(fields[11]) + int(fields[12])) / _CLOCK_TICKS
+    total, stack = 0.0, list(children.get(root_pid, []))
+    while stack:
+        pid = stack.pop()
+        total += cpu_s.get(pid, 0.0)
+        stack += children.get(pid, [])
+    return total
+
+
+def latency_figures(nova_url: str, requests: int, services_pid: int | None = None) -> list[Row]:
+    """The figures of the module docstring; `requests` per client setting. With `services_pid`
+    (the launcher's), also the services' CPU per request and the cores they kept busy: what the
+    four-client ratio can reach on the machine's cores whatever else runs on it."""
     clip_s = request_body(0)["speech"]["words"][-1]["end"]
     seeds = animatable_seeds(WARMUP + 2 * requests)
     asyncio.run(_run(nova_url, seeds[:WARMUP], 1))
@@ -113,9 +146,15 @@ def latency_figures(nova_url: str, requests: int) -> list[Row]:
     throughput: dict[int, float] = {}
     for k, clients in enumerate((1, 4)):
         batch = seeds[WARMUP + k * requests : WARMUP + (k + 1) * requests]
+        cpu_before_s = services_cpu_s(services_pid) if services_pid else 0.0
+        client_before_s = time.process_time()
         latencies, wall_s = asyncio.run(_run(nova_url, batch, clients))
         rows += _figures(latencies, wall_s, clients, clip_s)
         throughput[clients] = len(latencies) / wall_s
+        if services_pid:
+            cpu_s = services_cpu_s(services_pid) - cpu_before_s
+            client_s = time.process_time() - client_before_s
+            rows += _cpu_figures(clients, len(latencies), wall_s, cpu_s, client_s)
     rows.append(
         Figure(
             "animate_throughput_4c_over_1c",
@@ -127,6 +166,20 @@ def latency_figures(nova_url: str, requests: int) -> list[Row]:
         )
     )
     return rows
+
+
+def _cpu_figures(
+    clients: int, requests: int, wall_s: float, services_s: float, client_s: float
+) -> list[Row]:
+    key = f"animate_{clients}c"
+    return [
+        Figure(f"{key}_services_cpu_ms", "  CPU per request, both services (all processes)",
+               1000.0 * services_s / requests, "ms"),
+        Figure(f"{key}_client_cpu_ms", "  CPU per request, the load generator",
+               1000.0 * client_s / requests, "ms"),
+        Figure(f"{key}_cores_busy", "  cores kept busy (services + load generator CPU / wall)",
+               (services_s + client_s) / wall_s, ""),
+    ]  # fmt: skip
 
 
 def _figures(latencies: Sequence[float], wall_s: float, clients: int, clip_s: float) -> list[Row]:
