@@ -58,7 +58,10 @@ READY_TIMEOUT_S = 180.0
 JOB_TIMEOUT_S = 1800.0
 
 
-async def _post_until_accepted(client: httpx.AsyncClient, body: dict[str, Any]) -> None:
+async def _post_until_accepted(client: httpx.AsyncClient, body: dict[str, Any]) -> float:
+    """Post `body` until it is accepted (coming back after a 503's Retry-After); the latency
+    (s), the waits included."""
+    started = time.perf_counter()
     response = await client.post("/v1/animate", json=body)
     while response.status_code == 503 and "retry-after" in response.headers:
         await asyncio.sleep(float(response.headers["retry-after"]))
@@ -67,25 +70,28 @@ async def _post_until_accepted(client: httpx.AsyncClient, body: dict[str, Any]) 
         raise RuntimeError(
             f"POST /v1/animate answered {response.status_code}: {response.text[:400]}"
         )
+    return time.perf_counter() - started
 
 
-async def _run(nova_url: str, seeds: Sequence[int], clients: int) -> tuple[None, float]:
-    """`clients` direct clients post one request per seed; (None, wall s). httpx clients, as the
-    batch workers are (`nova.jobs.execute`): the job figures compare like with like, so the
-    direct side pays the same client cost as the workers (`bench.http_latency` measures the
-    services with the cheaper `gesture_tools.bench_support.raw_http` instead)."""
+async def _run(nova_url: str, seeds: Sequence[int], clients: int) -> tuple[list[float], float]:
+    """`clients` direct clients post one request per seed; (latencies s, wall s). httpx
+    clients, as the batch workers are (`nova.jobs.execute`): the job figures compare like with
+    like, so the direct side pays the same client cost as the workers (`bench.http_latency`
+    measures the services with the cheaper `gesture_tools.bench_support.raw_http` instead)."""
     queue: asyncio.Queue[dict[str, Any]] = asyncio.Queue()
     for seed in seeds:
         queue.put_nowait(request_body(seed))
 
+    latencies: list[float] = []
+
     async def worker() -> None:
         async with httpx.AsyncClient(base_url=nova_url, timeout=TIMEOUT_S, trust_env=False) as c:
             while not queue.empty():
-                await _post_until_accepted(c, queue.get_nowait())
+                latencies.append(await _post_until_accepted(c, queue.get_nowait()))
 
     start = time.perf_counter()
     await asyncio.gather(*(worker() for _ in range(clients)))
-    return None, time.perf_counter() - start
+    return latencies, time.perf_counter() - start
 
 
 def _free_port() -> int:
