@@ -13,15 +13,14 @@ clients together over the whole run (throughput).
 from __future__ import annotations
 
 import asyncio
-import os
 import time
 from collections.abc import Sequence
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from bench.figures import Figure, Row
+from bench.process_cpu import tree_cpu_s
 from gesture_tools.bench_support.raw_http import RawConnection, post_request_bytes
 
 UTTERANCE = (
@@ -33,7 +32,6 @@ WARMUP = 2
 TIMEOUT_S = 300.0
 THROUGHPUT_SCALING_TARGET = 1.7
 """Four clients get at least this many times the requests per second of one, on 2 cores."""
-_CLOCK_TICKS = os.sysconf("SC_CLK_TCK")
 
 
 SPEAKER = "jl"
@@ -113,26 +111,9 @@ async def _run(nova_url: str, seeds: Sequence[int], clients: int) -> tuple[list[
 
 
 def services_cpu_s(root_pid: int) -> float:
-    """CPU seconds (user + system) used so far by the live descendants of `root_pid` (Linux
-    `/proc`): the launcher's services and their worker processes."""
-    children: dict[int, list[int]] = {}
-    cpu_s: dict[int, float] = {}
-    for entry in Path("/proc").iterdir():
-        if not entry.name.isdigit():
-            continue
-        try:
-            fields = (entry / "stat").read_text().rsplit(")", 1)[1].split()
-        except OSError:
-            continue  # ended meanwhile
-        pid = int(entry.name)
-        children.setdefault(int(fields[1]), []).append(pid)
-        cpu_s[pid] = (int(fields[11]) + int(fields[12])) / _CLOCK_TICKS
-    total, stack = 0.0, list(children.get(root_pid, []))
-    while stack:
-        pid = stack.pop()
-        total += cpu_s.get(pid, 0.0)
-        stack += children.get(pid, [])
-    return total
+    """CPU seconds (user + system) used so far by `root_pid` (the launcher) and its
+    descendants, the services' worker processes (`bench.process_cpu.tree_cpu_s`)."""
+    return tree_cpu_s({"services": root_pid})["services"]
 
 
 def latency_figures(nova_url: str, requests: int, services_pid: int | None = None) -> list[Row]:
