@@ -41,6 +41,7 @@ REPO_ROOT = Path(__file__).resolve().parents[2]
 FACTORIES = {"NOVA": "nova.api.app:create_app", "Animator": "animator.api.app:create_app"}
 WORKERS = 2
 HEADER_TIMEOUT_S = 2.0
+KEEP_ALIVE_S = 60.0
 RESTART_WITHIN_S = 10.0
 SPEECH = {
     "format": "markup",
@@ -91,6 +92,12 @@ def stack(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Stack]:
         "NOVA_WORKERS": str(WORKERS),
         "ANIMATOR_WORKERS": str(WORKERS),
         "NOVA_HEADER_TIMEOUT_S": str(HEADER_TIMEOUT_S),
+        # Idle keep-alive connections outlive every load here (the default 5 s is shorter than
+        # the 64-client run): a connection the server closes for idleness just as the client
+        # reuses it is HTTP's keep-alive race, not a fault, and httpx does not retry it (one
+        # clean-clone run failed with httpx.ReadError 4.5 s into the 64-client load). With it
+        # out of the way, any connection error in these tests is the server's.
+        "NOVA_KEEP_ALIVE_S": str(KEEP_ALIVE_S),
         "NOVA_ANIMATOR_PROBE_INTERVAL_S": "0.5",
         # Render threads at normal priority: on a machine shared with other work, niced
         # renders (the default) can wait tens of seconds for a core.
