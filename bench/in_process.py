@@ -1,7 +1,9 @@
 """The in-process figures, each measured with the process pinned to one core.
 
 * planning: `gesture_tools.bench_support.planning.bench_generation` (a 58 s, ~150-word speech,
-  shipped `jl` profile; the time after speech analysis), median and p95;
+  shipped `jl` profile; the time after speech analysis), median and p95, with what is loaded
+  frozen out of the garbage collector's way after the warm-up as a NOVA worker does
+  (`service_common.gc_freeze`);
 * kinematic: `realize_kinematic` + `encode_glb` of a 58 s script at 30 fps (that speech
   planned by NOVA, see `_bench_script`), timed together as one measurement (what
   `POST /v1/clips` computes for a kinematic .glb); and the same with and without the face
@@ -12,6 +14,7 @@
 
 from __future__ import annotations
 
+import gc
 import os
 import statistics
 import time
@@ -33,8 +36,15 @@ KINEMATIC_CHARACTER = "jl"
 
 def planning_figures(repeats: int) -> list[Row]:
     from gesture_tools.bench_support.planning import bench_generation
+    from service_common.gc_freeze import freeze_loaded_data
 
-    result = bench_generation(repeats)
+    # As in a NOVA worker (`service_common.worker`): what is loaded is frozen out of the
+    # collector's way before the timed runs; unfrozen after, so that the figures measured
+    # later in this process are as before.
+    try:
+        result = bench_generation(repeats, after_warm_up=freeze_loaded_data)
+    finally:
+        gc.unfreeze()
     words, duration_s = int(result["words"]), result["duration_s"]
     label = f"planning {duration_s:.0f} s, {words}-word speech"
     return [

@@ -10,8 +10,10 @@ default the core count). Without `--settings` the app is built once here to read
 This process is the workers' supervisor. It binds the socket, imports the factory's modules
 once and calls the factory module's `preload()` if it has one (so a worker starts in a fraction
 of a second and serves its first request at full speed: it is forked from this warm process, as
-gunicorn's `--preload` does, and only builds the app), forks `settings.workers` workers
-(`service_common.worker.serve_forever`) that all accept on the socket, and restarts a worker
+gunicorn's `--preload` does, and only builds the app), freezes what is alive then into the
+garbage collector's permanent generation (`service_common.gc_freeze`; `settings.gc_freeze`),
+forks `settings.workers` workers (`service_common.worker.serve_forever`) that all accept on
+the socket, and restarts a worker
 that dies (`RestartBackoff`), while the others go on serving. The workers count their admitted
 requests in shared memory it maps before the fork (`service_common.service_wide`), so the
 limits hold for the service, and it zeroes a dead worker's counts. Each worker dies with it (Linux
@@ -44,6 +46,7 @@ from types import FrameType
 from uvicorn.importer import import_from_string
 
 from service_common import service_wide
+from service_common.gc_freeze import freeze_loaded_data
 from service_common.listen_backlog import LISTEN_BACKLOG
 from service_common.logging import configure_logging
 from service_common.restart_backoff import RestartBackoff
@@ -255,6 +258,8 @@ def _main(argv: Sequence[str] | None) -> int:
         preloading = False
         if stop.is_set():
             return 0
+        if settings.gc_freeze:  # before the fork: the workers' collections leave it alone
+            logger.info("Froze %d objects after the preload", freeze_loaded_data())
         for slot in supervisor.slots:
             supervisor.start(slot)
         while not stop.wait(POLL_INTERVAL_S):

@@ -59,6 +59,13 @@ class ServiceSettings(BaseSettings):
         description="Worker processes serving the port (`service_common.serve`); default the "
         "number of cores this process may use.",
     )
+    gc_freeze: bool = Field(
+        default=True,
+        description="Freeze what the service loaded at startup into the garbage collector's "
+        "permanent generation (`service_common.gc_freeze`), so that full collections, which "
+        "a request's objects trigger every few requests, do not traverse it; false: CPython's "
+        "default.",
+    )
     max_in_flight: int = Field(
         default=64,
         ge=1,

@@ -3,7 +3,8 @@
 Forked by `service_common.serve`, which owns the listening socket; every worker accepts on the
 same socket, so the kernel spreads connections over them (`python -m service_common.worker
 FACTORY --fd FD` runs one on an inherited descriptor). The worker builds the app (`FACTORY`,
-`module:function`), then serves it with uvicorn:
+`module:function`), freezes what is alive then (`service_common.gc_freeze`, unless
+`settings.gc_freeze` is off), then serves it with uvicorn:
 no access log (`service_common.access_log` writes those lines), keep-alive `keep_alive_s`, the
 header timeout `header_timeout_s` (`service_common.http_protocol`), a graceful stop of 5 s on
 SIGTERM, one connection accepted per wake-up (`ACCEPTS_PER_WAKEUP`), so the workers share them.
@@ -22,6 +23,7 @@ import uvicorn
 from fastapi import FastAPI
 from uvicorn.importer import import_from_string
 
+from service_common.gc_freeze import freeze_loaded_data
 from service_common.http_protocol import with_header_timeout
 from service_common.listen_backlog import LISTEN_BACKLOG
 from service_common.settings import ServiceSettings
@@ -74,6 +76,8 @@ def uvicorn_config(app: FastAPI, settings: ServiceSettings) -> uvicorn.Config:
 def serve_forever(factory: str, listener: socket.socket) -> int:
     """Build the app and serve it on `listener` until SIGTERM; the exit code."""
     app, settings = build(factory)
+    if settings.gc_freeze:
+        freeze_loaded_data()  # the app and what the supervisor preloaded
     balanced = _OneAcceptAtATime(listener.family, listener.type, fileno=os.dup(listener.fileno()))
     uvicorn.Server(uvicorn_config(app, settings)).run(sockets=[balanced])
     return 0

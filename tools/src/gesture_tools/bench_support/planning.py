@@ -18,7 +18,7 @@ from __future__ import annotations
 import statistics
 import sys
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 from gesture_schemas.profile import GestureProfile
 from gesture_tools.synthetic.speech import bench_speech
@@ -53,8 +53,13 @@ class _Precomputed:
         return self._analysis
 
 
-def bench_generation(repeats: int = 50) -> dict[str, float]:
+def bench_generation(
+    repeats: int = 50, *, after_warm_up: Callable[[], object] | None = None
+) -> dict[str, float]:
     """Median and 95th percentile in ms of planning the benchmark speech, over `repeats`.
+
+    `after_warm_up` runs once after the warm-up, before the timed runs: `make bench` passes
+    `service_common.gc_freeze.freeze_loaded_data`, what a NOVA worker calls once it has loaded.
 
     Keys: median_ms, p95_ms (planning after analysis, default options: with the face),
     analysis_median_ms, words, duration_s, gestures (of the last run); no_face_median_ms,
@@ -74,6 +79,8 @@ def bench_generation(repeats: int = 50) -> dict[str, float]:
     phonemized = with_phonemes(speech)
     for options in (no_face, GenerationOptions()):  # warm caches (data files, imports)
         generate_script(speech, profile, fixed, seed=0, options=options)
+    if after_warm_up is not None:
+        after_warm_up()
     planning_ms: list[float] = []
     no_face_ms: list[float] = []
     given_ms: list[float] = []
