@@ -11,7 +11,8 @@ Run from the repository root (the texts are in `tests/data/evaluation`). Options
     --json PATH         also write the figures as JSON
     --tag-lexemes MODE  'pooled' (default) or 'paper' P(l|s) for the main run
     --theta-unit SRC    'fitted' (default: per speaker, on the build part) or 'paper' (1.5 s)
-    --hands MODE        'paper' (default: §5.2.2's mixture) or 'bayes' handedness for the main run
+    --hands MODE        'keep' (default: §5.2.2's mixture with the speaker's hand keeping),
+                        'paper' (§5.2.2's mixture alone) or 'bayes' handedness for the main run
     --rest-poses RULE   'matched_time' (default: thresholds at the corpus's shares of rest
                         time), 'matched' (shares of units) or 'paper' (§5.2.4's thresholds)
                         for the main run
@@ -75,7 +76,7 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("--no-second-set", action="store_true")
     parser.add_argument("--tag-lexemes", choices=("pooled", "paper"), default="pooled")
     parser.add_argument("--theta-unit", choices=("fitted", "paper"), default="fitted")
-    parser.add_argument("--hands", choices=("paper", "bayes"), default="paper")
+    parser.add_argument("--hands", choices=("keep", "paper", "bayes"), default="keep")
     parser.add_argument(
         "--rest-poses", choices=("matched_time", "matched", "paper"), default="matched_time"
     )

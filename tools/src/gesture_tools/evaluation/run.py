@@ -55,7 +55,7 @@ from nova.planner.options import GenerationOptions
 from nova.speech import SpeechAnalyzer
 
 MODES = ("kinematic", "dynamic")
-Hands = Literal["paper", "bayes"]
+Hands = Literal["paper", "bayes", "keep"]
 """Handedness combination (`GenerationOptions.handedness_combination`)."""
 RestPoses = Literal["paper", "matched", "matched_time"]
 """Rest-pose rule (`GenerationOptions.rest_poses`)."""
@@ -85,8 +85,9 @@ class EvaluationConfig:
     """The planner's tag-lexeme estimate of the main run (`nova.planner.tag_lexemes`)."""
     theta_unit_source: Literal["fitted", "paper"] = "fitted"
     """θ_unit of the main run: fitted per speaker on the build part, or the paper's 1.5 s."""
-    handedness_combination: Hands = "paper"
-    """Handedness of the main run: §5.2.2's mixture, or "bayes" (`nova.planner.handedness`)."""
+    handedness_combination: Hands = "keep"
+    """Handedness of the main run: §5.2.2's mixture with the speaker's share of kept hands
+    ("keep"), the mixture alone ("paper"), or "bayes" (`nova.planner.handedness`)."""
     rest_poses: RestPoses = "matched_time"
     """Rest poses of the main run: matched to the corpus's shares of rest time
     ("matched_time"), of units ("matched"), or §5.2.4's "paper" rule."""
@@ -137,10 +138,12 @@ VARIANTS: tuple[
     ("+ fitted θ_unit", "pooled", "fitted", "paper", "paper"),
     ("+ matched rest poses", "pooled", "fitted", "paper", "matched"),
     ("+ rest poses by time", "pooled", "fitted", "paper", "matched_time"),
-    ("+ hands as evidence", "pooled", "fitted", "bayes", "matched_time"),
+    ("+ hands kept", "pooled", "fitted", "keep", "matched_time"),
+    ("hands as evidence instead", "pooled", "fitted", "bayes", "matched_time"),
 )
 """The style changes, each added to the one before (before/after rows of the report); the
-last one is measured beside the main run, not in it."""
+last one replaces the one before it (handedness as evidence instead of kept hands) and is
+measured beside the main run, not in it."""
 
 
 @dataclass(frozen=True)

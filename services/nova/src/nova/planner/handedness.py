@@ -20,6 +20,23 @@ evidence about h_i instead of mixing them,
 `BAYES_FLOOR` so that no hand is ruled out by a missing count). The paper's mixture gives the
 bigram a weight of 0.3, so a speaker's habit of keeping the same hand(s) from one gesture to
 the next is diluted (the "hand kept" row of `make eval`'s held-out separation table).
+
+With `combination="keep"` (beyond the paper) the paper's mixture stays the factor, and the
+speaker's habit of keeping the hand(s) is restored on top of it: from h_{i-1} = a, gesture i
+keeps a with probability ρ · e_i(a), else it draws from the mixture row,
+
+    P(h_i = b | h_{i-1} = a, g_i) = ρ e_i(a) [b = a] + (1 − ρ e_i(a)) · P̄(b | a)
+    e_i(a) = min(1, P̂(a | g_i) / P̂(a))
+
+(e: how far the lexeme allows the hand, so an always-2H lexeme is not made one-handed by a
+one-handed predecessor). A step that copies its predecessor leaves any distribution of hands
+as it is, so the chain's mix of hands stays the mixture's (the side effect of "bayes" was a
+mix pulled away from P̂(h)). ρ ∈ [0, 1] is set from the profile alone, so that the expected
+share of kept transitions over the speaker's lexeme mix is the profile's own,
+Σ_a P̂(a) P̂(a | a) (Fig. 9's self-loops): the expected kept share is linear in ρ. Why: sampled
+under the paper's mixture, jl kept the hand(s) in 0.43 of the transitions against 0.84 in his
+held-out re-creations (0.39 against 0.61 for mr), and the animator holds a hand that a unit
+has raised until the unit's retraction, so each switch inside a unit shows both hands up.
 """
 
 from __future__ import annotations
@@ -39,7 +56,7 @@ HANDS: tuple[Handedness, ...] = (Handedness.LH, Handedness.RH, Handedness.BOTH)
 """State order of the handedness model."""
 
 FloatArray = npt.NDArray[np.float64]
-Combination = Literal["paper", "bayes"]
+Combination = Literal["paper", "bayes", "keep"]
 BAYES_FLOOR: Final = 1e-3
 """Smallest probability a table entry gets under `combination="bayes"` (ours)."""
 
@@ -54,7 +71,8 @@ class HandednessModel:
         p_start: (3,) P̂(h|^).
         p_bigram: (3, 3) P̂(h_i = column | h_{i-1} = row).
         weights: (lexeme, prior, bigram) weights (the paper's mixture only).
-        combination: "paper" (the weighted mixture) or "bayes" (module docstring).
+        combination: "paper" (the weighted mixture), "bayes" or "keep" (module docstring).
+        keep_rate: ρ of "keep" (module docstring; 0 otherwise).
     """
 
     p_given_lexeme: FloatArray
@@ -63,6 +81,7 @@ class HandednessModel:
     p_bigram: FloatArray
     weights: tuple[float, float, float]
     combination: Combination = "paper"
+    keep_rate: float = 0.0
 
     def factors(self) -> tuple[FloatArray, FloatArray]:
         """(first (3,), rest (n, 3, 3)): factor of h_0, and of h_i = column after h_{i-1} = row."""
@@ -73,10 +92,13 @@ class HandednessModel:
             rest = np.maximum(self.p_bigram, BAYES_FLOOR)[None, :, :] * evidence[:, None, :]
             # normalized per condition: a proper P(h_i | h_{i-1}, g_i)
             return first / first.sum(), rest / rest.sum(axis=2, keepdims=True)
-        w_lex, w_prior, w_bigram = self.weights
-        unary = w_lex * self.p_given_lexeme + w_prior * self.p_prior[None, :]
-        first = unary[0] + w_bigram * self.p_start
-        rest = unary[:, None, :] + w_bigram * self.p_bigram[None, :, :]
+        first, rest = _mixture(
+            self.p_given_lexeme, self.p_prior, self.p_start, self.p_bigram, self.weights
+        )
+        if self.combination == "keep":
+            rest = _with_keeping(
+                rest, _keep_evidence(self.p_given_lexeme, self.p_prior), self.keep_rate
+            )
         return first, rest
 
     def score(self, states: Sequence[int]) -> float:
@@ -86,6 +108,61 @@ class HandednessModel:
         for i in range(1, len(states)):
             total *= float(rest[i, states[i - 1], states[i]])
         return total
+
+
+def _mixture(
+    p_given_lexeme: FloatArray,
+    p_prior: FloatArray,
+    p_start: FloatArray,
+    p_bigram: FloatArray,
+    weights: tuple[float, float, float],
+) -> tuple[FloatArray, FloatArray]:
+    """§5.2.2's weighted mixture: (first (3,), rest (n, 3, 3)) for p_given_lexeme (n, 3)."""
+    w_lex, w_prior, w_bigram = weights
+    unary = w_lex * p_given_lexeme + w_prior * p_prior[None, :]
+    return unary[0] + w_bigram * p_start, unary[:, None, :] + w_bigram * p_bigram[None, :, :]
+
+
+def _keep_evidence(p_given_lexeme: FloatArray, p_prior: FloatArray) -> FloatArray:
+    """e_i(a) = min(1, P̂(a|g_i) / P̂(a)), (n, 3): how far gesture i's lexeme allows hand a."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = np.where(p_prior[None, :] > 0, p_given_lexeme / p_prior[None, :], 0.0)
+    return np.minimum(ratio, 1.0)
+
+
+def _with_keeping(rest: FloatArray, evidence: FloatArray, keep_rate: float) -> FloatArray:
+    """The "keep" rows (module docstring) from the mixture's rows rest (n, 3, 3), normalized
+    first, and e (n, 3)."""
+    totals = rest.sum(axis=2, keepdims=True)
+    rows = np.divide(rest, totals, out=np.zeros_like(rest), where=totals > 0)
+    keep = keep_rate * evidence  # (n, 3): per previous hand a
+    kept: FloatArray = keep[:, :, None] * np.eye(len(HANDS))[None, :, :]
+    out: FloatArray = kept + (1.0 - keep)[:, :, None] * rows
+    return out
+
+
+def keep_rate_of(profile: GestureProfile, weights: tuple[float, float, float]) -> float:
+    """ρ of `combination="keep"`: the expected kept share over the profile's lexeme mix, under
+    the rows of `_with_keeping` and with the previous hand drawn from P̂(h), equals the
+    profile's Σ_a P̂(a) P̂(a|a); clipped to [0, 1] (0 when the mixture keeps enough already)."""
+    prior = _row(profile.handedness)
+    bigram = np.array([_row(profile.handedness_bigram.get(h.value)) for h in HANDS])
+    target = float(prior @ np.diag(bigram))
+    mix = {lexeme: f for lexeme, f in profile.lexeme_frequency.items() if f > 0}
+    if not mix or prior.sum() <= 0:
+        return 0.0
+    lexeme_rows = np.array([_row(profile.handedness_given_lexeme.get(lx)) for lx in mix])
+    shares = np.array(list(mix.values()))
+    shares = shares / shares.sum()
+    _first, rest = _mixture(lexeme_rows, prior, prior, bigram, weights)
+    at_zero = _with_keeping(rest, _keep_evidence(lexeme_rows, prior), 0.0)
+    at_one = _with_keeping(rest, _keep_evidence(lexeme_rows, prior), 1.0)
+    # kept share as a function of ρ: base + ρ · slope (each row is linear in ρ)
+    base = float(shares @ (np.diagonal(at_zero, axis1=1, axis2=2) @ prior))
+    slope = float(shares @ (np.diagonal(at_one, axis1=1, axis2=2) @ prior)) - base
+    if slope <= 1e-12:
+        return 0.0
+    return float(np.clip((target - base) / slope, 0.0, 1.0))
 
 
 def _row(table: dict[str, float] | None) -> FloatArray:
@@ -114,6 +191,7 @@ def handedness_model(
         ),
         weights=weights,
         combination=combination,
+        keep_rate=keep_rate_of(profile, weights) if combination == "keep" else 0.0,
     )
 
 

@@ -70,14 +70,17 @@ class GenerationOptions(BaseModel):
         allow_inf_nan=False,
         description="§5.2.2: weight of P̂(h_i|h_{i-1}).",
     )
-    handedness_combination: Literal["paper", "bayes"] = Field(
+    handedness_combination: Literal["paper", "bayes", "keep"] = Field(
         default="paper",
         description=(
             "'paper': §5.2.2's weighted mixture of P̂(h|g), P̂(h) and P̂(h_i|h_{i-1}) (the three "
             "weights above). 'bayes' (beyond the paper): the two conditionals combined as "
             "evidence, P(h_i|h_{i-1}, g_i) ∝ P̂(h_i|h_{i-1}) P̂(h_i|g_i) / P̂(h_i), which keeps a "
-            "speaker's habit of staying with the same hand(s); the weights are not used "
-            "(nova.planner.handedness)."
+            "speaker's habit of staying with the same hand(s); the weights are not used. "
+            "'keep' (beyond the paper): the paper's mixture, and on top of it each gesture keeps "
+            "the previous hand(s) with a probability set so that the share of kept transitions "
+            "is the profile's own (Fig. 9's self-loops) while the mix of hands stays the "
+            "mixture's (nova.planner.handedness)."
         ),
     )
     lexemes: Literal["animated", "all"] = Field(
