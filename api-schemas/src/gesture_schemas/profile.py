@@ -116,11 +116,14 @@ class UnitFormationFit(ContractModel):
     theta_unit_s: DurationSeconds = Field(
         description="The fitted θ_unit in s: units closer than this merge (§5.2.3)."
     )
-    method: Literal["replan-unit-sizes"] = Field(
+    method: Literal["replan-unit-sizes", "replan-unit-sizes-and-rate"] = Field(
         default="replan-unit-sizes",
-        description="θ minimizing the total-variation distance between the g-unit sizes of the "
-        "corpus's own text re-planned with the profile and the corpus's annotated unit sizes "
-        "(Table I's buckets 1..6, >6), over a grid.",
+        description="'replan-unit-sizes': θ minimizing the total-variation distance between the "
+        "g-unit sizes of the corpus's own text re-planned with the profile and the corpus's "
+        "annotated unit sizes (Table I's buckets 1..6, >6), over a grid. "
+        "'replan-unit-sizes-and-rate': θ minimizing that distance plus |ln(re-planned units per "
+        "minute / the corpus's units per minute)|, so that the rhythm of units is the corpus's "
+        "too (the sizes alone do not constrain it).",
     )
     unit_size_tv: float = Field(
         ge=0, le=1, description="That distance at the fitted θ (0 = the corpus's distribution)."
@@ -133,6 +136,17 @@ class UnitFormationFit(ContractModel):
     selection: Literal["map", "sample"] = Field(description="Selection mode of the re-planning.")
     tag_lexemes: Literal["paper", "pooled"] = Field(
         default="paper", description="Tag-lexeme estimate of the re-planning."
+    )
+    units_per_min: float | None = Field(
+        default=None,
+        ge=0,
+        description="G-units per minute of the re-planned text at the fitted θ (None: not "
+        "recorded).",
+    )
+    target_units_per_min: float | None = Field(
+        default=None,
+        ge=0,
+        description="The corpus's annotated g-units per minute ('replan-unit-sizes-and-rate').",
     )
 
 

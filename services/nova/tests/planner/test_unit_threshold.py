@@ -89,3 +89,37 @@ def test_the_fitted_theta_is_used_unless_the_paper_is_asked_for(profile, analyze
     # the field is additive: a profile without it serializes without it
     assert "unit_formation" not in profile.model_dump_json()
     assert "unit_formation" in fitted.model_dump_json()
+
+
+def test_the_rate_fit_matches_the_corpus_rhythm_that_the_sizes_leave_open(
+    profile, analyzer
+) -> None:
+    """A 'corpus' whose units came from θ* = 3.5 s but whose sizes alone point elsewhere (all
+    singletons, which only θ = 0 comes near): fitted to the sizes, θ gives far more units a
+    minute than the corpus; fitted to sizes and rate, its units a minute are the corpus's."""
+    options = GenerationOptions(selection="map", rotations=False, face="none")
+    speech = varied_speech()
+    planted = plan(
+        speech, profile, analyzer, seed=0, options=options.model_copy(update={"theta_unit_s": 3.5})
+    )
+    rate = len(planted.units) / (speech.duration / 60.0)
+    grid = tuple(0.25 * k for k in range(0, 21))
+    sizes_only = fit_theta_unit(
+        [speech], profile, analyzer, {1: 10}, options=options, grid_s=grid, seeds=1
+    )
+    with_rate = fit_theta_unit(
+        [speech],
+        profile,
+        analyzer,
+        {1: 10},
+        options=options,
+        grid_s=grid,
+        seeds=1,
+        target_units_per_min=rate,
+    )
+    assert sizes_only.method == "replan-unit-sizes"
+    assert with_rate.method == "replan-unit-sizes-and-rate"
+    assert with_rate.target_units_per_min == rate
+    assert sizes_only.units_per_min is not None and with_rate.units_per_min is not None
+    assert sizes_only.units_per_min > 1.5 * rate
+    assert abs(with_rate.units_per_min / rate - 1.0) < 0.1

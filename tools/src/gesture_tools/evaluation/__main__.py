@@ -11,6 +11,8 @@ Run from the repository root (the texts are in `tests/data/evaluation`). Options
     --json PATH         also write the figures as JSON
     --tag-lexemes MODE  'pooled' (default) or 'paper' P(l|s) for the main run
     --theta-unit SRC    'fitted' (default: per speaker, on the build part) or 'paper' (1.5 s)
+    --theta-fit WHAT    'sizes' (default: θ fitted to the build part's unit sizes) or
+                        'sizes_and_rate' (to its unit sizes and units per minute)
     --hands MODE        'keep' (default: §5.2.2's mixture with the speaker's hand keeping),
                         'paper' (§5.2.2's mixture alone) or 'bayes' handedness for the main run
     --rest-poses RULE   'matched_time' (default: thresholds at the corpus's shares of rest
@@ -76,6 +78,7 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("--no-second-set", action="store_true")
     parser.add_argument("--tag-lexemes", choices=("pooled", "paper"), default="pooled")
     parser.add_argument("--theta-unit", choices=("fitted", "paper"), default="fitted")
+    parser.add_argument("--theta-fit", choices=("sizes", "sizes_and_rate"), default="sizes")
     parser.add_argument("--hands", choices=("keep", "paper", "bayes"), default="keep")
     parser.add_argument(
         "--rest-poses", choices=("matched_time", "matched", "paper"), default="matched_time"
@@ -119,6 +122,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             animator_url=args.animator_url,
             tag_lexemes=args.tag_lexemes,
             theta_unit_source=args.theta_unit,
+            theta_fit=args.theta_fit,
             handedness_combination=args.hands,
             rest_poses=args.rest_poses,
             second_speech_dir=None if args.no_second_set else args.second_speech_dir,

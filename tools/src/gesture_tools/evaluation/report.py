@@ -160,6 +160,15 @@ def _study_rows(result: EvaluationResult) -> list[str]:
                 f"its re-planned text vs its annotation: TV {fit.unit_size_tv:.2f}; at the "
                 f"paper's {s.profile.theta_unit:.1f} s: {fit.paper_unit_size_tv:.2f})"
             )
+            if fit.units_per_min is not None:
+                target = (
+                    f" (objective: sizes and rate, the part's {fit.target_units_per_min:.1f})"
+                    if fit.target_units_per_min is not None
+                    else " (objective: sizes)"
+                )
+                lines.append(
+                    f"      units a minute of its re-planned text: {fit.units_per_min:.1f}{target}"
+                )
     lines += _balance_rows(result)
     lines += [
         "",

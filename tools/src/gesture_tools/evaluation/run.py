@@ -44,7 +44,13 @@ from gesture_tools.evaluation.recognizability import (
 )
 from gesture_tools.evaluation.split_balance import SplitBalance, chance_balance, split_balance
 from gesture_tools.evaluation.stroke_timing import StrokeTimingErrors, stroke_end_errors
-from gesture_tools.evaluation.study import SpeakerSplit, StudyFigures, script_study, split_speakers
+from gesture_tools.evaluation.study import (
+    SpeakerSplit,
+    StudyFigures,
+    ThetaFit,
+    script_study,
+    split_speakers,
+)
 from gesture_tools.evaluation.style_model import ScriptFeatures, StyleModel
 from gesture_tools.evaluation.texts import EvaluationText, load_texts
 from gesture_tools.evaluation.timing_summary import TimingSummary, summarize
@@ -85,6 +91,9 @@ class EvaluationConfig:
     """The planner's tag-lexeme estimate of the main run (`nova.planner.tag_lexemes`)."""
     theta_unit_source: Literal["fitted", "paper"] = "fitted"
     """θ_unit of the main run: fitted per speaker on the build part, or the paper's 1.5 s."""
+    theta_fit: ThetaFit = "sizes"
+    """What the fitted θ_unit matches on the build part: its unit sizes, or its unit sizes and
+    units per minute (`nova.planner.unit_threshold`)."""
     handedness_combination: Hands = "keep"
     """Handedness of the main run: §5.2.2's mixture with the speaker's share of kept hands
     ("keep"), the mixture alone ("paper"), or "bayes" (`nova.planner.handedness`)."""
@@ -376,7 +385,13 @@ def run(
         config.handedness_combination,
         config.rest_poses,
     )
-    splits = split_speakers(config.speakers, analyzer, fit_options=main_options, rule=config.split)
+    splits = split_speakers(
+        config.speakers,
+        analyzer,
+        fit_options=main_options,
+        rule=config.split,
+        theta_fit=config.theta_fit,
+    )
     balance = tuple(
         split_balance(s.corpus, split_corpus(s.corpus, rule))
         for s in splits

@@ -14,6 +14,7 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from importlib import resources
+from typing import Literal
 
 from gesture_schemas.corpus import AnnotatedCorpus
 from gesture_schemas.profile import GestureProfile
@@ -33,9 +34,13 @@ from gesture_tools.evaluation.recognizability import (
 from gesture_tools.evaluation.script_observer import ScriptObserver
 from gesture_tools.evaluation.style_model import ScriptFeatures
 from nova.planner.options import GenerationOptions
-from nova.planner.unit_threshold import fit_theta_unit, with_fitted_theta
+from nova.planner.unit_threshold import corpus_units_per_min, fit_theta_unit, with_fitted_theta
 from nova.recreation import recreate
 from nova.speech import SpeechAnalyzer
+
+ThetaFit = Literal["sizes", "sizes_and_rate"]
+"""What θ_unit is fitted to on the build part (`nova.planner.unit_threshold`): its unit sizes,
+or its unit sizes and units per minute."""
 
 
 @dataclass(frozen=True)
@@ -90,11 +95,13 @@ def split_speakers(
     analyzer: SpeechAnalyzer,
     fit_options: GenerationOptions | None = None,
     rule: SplitRule = "alternate",
+    theta_fit: ThetaFit = "sizes",
 ) -> tuple[SpeakerSplit, ...]:
     """Per profile id (e.g. 'jl'): the split demo corpus, build-part profile, held-out scripts.
 
     With `fit_options`, θ_unit is fitted per speaker on the build part (re-planning its own text
-    with those options, `nova.planner.unit_threshold`) and stored in the profile."""
+    with those options, `nova.planner.unit_threshold`) and stored in the profile; `theta_fit`
+    "sizes_and_rate" fits it to the build part's units per minute as well as its unit sizes."""
     spec = load_demo_spec()
     by_profile = {s.profile_id: s for s in spec.speakers}
     missing = [s for s in speakers if s not in by_profile]
@@ -115,6 +122,9 @@ def split_speakers(
                 analyzer,
                 corpus_unit_sizes(profile),
                 options=fit_options,
+                target_units_per_min=(
+                    corpus_units_per_min(profile) if theta_fit == "sizes_and_rate" else None
+                ),
             )
             profile = with_fitted_theta(profile, fit)
         held_out = tuple(

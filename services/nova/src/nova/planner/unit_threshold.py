@@ -8,6 +8,14 @@ per seed, and only unit formation (§5.2.3) and unit planning (§5.2.4, which ca
 gestures) are repeated for every θ of a grid. The fitted θ minimizes the total-variation distance
 between the re-planned unit sizes and the annotated ones, in Table I's buckets (1, 2, ..., 6, >6);
 ties go to the θ nearest the paper's 1.5 s.
+
+The sizes alone do not fix the rhythm of units (how many a minute, hence how long each and how
+long the rest between them): with `target_units_per_min` (method "replan-unit-sizes-and-rate")
+the fit minimizes TV + RATE_WEIGHT · |ln(re-planned units per minute / target)|, the target
+being the corpus's own units per minute (its unit count over its duration). Why: fitted on the
+sizes, jl's θ (2.00 s on the evaluation's build part) re-plans that part with 9.7 units a minute
+where it has 8.3, and the motion of jl's novel-text clips showed more and shorter excursions
+than his held-out clips (11.5 a minute of 3.3 s against 10.2 of 4.1 s).
 """
 
 from __future__ import annotations
@@ -33,6 +41,9 @@ FIT_SEEDS: Final = 3
 """Planning seeds per θ (ours): the re-planned sizes of a few hundred gestures settle by then."""
 LARGEST_BUCKET: Final = 6
 """Table I's buckets: unit sizes 1..6 and '>6'."""
+RATE_WEIGHT: Final = 1.0
+"""Weight of the log ratio of units per minute against the size TV in the rate fit (ours: a
+log ratio of 0.1, 10 % more units a minute, costs as much as 0.1 of TV)."""
 
 
 def size_bucket(size: int) -> str:
@@ -87,8 +98,10 @@ def fit_theta_unit(
     options: GenerationOptions,
     grid_s: Sequence[float] = THETA_GRID_S,
     seeds: int = FIT_SEEDS,
+    target_units_per_min: float | None = None,
 ) -> UnitFormationFit:
-    """The θ of `grid_s` whose re-planned unit sizes are nearest `target_unit_sizes` (docstring).
+    """The θ of `grid_s` whose re-planned unit sizes are nearest `target_unit_sizes` (docstring),
+    and with `target_units_per_min` whose units per minute are also nearest that.
 
     `options` are those of the planning the θ is for (selection, tag lexemes); the fit ignores
     their θ settings and rotations/face (which do not change units).
@@ -100,8 +113,16 @@ def fit_theta_unit(
     thetas = [*grid_s, profile.theta_unit]
     sizes = replanned_unit_sizes(speeches, profile, analyzer, thetas, quiet, seeds)
     distances = [bucket_tv(bucket_shares(s), target) for s in sizes]
+    minutes = seeds * sum(speech.duration for speech in speeches) / 60.0
+    rates = [sum(s.values()) / minutes if minutes > 0 else 0.0 for s in sizes]
+    objective = list(distances)
+    if target_units_per_min is not None and target_units_per_min > 0:
+        objective = [
+            d + RATE_WEIGHT * abs(np.log(max(r, 1e-9) / target_units_per_min))
+            for d, r in zip(distances, rates, strict=True)
+        ]
     best = min(
-        range(len(grid_s)), key=lambda k: (round(distances[k], 9), abs(grid_s[k] - THETA_UNIT_S))
+        range(len(grid_s)), key=lambda k: (round(objective[k], 9), abs(grid_s[k] - THETA_UNIT_S))
     )
     return UnitFormationFit(
         theta_unit_s=float(grid_s[best]),
@@ -111,7 +132,17 @@ def fit_theta_unit(
         seeds=seeds,
         selection=options.selection,
         tag_lexemes=options.tag_lexemes,
+        method="replan-unit-sizes"
+        if target_units_per_min is None
+        else "replan-unit-sizes-and-rate",
+        units_per_min=rates[best],
+        target_units_per_min=target_units_per_min,
     )
+
+
+def corpus_units_per_min(profile: GestureProfile) -> float:
+    """The profile's corpus's g-units per minute (its unit count over its duration)."""
+    return profile.unit_count / (profile.corpus_duration / 60.0) if profile.corpus_duration else 0.0
 
 
 def with_fitted_theta(profile: GestureProfile, fit: UnitFormationFit) -> GestureProfile:
