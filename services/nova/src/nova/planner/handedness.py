@@ -34,9 +34,10 @@ as it is, so the chain's mix of hands stays the mixture's (the side effect of "b
 mix pulled away from P̂(h)). ρ ∈ [0, 1] is set from the profile alone, so that the expected
 share of kept transitions over the speaker's lexeme mix is the profile's own,
 Σ_a P̂(a) P̂(a | a) (Fig. 9's self-loops): the expected kept share is linear in ρ. Why: sampled
-under the paper's mixture, jl kept the hand(s) in 0.43 of the transitions against 0.84 in his
-held-out re-creations (0.39 against 0.61 for mr), and the animator holds a hand that a unit
-has raised until the unit's retraction, so each switch inside a unit shows both hands up.
+under the paper's mixture, jl's scripts kept the hand(s) from one gesture of a unit to the next
+in 0.43 of the cases against 0.87 in his held-out re-creations (mr 0.39 against 0.62), and the
+animator holds a hand that a unit has raised until the unit's retraction, so each switch
+inside a unit shows both hands up (`make eval`'s README section, style change 6).
 """
 
 from __future__ import annotations
