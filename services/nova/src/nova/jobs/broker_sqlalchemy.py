@@ -17,16 +17,28 @@
   queue's row, a unit-of-work flush) and takes one with an ORM query and a versioned update:
   about 4 ms of CPU per message published, in NOVA, and as much again in the worker. Here the
   queue's row id is looked up once per channel, a message is published with one INSERT and
-  taken with one `UPDATE ... WHERE id = (oldest visible) RETURNING payload` (SQLite 3.35+), on
-  kombu's own tables and with its columns' meaning (a message taken is kept, `visible` false,
-  `timestamp` when, `version` + 1), in kombu's order (timestamp, then id). One statement takes
-  a message atomically under SQLite's single writer, as kombu's `BEGIN IMMEDIATE` did.
+  taken with one `DELETE ... WHERE id = (oldest visible) RETURNING payload` (SQLite 3.35+), on
+  kombu's own tables, in kombu's order (timestamp, then id). One statement takes a message
+  atomically under SQLite's single writer, as kombu's `BEGIN IMMEDIATE` did.
+* **A message taken is deleted.** kombu keeps a taken message's row with `visible` false and
+  never deletes it: the broker's file grew by about 1.1 kB per item, for ever (2,000 items:
+  2,000 invisible rows, 2.3 MB). Nothing reads such a row again: kombu's virtual channel keeps
+  an unacknowledged message in memory (its QoS), `ack` forgets it there, and a restore (a
+  reject with requeue, a channel closed with messages unacknowledged) publishes a *new* row
+  (`Channel._restore` calls `_put`); `visible` is never set back to true. A worker killed
+  before it acknowledged loses the in-memory copy either way, and the job store's reaper
+  publishes the item again when its lease runs out (`nova.jobs.worker`). So deleting the row
+  when the message is taken changes no delivery: it is what acknowledging would have made of
+  it, one statement earlier. Rows left invisible by an earlier version are deleted once per
+  engine (`_sweep_taken`). SQLite reuses the freed pages, so the file stays as large as the
+  deepest queue it held (no vacuum needed: measured flat over 2,000 items, see
+  `tests/jobs/test_embedded_broker_messages.py`).
 """
 
 from __future__ import annotations
 
-import datetime
 import json
+import threading
 from functools import cache
 from queue import Empty
 from typing import Any, Final, Literal
@@ -47,6 +59,18 @@ def _pragmas_for(synchronous: SqliteSynchronous) -> Any:
         cursor.close()
 
     return set_pragmas
+
+
+_swept: set[sa.engine.Engine] = set()
+_swept_lock = threading.Lock()
+
+
+def _sweep_taken(engine: sa.engine.Engine, table: sa.Table) -> int:
+    """Delete the messages kombu's own `_get` (or this module before it deleted on take) left
+    behind taken (`visible` false): nothing reads them again (see the module's docstring).
+    The number deleted."""
+    with engine.begin() as connection:
+        return int(connection.execute(table.delete().where(table.c.visible == sa.false())).rowcount)
 
 
 @cache
@@ -100,13 +124,8 @@ def transport_class(poll_s: float, synchronous: SqliteSynchronous) -> type[Any]:
             session = self.session
             try:
                 payload = session.execute(
-                    table.update()
+                    table.delete()
                     .where(table.c.id == oldest_visible, table.c.visible == sa.true())
-                    .values(
-                        visible=False,
-                        timestamp=datetime.datetime.now(),
-                        version=table.c.version + 1,
-                    )
                     .returning(table.c.payload)
                 ).scalar()
             finally:
@@ -114,6 +133,16 @@ def transport_class(poll_s: float, synchronous: SqliteSynchronous) -> type[Any]:
             if payload is None:
                 raise Empty()
             return json.loads(payload)  # kombu's own (de)serializer: the stdlib's json
+
+        def _open(self) -> Any:
+            opened = super()._open()  # type: ignore[no-untyped-call]
+            engine = opened[0]
+            if engine not in _swept:
+                with _swept_lock:
+                    if engine not in _swept:
+                        _sweep_taken(engine, self.message_cls.__table__)
+                        _swept.add(engine)
+            return opened
 
         def _engine_from_config(self) -> sa.engine.Engine:
             engine: sa.engine.Engine = super()._engine_from_config()  # type: ignore[no-untyped-call]
