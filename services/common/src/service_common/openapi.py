@@ -23,6 +23,7 @@ from __future__ import annotations
 from typing import Any, Final
 
 from gesture_schemas.problem import PROBLEM_MEDIA_TYPE, Problem
+from service_common.problems import STORAGE_PROBLEM_TYPE_BASE as _STORAGE_TYPE_BASE
 from service_common.problems import status_title
 from service_common.request_id import REQUEST_ID_HEADER
 
@@ -72,6 +73,55 @@ def problem_doc(status: int, description: str, detail: str, **extensions: Any) -
         **extensions,
     }
     return {"description": description, "content": {PROBLEM_MEDIA_TYPE: {"example": example}}}
+
+
+def storage_write_responses(store: str, *, lockable: bool = False) -> dict[int, dict[str, Any]]:
+    """The `responses` entries of a route that writes to `store` ("profile store"): 507 for a
+    full disk and 500 with the storage problem types (`service_common.storage_errors`), and,
+    when the store is a database that can stay locked (`lockable`), 503 with Retry-After.
+    Merge them into the route's own (`{**storage_write_responses(...), 409: ...}`); a route
+    that documents 503 for another reason says both in its own description."""
+    responses: dict[int, dict[str, Any]] = {
+        507: problem_doc(
+            507,
+            f"The {store}'s disk is full: nothing was changed; retry once space is freed.",
+            f"The {store} could not write: it is full (ENOSPC). Nothing was changed. The server "
+            "needs free space (its operator can free some, or you can delete resources of "
+            "yours); try again after that.",
+            type=_STORAGE_TYPE_BASE + "storage-full",
+            title="Insufficient Storage",
+            store=store,
+            cause="ENOSPC",
+        ),
+        500: problem_doc(
+            500,
+            f"Unexpected server error, or the {store} could not write (type storage-not-"
+            "writable: read-only or permission denied; storage-failed: another I/O error); "
+            "nothing was changed. The detail carries the request id to quote.",
+            f"The {store} could not write: it is read-only or not writable by the service "
+            "(EROFS). Nothing was changed. Retrying will not help until the server's operator "
+            "makes its storage writable (quote the request id).",
+            type=_STORAGE_TYPE_BASE + "storage-not-writable",
+            title="Storage not writable",
+            store=store,
+            cause="EROFS",
+        ),
+    }
+    if lockable:
+        responses[503] = problem_doc(
+            503,
+            f"The service is at its limit of requests, or the {store} stayed locked by other "
+            "writers beyond its timeout (type storage-busy); nothing was changed; retry after "
+            "Retry-After.",
+            f"The {store} could not write: it stayed locked by other writers beyond its timeout "
+            "(SQLITE_BUSY). Nothing was changed. Retry after the Retry-After header's seconds.",
+            type=_STORAGE_TYPE_BASE + "storage-busy",
+            title="Storage busy",
+            store=store,
+            cause="SQLITE_BUSY",
+            retry_after_s=2.0,
+        )
+    return responses
 
 
 def document_problems(schema: dict[str, Any]) -> dict[str, Any]:

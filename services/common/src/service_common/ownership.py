@@ -112,9 +112,16 @@ class OwnershipLedger:
                     max_count=self.quota.max_count,
                     max_bytes=self.quota.max_bytes,
                 )
-            yield
+            # The new ledger is written (and fsynced) before the caller writes the resource
+            # and put in place after it: a full or read-only disk fails here, before anything
+            # changed, and not after the resource was written without its record.
             ledger[resource_id] = Holding(owner, size_bytes)
-            self._write(ledger)
+            prepared = self._prepare(ledger)
+            try:
+                yield
+                os.replace(prepared, self.path)
+            finally:
+                prepared.unlink(missing_ok=True)
 
     @contextlib.contextmanager
     def release(self, resource_id: str, owner: str) -> Iterator[None]:
@@ -129,9 +136,15 @@ class OwnershipLedger:
                     f"The {self.kind} {resource_id!r} belongs to another API key; only the key "
                     "that created it can delete it."
                 )
-            yield
-            if ledger.pop(resource_id, None) is not None:
-                self._write(ledger)
+            if ledger.pop(resource_id, None) is None:
+                yield
+                return
+            prepared = self._prepare(ledger)  # as in `claim`: a full disk fails before the delete
+            try:
+                yield
+                os.replace(prepared, self.path)
+            finally:
+                prepared.unlink(missing_ok=True)
 
     def _read(self) -> dict[str, Holding]:
         try:
@@ -142,7 +155,9 @@ class OwnershipLedger:
             key: Holding(str(value["owner"]), int(value["bytes"])) for key, value in raw.items()
         }
 
-    def _write(self, ledger: dict[str, Holding]) -> None:
+    def _prepare(self, ledger: dict[str, Holding]) -> Path:
+        """`ledger` written and fsynced to a temporary file beside the ledger (removed again
+        if that fails), for `os.replace` to put in place."""
         data = json.dumps(
             {k: {"owner": h.owner, "bytes": h.size_bytes} for k, h in sorted(ledger.items())},
             indent=1,
@@ -153,9 +168,10 @@ class OwnershipLedger:
                 stream.write(data)
                 stream.flush()
                 os.fsync(stream.fileno())
-            os.replace(name, self.path)
-        finally:
+        except BaseException:
             Path(name).unlink(missing_ok=True)
+            raise
+        return Path(name)
 
     @contextlib.contextmanager
     def _locked(self) -> Iterator[None]:

@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import json
 import logging
+import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from http import HTTPStatus
@@ -43,6 +44,13 @@ from service_common.domain_errors import DomainError
 from service_common.errors import ServiceError
 from service_common.ownership import NotOwnerError, QuotaExceededError
 from service_common.request_id import current_request_id
+from service_common.storage_errors import (
+    StorageBusyError,
+    StorageError,
+    StorageFailedError,
+    StorageFullError,
+    StorageNotWritableError,
+)
 
 logger = logging.getLogger(__name__)
 
@@ -131,12 +139,26 @@ ProblemMap = Mapping[type[DomainError], ProblemKind]
 
 UNMAPPED_DOMAIN_ERROR = ProblemKind(500, "Internal Server Error")
 
+STORAGE_PROBLEM_TYPE_BASE = "https://schemas.gesture-nova.dev/problems/"
+
 SHARED_PROBLEMS: ProblemMap = {
     NotOwnerError: ProblemKind(403, "Not the owner"),
     QuotaExceededError: ProblemKind(403, "Quota exceeded"),
+    StorageError: ProblemKind(500, "Storage failed", STORAGE_PROBLEM_TYPE_BASE + "storage-failed"),
+    StorageFailedError: ProblemKind(
+        500, "Storage failed", STORAGE_PROBLEM_TYPE_BASE + "storage-failed"
+    ),
+    StorageFullError: ProblemKind(
+        507, "Insufficient Storage", STORAGE_PROBLEM_TYPE_BASE + "storage-full"
+    ),
+    StorageBusyError: ProblemKind(503, "Storage busy", STORAGE_PROBLEM_TYPE_BASE + "storage-busy"),
+    StorageNotWritableError: ProblemKind(
+        500, "Storage not writable", STORAGE_PROBLEM_TYPE_BASE + "storage-not-writable"
+    ),
 }
-"""The problems of the shared modules' core errors (`service_common.ownership`), which every
-service's `ProblemMap` extends (its own entries win)."""
+"""The problems of the shared modules' core errors (`service_common.ownership`,
+`service_common.storage_errors`), which every service's `ProblemMap` extends (its own entries
+win)."""
 
 
 def problem_kind(error: DomainError, problem_map: ProblemMap) -> ProblemKind:
@@ -151,8 +173,13 @@ def problem_kind(error: DomainError, problem_map: ProblemMap) -> ProblemKind:
 def domain_error_response(
     error: DomainError, problem_map: ProblemMap, *, instance: str | None = None
 ) -> Response:
-    """The problem response of a core error, as `problem_map` presents its class."""
+    """The problem response of a core error, as `problem_map` presents its class; a 429 or
+    503 of an error that says when to retry (`retry_after_s`) sends it as `Retry-After`."""
     kind = problem_kind(error, problem_map)
+    headers = {}
+    retry_after_s = getattr(error, "retry_after_s", None)
+    if kind.status in (429, 503) and isinstance(retry_after_s, int | float):
+        headers["Retry-After"] = str(math.ceil(retry_after_s))
     return problem_response(
         kind.status,
         error.detail,
@@ -160,6 +187,7 @@ def domain_error_response(
         type=kind.type,
         instance=instance,
         errors=error.errors,
+        headers=headers,
         **error.extensions,
     )
 

@@ -42,6 +42,7 @@ from service_common.errors import (
     ServiceError,
     UnprocessableError,
 )
+from service_common.openapi import storage_write_responses
 
 router = APIRouter(prefix="/v1", tags=["characters"])
 
@@ -128,6 +129,7 @@ def _choose_id(store: AvatarStore, data: bytes, given: str | None) -> tuple[str,
     status_code=201,
     summary="Upload a VRM 1.0 avatar and build a character from it",
     responses={
+        **storage_write_responses("avatar store"),
         201: {"description": "Built and stored; `Location` names the new character."},
         403: {"description": "This key's avatar quota (count or bytes) is full; `limit` names it."},
         409: {"description": "The id exists already or is a shipped character."},
@@ -196,6 +198,7 @@ _AVATAR_ID = Path(
     response_class=Response,
     summary="Delete an avatar this API key uploaded",
     responses={
+        **storage_write_responses("avatar store"),
         204: {"description": "Deleted; the id is free again and the key's quota has room."},
         403: {"description": "The avatar belongs to another API key."},
         404: {"description": "No uploaded avatar has this id."},

@@ -8,8 +8,10 @@ Built avatars are cached per process by id and file stamp (modification time and
 Ownership (`service_common.ownership`): each avatar belongs to the API key that uploaded it
 (`owner`), recorded in `<root>/.owners`; each owner may store at most `quota` avatars and bytes
 (`QuotaExceededError`), and only the owner may delete one (`NotOwnerError`). `ids(owner)` lists
-one owner's avatars. Any caller that knows an id may animate with it (NOVA calls with its own
-key), as anyone may read a speaker profile.
+one owner's avatars. A disk that is full, read-only or failing makes a save or a delete a
+`service_common.storage_errors.StorageError` (507 or 500), with nothing changed. Any caller that
+knows an id may animate with it (NOVA calls with its own key), as anyone may read a speaker
+profile.
 """
 
 from __future__ import annotations
@@ -24,6 +26,7 @@ from animator.character.avatar import Avatar, build_avatar
 from animator.character.vrm_document import AvatarLimits
 from service_common.domain_errors import DomainError
 from service_common.ownership import LOCAL_OWNER, OwnershipLedger, Quota
+from service_common.storage_errors import storage_writes
 
 AVATAR_ID_PATTERN = r"^[a-z][a-z0-9_-]{0,31}$"
 """Ids of uploaded avatars: those of the `character` field of a clip request."""
@@ -81,6 +84,15 @@ class AvatarStore:
         each other (409)."""
         avatar = build_avatar(data, avatar_id, self.limits)
         target = self.path(avatar_id)
+        with storage_writes("avatar store"):
+            self._write(avatar_id, target, data, owner)
+        with self._lock:
+            self._cache[avatar_id] = (_stamp(target), avatar)
+        return avatar
+
+    def _write(self, avatar_id: str, target: Path, data: bytes, owner: str) -> None:
+        """The bytes to a temporary file, fsynced, then linked to `target` under the claim; the
+        temporary file removed whatever happens (a full disk leaves nothing behind)."""
         self.root.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(prefix=f".{avatar_id}.", suffix=".part", dir=self.root)
         try:
@@ -94,16 +106,13 @@ class AvatarStore:
             raise AvatarExistsError(avatar_id) from None
         finally:
             Path(tmp).unlink(missing_ok=True)
-        with self._lock:
-            self._cache[avatar_id] = (_stamp(target), avatar)
-        return avatar
 
     def delete(self, avatar_id: str, owner: str) -> bool:
         """Delete `owner`'s avatar; False when there is none with this id. `NotOwnerError`
         when it belongs to another owner (nothing changes)."""
         if not self.exists(avatar_id):
             return False
-        with self.owners.release(avatar_id, owner):
+        with storage_writes("avatar store"), self.owners.release(avatar_id, owner):
             self.path(avatar_id).unlink(missing_ok=True)
         with self._lock:
             self._cache.pop(avatar_id, None)

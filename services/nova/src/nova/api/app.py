@@ -121,7 +121,10 @@ async def lifespan(app: FastAPI) -> AsyncIterator[None]:
     at the end, stop the probes, the work lanes' threads and the job store's connections."""
     settings: NovaSettings = app.state.settings
     job_settings = JobSettings(data_dir=settings.data_dir)
-    store = JobStore(job_settings.effective_job_store_url)
+    store = JobStore(
+        job_settings.effective_job_store_url,
+        busy_timeout_s=job_settings.job_store_busy_timeout_s,
+    )
     job_service = JobService(job_settings, store, make_celery(job_settings))
     app.state.job_service = job_service
     app.state.jobs_down = ()

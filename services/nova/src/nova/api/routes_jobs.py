@@ -46,6 +46,7 @@ from service_common.errors import (
     ServiceUnavailableError,
     UnprocessableError,
 )
+from service_common.openapi import storage_write_responses
 
 MAX_IDEMPOTENCY_KEY_CHARS: Final = 255
 JOB_ID: Final = Path(
@@ -213,7 +214,12 @@ _PROBLEMS: dict[int | str, dict[str, Any]] = {
             "Idempotency-Key reused with another body."
         },
         429: {"description": "Too many unfinished jobs of this API key; Retry-After."},
-        503: {"description": "The queue is not reachable; the job is stored and will run."},
+        **storage_write_responses("job store", lockable=True),
+        503: {
+            "description": "The queue is not reachable (the job is stored and will run), the "
+            "service is at its limit of requests, or the job store stayed locked beyond its "
+            "timeout (type storage-busy: nothing was stored); Retry-After."
+        },
     },
     summary="Submit a batch job of /v1/animate or /v1/scripts requests",
 )
@@ -309,7 +315,7 @@ async def get_job(request: Request, job_id: Annotated[str, JOB_ID]) -> JobResour
 @router.delete(
     "/jobs/{job_id}",
     response_model=JobResource,
-    responses=_PROBLEMS,
+    responses={**_PROBLEMS, **storage_write_responses("job store", lockable=True)},
     summary="Cancel what has not run (running items finish)",
 )
 async def cancel_job(request: Request, job_id: Annotated[str, JOB_ID]) -> JobResource:

@@ -44,7 +44,7 @@ from nova.profile.summary import ProfileSummary
 from nova.settings import NovaSettings
 from service_common.api_keys import request_owner
 from service_common.errors import BadRequestError, ServiceError
-from service_common.openapi import problem_doc
+from service_common.openapi import problem_doc, storage_write_responses
 from service_common.work_lanes import work_lane
 
 MULTIPART = "multipart/form-data"
@@ -322,6 +322,7 @@ def _not_modified(if_none_match: str | None, etag: str) -> bool:
     summary="Build a speaker profile from an annotated corpus (§4.2)",
     openapi_extra=_UPLOAD_BODY,
     responses={
+        **storage_write_responses("profile store"),
         201: {
             "description": "Created.",
             "headers": {"Location": _LOCATION_HEADER, "ETag": _ETAG_HEADER},

@@ -95,6 +95,14 @@ class JobSettings(BaseSettings):
     worker_concurrency: int = Field(
         default=1, ge=1, le=64, description="Items one worker process runs at once (threads)."
     )
+    job_store_busy_timeout_s: float = Field(
+        default=30.0,
+        gt=0,
+        le=3600,
+        allow_inf_nan=False,
+        description="How long a write to an SQLite job store waits for another process's write "
+        "before it gives up; then the request is a 503 (storage busy) with Retry-After.",
+    )
     lease_s: float = Field(
         default=30.0,
         gt=0,

@@ -28,10 +28,15 @@ from typing import Any, Final, Literal
 import sqlalchemy as sa
 from sqlalchemy.engine import Connection, Engine
 
+from service_common.storage_errors import storage_writes
+
 ItemState = Literal["queued", "running", "succeeded", "failed", "cancelled"]
 JobState = Literal["queued", "running", "succeeded", "failed", "cancelled"]
 ItemKind = Literal["clip", "script"]
 TERMINAL: Final = ("succeeded", "failed", "cancelled")
+DEFAULT_BUSY_TIMEOUT_S: Final = 30.0
+"""How long a SQLite connection waits for another process's write before it gives up (then
+the write is a `StorageBusyError`: 503 with Retry-After)."""
 
 metadata = sa.MetaData()
 
@@ -170,22 +175,31 @@ class JobStore:
     result lost leaves the item queued or its lease running out). Other databases ignore it.
     """
 
-    def __init__(self, url: str, *, synchronous: Literal["normal", "full"] = "full") -> None:
+    def __init__(
+        self,
+        url: str,
+        *,
+        synchronous: Literal["normal", "full"] = "full",
+        busy_timeout_s: float = DEFAULT_BUSY_TIMEOUT_S,
+    ) -> None:
         connect_args: dict[str, Any] = {}
         database = sa.engine.make_url(url).database
         if url.startswith("sqlite") and database:
             Path(database).parent.mkdir(parents=True, exist_ok=True)
         if url.startswith("sqlite"):
             # Several processes share the file: wait for a writer instead of failing at once.
-            connect_args = {"timeout": 30, "check_same_thread": False}
+            connect_args = {"timeout": busy_timeout_s, "check_same_thread": False}
         self.engine: Engine = sa.create_engine(url, connect_args=connect_args, pool_pre_ping=True)
         if url.startswith("sqlite"):
-            sa.event.listen(self.engine, "connect", _sqlite_pragmas(synchronous))
+            sa.event.listen(self.engine, "connect", _sqlite_pragmas(synchronous, busy_timeout_s))
         metadata.create_all(self.engine)
 
     @contextmanager
     def _transaction(self) -> Iterator[Connection]:
-        with self.engine.begin() as connection:
+        """A transaction whose database errors of storage (full, locked beyond the timeout,
+        read-only, I/O) are `service_common.storage_errors.StorageError`s: a request meets a
+        507 or 503 that says so, not a bare 500; nothing of the transaction is kept."""
+        with storage_writes("job store"), self.engine.begin() as connection:
             yield connection
 
     def ping(self) -> None:
@@ -529,11 +543,11 @@ _VIEW_COLUMNS: Final = tuple(column for column in items.c if column.name != "bod
 """An item's columns but its request body (a few kB each: a job's view does not show them)."""
 
 
-def _sqlite_pragmas(synchronous: Literal["normal", "full"]) -> Any:
+def _sqlite_pragmas(synchronous: Literal["normal", "full"], busy_timeout_s: float) -> Any:
     def set_pragmas(dbapi_connection: Any, _record: Any) -> None:
         cursor = dbapi_connection.cursor()
         cursor.execute("PRAGMA journal_mode=WAL")
-        cursor.execute("PRAGMA busy_timeout=30000")
+        cursor.execute(f"PRAGMA busy_timeout={round(busy_timeout_s * 1000)}")
         cursor.execute(f"PRAGMA synchronous={synchronous.upper()}")
         cursor.close()
 

@@ -51,7 +51,11 @@ class WorkerContext:
 def worker_context() -> WorkerContext:
     """The worker process's store, results and NOVA client, made at first use."""
     settings = JobSettings()
-    store = JobStore(settings.effective_job_store_url, synchronous=settings.sqlite_synchronous)
+    store = JobStore(
+        settings.effective_job_store_url,
+        synchronous=settings.sqlite_synchronous,
+        busy_timeout_s=settings.job_store_busy_timeout_s,
+    )
     return WorkerContext(
         settings=settings,
         store=store,

@@ -7,13 +7,14 @@ are read-only and their ETag is the SHA-256 of their canonical bytes.
 Writes are atomic: the new bytes go to a temporary file in the same directory, are fsynced, and
 then replace the old file in one `os.replace` (a create links the temporary file into place,
 which fails if the id appeared meanwhile). A failure at any step leaves the old profile as it
-was. An exclusive `flock` on `<directory>/.lock` makes the If-Match check and the write one step
-for every process sharing the directory.
+was (and a failure of the disk is a `service_common.storage_errors.StorageError`, which names no
+path). An exclusive `flock` on `<directory>/.lock` makes the If-Match check and the write one
+step for every process sharing the directory.
 
 Ownership: each user profile belongs to the API key that created it (`owner`), recorded in
-`<directory>/.owners` (JSON) (`service_common.ownership`). Only its owner may replace it, whatever
-If-Match says (`NotOwnerError`, 403), and each owner may store at most `quota` (count and bytes;
-`QuotaExceededError`, 403).
+`<directory>/.owners` (JSON) (`service_common.ownership`). Only its owner may replace it,
+whatever If-Match says (`NotOwnerError`, 403), and each owner may store at most `quota` (count
+and bytes; `QuotaExceededError`, 403).
 """
 
 from __future__ import annotations
@@ -42,6 +43,7 @@ from nova.profile.errors import (
 )
 from nova.profile.summary import ProfileSummary, summarize
 from service_common.ownership import OwnershipLedger, Quota
+from service_common.storage_errors import storage_writes
 
 _SPEAKER_RE = re.compile(SPEAKER_ID_PATTERN)
 LOCK_FILE = ".lock"
@@ -178,7 +180,9 @@ class ProfileStore:
         * no If-Match and the id exists: SpeakerExistsError (409), naming its ETag;
         * If-Match and the id does not exist: 412; it belongs to another owner: NotOwnerError
           (403), even for `If-Match: *`; If-Match does not match: 412;
-        * over the owner's quota: QuotaExceededError (403).
+        * over the owner's quota: QuotaExceededError (403);
+        * the disk full, read-only or failing: a `StorageError` (507 or 500), the old profile
+          (or none) left as it was, no temporary file left behind.
         """
         speaker = check_speaker_id(profile.speaker)
         if speaker in self._shipped:
@@ -187,6 +191,11 @@ class ProfileStore:
                 "build yours under another id."
             )
         data = profile_bytes(profile)
+        with storage_writes("profile store"):
+            return self._save(speaker, data, if_match=if_match, owner=owner)
+
+    def _save(self, speaker: str, data: bytes, *, if_match: str | None, owner: str) -> SaveResult:
+        """`save` past its checks: the lock, the conditions, the claim and the write."""
         self.directory.mkdir(parents=True, exist_ok=True)
         with self._locked():
             path = self._path(speaker)
