@@ -22,6 +22,7 @@ from nova.profile.errors import (
 from nova.profile.store import ProfileStore, if_match_allows, profile_bytes, strong_etag
 from service_common.domain_errors import DomainError
 from service_common.problems import problem_kind
+from service_common.storage_errors import StorageFullError
 
 from .fakes import TAGS, FakeAnalyzer, hand_corpus
 
@@ -108,8 +109,9 @@ def test_failed_write_leaves_the_old_profile_and_no_temporary_files(
         raise OSError(28, "No space left on device")
 
     monkeypatch.setattr(os, "replace", broken_replace)
-    with pytest.raises(OSError, match="No space"):
+    with pytest.raises(StorageFullError, match="profile store could not write") as raised:
         store.replace(_profile(media_duration=12.0), if_match=etag)
+    assert isinstance(raised.value.__cause__, OSError)
     assert (store.directory / "alice.json").read_bytes() == before
     assert sorted(p.name for p in store.directory.iterdir()) == [
         ".lock",
