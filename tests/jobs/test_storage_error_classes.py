@@ -45,9 +45,11 @@ def test_sqlite_errors_by_result_code_through_sqlalchemy() -> None:
         with pytest.raises(sa.exc.OperationalError) as raised:
             connection.execute(sa.text("CREATE TABLE t (x)"))
     assert classify(raised.value) == (StorageNotWritableError, "SQLITE_READONLY")
-    with contextlib.closing(sqlite3.connect(":memory:")) as connection:
-        with pytest.raises(sqlite3.OperationalError) as syntax:
-            connection.execute("SELEC 1")
+    with (
+        contextlib.closing(sqlite3.connect(":memory:")) as plain,
+        pytest.raises(sqlite3.OperationalError) as syntax,
+    ):
+        plain.execute("SELEC 1")
     assert classify(syntax.value) is None  # a bug, not storage: stays a plain 500
 
 

@@ -75,13 +75,15 @@ def problem_doc(status: int, description: str, detail: str, **extensions: Any) -
     return {"description": description, "content": {PROBLEM_MEDIA_TYPE: {"example": example}}}
 
 
-def storage_write_responses(store: str, *, lockable: bool = False) -> dict[int, dict[str, Any]]:
+def storage_write_responses(
+    store: str, *, lockable: bool = False
+) -> dict[int | str, dict[str, Any]]:
     """The `responses` entries of a route that writes to `store` ("profile store"): 507 for a
     full disk and 500 with the storage problem types (`service_common.storage_errors`), and,
     when the store is a database that can stay locked (`lockable`), 503 with Retry-After.
     Merge them into the route's own (`{**storage_write_responses(...), 409: ...}`); a route
     that documents 503 for another reason says both in its own description."""
-    responses: dict[int, dict[str, Any]] = {
+    responses: dict[int | str, dict[str, Any]] = {
         507: problem_doc(
             507,
             f"The {store}'s disk is full: nothing was changed; retry once space is freed.",
