@@ -37,6 +37,11 @@ TERMINAL: Final = ("succeeded", "failed", "cancelled")
 DEFAULT_BUSY_TIMEOUT_S: Final = 30.0
 """How long a SQLite connection waits for another process's write before it gives up (then
 the write is a `StorageBusyError`: 503 with Retry-After)."""
+IDEMPOTENCY_RESERVATION_STALE_S: Final = 60.0
+"""A key reserved this long ago and still bound to no job was abandoned: its request failed
+and could not release it (the store was locked or full then), or its process died while it was
+accepting (one transaction: well under a second). The same key with the same body takes it
+over; before, every retry with the key met 409 "in progress" for ever."""
 
 metadata = sa.MetaData()
 
@@ -232,8 +237,28 @@ class JobStore:
         if row.request_sha256 != request_sha256:
             raise IdempotencyConflictError(key)
         if row.job_id is None:
+            if row.created_at < _now() - IDEMPOTENCY_RESERVATION_STALE_S and self._take_over(
+                owner, key, row.created_at
+            ):
+                return None
             raise IdempotencyInProgressError(key)
         return str(row.job_id)
+
+    def _take_over(self, owner: str, key: str, reserved_at: float) -> bool:
+        """Renew an abandoned reservation (`IDEMPOTENCY_RESERVATION_STALE_S`) for this request;
+        False when a concurrent request renewed it first (one conditional UPDATE decides)."""
+        with self._transaction() as connection:
+            renewed = connection.execute(
+                idempotency.update()
+                .where(
+                    idempotency.c.owner == owner,
+                    idempotency.c.key == key,
+                    idempotency.c.job_id.is_(None),
+                    idempotency.c.created_at == reserved_at,
+                )
+                .values(created_at=_now())
+            )
+            return int(renewed.rowcount) == 1
 
     def release_idempotency_key(self, owner: str, key: str) -> None:
         """Forget a reservation whose request was refused, so the key can be used again."""
