@@ -67,9 +67,16 @@ class Sample:
 
     latency_s: float
     """Client side: from writing the request to its last byte read."""
+    start_s: float
+    """When it was written (`time.perf_counter`), to count the requests in flight with it."""
     status: int
-    app_ms: float | None
-    """The server's own time for it (`Server-Timing` `app`), None when it sent none."""
+    timing_ms: dict[str, float]
+    """Its `Server-Timing` entries (ms; `app` is the server's own time), empty when none."""
+
+    @property
+    def app_ms(self) -> float | None:
+        """The server's own time for it (`Server-Timing` `app`), None when it sent none."""
+        return self.timing_ms.get(APP_ENTRY)
 
 
 def _split(url: str) -> tuple[str, int, str]:
@@ -92,8 +99,10 @@ async def _load(url: str, body: dict[str, Any], clients: int, load_s: float) -> 
             while time.monotonic() < until_s:
                 start = time.perf_counter()
                 response = await connection.send(request)
-                app_ms = parse(response.headers.get("server-timing")).get(APP_ENTRY)
-                samples.append(Sample(time.perf_counter() - start, response.status, app_ms))
+                timing_ms = parse(response.headers.get("server-timing"))
+                samples.append(
+                    Sample(time.perf_counter() - start, start, response.status, timing_ms)
+                )
                 if response.status != 200:
                     retry_after_s = float(response.headers.get("retry-after", "1"))
                     await asyncio.sleep(min(1.0, retry_after_s))
@@ -198,6 +207,98 @@ def _load_rows(
         Figure("admission_load_average", "  load average (1 min) after the 64-client run",
                os.getloadavg()[0], ""),
     ]  # fmt: skip
+    return rows + breakdown_rows(accepted)
+
+
+PHASES: tuple[tuple[str, str], ...] = (
+    ("outside", "client latency − NOVA's app (connection, event loop, the clip's way back)"),
+    ("plan-wait", "NOVA: waiting for a plan thread (plan-wait)"),
+    ("plan", "NOVA: planning (plan)"),
+    ("nova-other", "NOVA: the rest of its app (body, validation, headers: app − plan − call)"),
+    ("hop", "NOVA's animator call − the animator's app (hops, the clip's read into NOVA)"),
+    ("animator-character", "animator: character lookup"),
+    ("animator-kinematic-wait", "animator: waiting for a kinematic thread"),
+    ("animator-realize", "animator: realize"),
+    ("animator-encode", "animator: encode (.glb)"),
+    ("animator-other", "animator: the rest of its app (body, parse, response)"),
+)
+"""Where an accepted `/v1/animate` request's time went, from its `Server-Timing`: the phases
+add up to the client's latency (`phases_ms`)."""
+TAIL_SHARE = 0.02
+"""The slowest accepted requests whose phases the breakdown shows (the top 2 %)."""
+
+
+def phases_ms(sample: Sample) -> dict[str, float]:
+    """The `PHASES` of one accepted request (ms), from its `Server-Timing` and its latency."""
+    t = sample.timing_ms
+    app, call, animator_app = (
+        t.get(APP_ENTRY, 0.0),
+        t.get("animator", 0.0),
+        t.get("animator-app", 0.0),
+    )
+    plan_wait, plan = t.get("plan-wait", 0.0), t.get("plan", 0.0)
+    animator_named = sum(
+        t.get(k, 0.0)
+        for k in ("animator-character", "animator-kinematic-wait", "animator-realize",
+                  "animator-encode")
+    )  # fmt: skip
+    return {
+        "outside": 1000.0 * sample.latency_s - app,
+        "plan-wait": plan_wait,
+        "plan": plan,
+        "nova-other": app - plan_wait - plan - call,
+        "hop": call - animator_app,
+        "animator-character": t.get("animator-character", 0.0),
+        "animator-kinematic-wait": t.get("animator-kinematic-wait", 0.0),
+        "animator-realize": t.get("animator-realize", 0.0),
+        "animator-encode": t.get("animator-encode", 0.0),
+        "animator-other": animator_app - animator_named,
+    }
+
+
+def in_flight_with(accepted: list[Sample]) -> np.ndarray:
+    """For each accepted request, the accepted requests in flight with it on average over its
+    life (itself included), from the clients' clocks: the K of "K requests share 2 cores".
+
+    Returns: shape (len(accepted),)."""
+    start = np.array([s.start_s for s in accepted])
+    end = start + np.array([s.latency_s for s in accepted])
+    overlap = np.clip(
+        np.minimum(end[:, None], end[None, :]) - np.maximum(start[:, None], start[None, :]),
+        0.0,
+        None,
+    )
+    return np.asarray(overlap.sum(axis=1) / (end - start))
+
+
+def breakdown_rows(accepted: list[Sample]) -> list[Row]:
+    """The `PHASES` of the accepted requests around the median latency (the middle 20 %) and
+    of the slowest `TAIL_SHARE`, each the mean over its requests, with the requests in flight
+    with them."""
+    order = np.argsort([s.latency_s for s in accepted])
+    n = len(order)
+    bands = {
+        "median": order[int(0.4 * n) : max(int(0.6 * n), int(0.4 * n) + 1)],
+        "slowest": order[min(n - 1, int((1.0 - TAIL_SHARE) * n)) :],
+    }
+    concurrency = in_flight_with(accepted)
+    rows: list[Row] = []
+    for band, members in bands.items():
+        chosen = [accepted[i] for i in members]
+        title = (
+            f"  around the median (p40–p60, {len(chosen)} requests), mean"
+            if band == "median"
+            else f"  the slowest {100 * TAIL_SHARE:g} % ({len(chosen)} requests), mean"
+        )
+        rows.append(_ms(f"admission_{band}_latency_ms", f"{title} client latency",
+                        np.mean([s.latency_s for s in chosen])))  # fmt: skip
+        phases = [phases_ms(s) for s in chosen]
+        for key, label in PHASES:
+            value_ms = float(np.mean([p[key] for p in phases]))
+            rows.append(Figure(f"admission_{band}_{key}_ms", f"    {label}", value_ms, "ms"))
+        in_flight = float(np.mean(concurrency[members]))
+        label = "    accepted requests in flight with it (itself included)"
+        rows.append(Figure(f"admission_{band}_in_flight", label, in_flight, ""))
     return rows
 
 
