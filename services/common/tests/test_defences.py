@@ -13,7 +13,7 @@ import httpx
 import pytest
 from fastapi import APIRouter, FastAPI, Request
 
-from service_common.admission import RequestGate
+from service_common.admission import InFlightLimitMiddleware, RequestGate
 from service_common.api_keys import owner_of_key, request_owner
 from service_common.app_factory import build_app
 from service_common.body_limit import BodyLimitMiddleware
@@ -251,6 +251,43 @@ def test_a_request_gate_admits_up_to_its_bound() -> None:
     with gate.admitted(), pytest.raises(ServiceUnavailableError) as caught, gate.admitted():
         pass
     assert caught.value.headers["Retry-After"] == "2" and gate.in_flight == 0
+
+
+async def test_a_gated_request_gives_its_place_back_with_its_last_byte() -> None:
+    """A keep-alive client's next request comes as soon as it has the last byte; the finished
+    request may still be unwinding then (a streamed body's cleanup), and must not hold its
+    place, or that next request is refused."""
+    gate = RequestGate("animate", 1)
+    unwound = asyncio.Event()
+    seen_while_unwinding: list[tuple[int, int]] = []
+
+    async def app(scope: Any, receive: Any, send: Any) -> None:
+        await send({"type": "http.response.start", "status": 200, "headers": []})
+        await send({"type": "http.response.body", "body": b"part", "more_body": True})
+        seen_while_unwinding.append((gate.in_flight, limit.in_flight))
+        await send({"type": "http.response.body", "body": b"last"})
+        seen_while_unwinding.append((gate.in_flight, limit.in_flight))
+        await unwound.wait()
+
+    limit = InFlightLimitMiddleware(app, 4, route_gates={("POST", "/v1/animate"): gate})
+    scope = {"type": "http", "method": "POST", "path": "/v1/animate", "headers": []}
+    sent: list[dict[str, Any]] = []
+
+    async def send(message: dict[str, Any]) -> None:
+        sent.append(message)
+
+    async def receive() -> dict[str, Any]:
+        return {"type": "http.request", "body": b""}
+
+    task = asyncio.create_task(limit(scope, receive, send))
+    while len(seen_while_unwinding) < 2:
+        await asyncio.sleep(0.001)
+    assert seen_while_unwinding == [(1, 1), (0, 0)]  # held while sending, free at the last byte
+    assert not task.done()
+    unwound.set()
+    await task
+    assert (gate.in_flight, limit.in_flight) == (0, 0)  # given back once, not twice
+    assert [m.get("body") for m in sent[1:]] == [b"part", b"last"]
 
 
 # -- ownership and quotas -------------------------------------------------------------------

@@ -11,9 +11,9 @@ from __future__ import annotations
 
 import contextlib
 import math
-from collections.abc import Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping
 
-from starlette.types import ASGIApp, Receive, Scope, Send
+from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from service_common import service_wide
 from service_common.errors import ServiceUnavailableError
@@ -53,8 +53,8 @@ class InFlightLimitMiddleware:
         gate = self.route_gates.get((scope["method"], scope["path"]))
         if gate is not None:
             try:
-                with gate.admitted():
-                    await self._limited(scope, receive, send)
+                with gate.admitted() as release:
+                    await self._limited(scope, receive, _releasing_at_last_byte(send, release))
             except ServiceUnavailableError as error:
                 await service_error_response(error, instance=scope["path"])(scope, receive, send)
             return
@@ -73,10 +73,36 @@ class InFlightLimitMiddleware:
             await response(scope, receive, send)
             return
         self.in_flight += 1
+        counted = True
+
+        def release() -> None:
+            nonlocal counted
+            if counted:
+                counted = False
+                self.in_flight -= 1
+
         try:
-            await self.app(scope, receive, send)
+            await self.app(scope, receive, _releasing_at_last_byte(send, release))
         finally:
-            self.in_flight -= 1
+            release()
+
+
+def _releasing_at_last_byte(send: Send, release: Callable[[], None]) -> Send:
+    """`send` that calls `release` just before the response's last body message goes out.
+
+    Why: a client on a keep-alive connection sends its next request as soon as it has read the
+    last byte, while the finished request still unwinds (a streamed body's task group, its
+    background task, the middlewares), each step waiting for the worker's GIL behind a busy lane
+    thread. Released only then, the next request of the same client met the place still taken:
+    four clients against a bound of four got 3 refusals (503, Retry-After 1 s) in 40 requests.
+    The work is done once the last bytes are handed over, so the place is free by then."""
+
+    async def send_releasing(message: Message) -> None:
+        if message["type"] == "http.response.body" and not message.get("more_body", False):
+            release()
+        await send(message)
+
+    return send_releasing
 
 
 class RequestGate:
@@ -101,8 +127,10 @@ class RequestGate:
         return self._counter.total
 
     @contextlib.contextmanager
-    def admitted(self) -> Iterator[None]:
-        """Hold a place for the enclosed request; a 503 error when none is free."""
+    def admitted(self) -> Iterator[Callable[[], None]]:
+        """Hold a place for the enclosed request; a 503 error when none is free. Yields a
+        function that gives the place back early (at the response's last byte); the exit gives
+        it back if that has not."""
         bound = self.max_in_flight * self._counter.workers
         in_flight = self._counter.total
         if in_flight >= bound:
@@ -114,7 +142,15 @@ class RequestGate:
                 lane=self.name,
             )
         self._counter.add(1)
+        held = True
+
+        def release() -> None:
+            nonlocal held
+            if held:
+                held = False
+                self._counter.add(-1)
+
         try:
-            yield
+            yield release
         finally:
-            self._counter.add(-1)
+            release()
