@@ -108,3 +108,6 @@ def configure_logging(level: str | int = "INFO") -> None:
         uvicorn_logger.handlers.clear()
         uvicorn_logger.propagate = True
     logging.getLogger("uvicorn.access").setLevel(logging.WARNING)
+    # httpx logs every request it sends at INFO: for NOVA, a second line per /v1/animate (its
+    # call to the animator, already in the animator's access log), written on the event loop.
+    logging.getLogger("httpx").setLevel(logging.WARNING)

@@ -16,6 +16,13 @@ died, say) is retried once more: `POST /v1/clips` is deterministic (same request
 so doing it twice is harmless. A request the animator answered (any status) is never retried,
 nor is one that timed out.
 
+Streaming: `open_clip` returns once the animator's response head is in (`ClipStream`); its
+body is passed on chunk by chunk (`ClipStream.chunks`) as it arrives, never held whole: a 10 s
+.glb is 1.4 MB, and reading it into one bytes object, then writing that to NOVA's client, cost
+NOVA a copy and a burst of event-loop time per request. The clip's deadline covers the head; each
+read of the body has the rest of it. Once the head has gone on to NOVA's client, a break in the
+body can only end that response early (its Content-Length tells the client it is short).
+
 Errors name the animator's address only in the log, never in what NOVA's callers see.
 
 Probe: `probe()` asks the animator's `/readyz` (NOVA's lifespan calls it every
@@ -36,6 +43,7 @@ from __future__ import annotations
 import asyncio
 import json
 import logging
+import time
 from collections.abc import AsyncIterator, Mapping
 from contextlib import asynccontextmanager
 from dataclasses import dataclass, field
@@ -175,6 +183,50 @@ class Clip:
     """Attempts it took (1 unless connecting failed first)."""
 
 
+@dataclass(frozen=True)
+class ClipStream:
+    """A clip whose head has come from the animator and whose body is still arriving."""
+
+    media_type: str
+    content_disposition: str | None
+    content_length: str | None
+    """The animator's Content-Length, passed on so NOVA's client can tell a short body."""
+    attempts: int
+    response: httpx.Response = field(repr=False)
+    deadline_at_s: float = field(repr=False)
+    """`time.monotonic()` by which the whole body must have come."""
+
+    async def chunks(self) -> AsyncIterator[bytes]:
+        """The body's bytes as they arrive; the connection goes back to the pool at the end
+        (also when the caller stops early). A break is AnimatorProtocolError, a stall past the
+        deadline AnimatorTimeoutError."""
+        try:
+            async for chunk in self.response.aiter_raw():
+                yield chunk
+                if time.monotonic() > self.deadline_at_s:
+                    raise AnimatorTimeoutError(
+                        "The animator did not deliver the whole clip within its deadline."
+                    )
+        except httpx.TimeoutException as error:
+            raise AnimatorTimeoutError(
+                f"The animator stalled while sending the clip ({type(error).__name__})."
+            ) from error
+        except httpx.TransportError as error:
+            raise AnimatorProtocolError(
+                f"The connection to the animator broke while it sent the clip "
+                f"({type(error).__name__})."
+            ) from error
+        finally:
+            await self.response.aclose()
+
+    async def read(self) -> bytes:
+        """The whole body (for callers that need it at once)."""
+        return b"".join([chunk async for chunk in self.chunks()])
+
+    async def aclose(self) -> None:
+        await self.response.aclose()
+
+
 def _problem_of(response: httpx.Response) -> dict[str, Any]:
     """The animator's problem body, or a stand-in naming the status and the body's start."""
     media_type = response.headers.get("content-type", "").split(";", 1)[0].strip().lower()
@@ -240,10 +292,11 @@ class AnimatorClient:
     async def __aexit__(self, *_exc: object) -> None:
         await self.aclose()
 
-    async def create_clip(
+    async def open_clip(
         self, clip_request_json: bytes, *, deadline_s: float | None = None
-    ) -> Clip:
-        """POST a ClipRequest (its JSON bytes) to `/v1/clips`; the clip, or an AnimatorError.
+    ) -> ClipStream:
+        """POST a ClipRequest (its JSON bytes) to `/v1/clips`: the clip as it streams in
+        (module docstring), or an AnimatorError.
 
         `deadline_s` bounds the whole call, every attempt included (default `read_timeout_s`).
         """
@@ -252,11 +305,22 @@ class AnimatorClient:
         if request_id is not None:
             headers[REQUEST_ID_HEADER] = request_id
         deadline_s = min(deadline_s or self.settings.read_timeout_s, self.settings.read_timeout_s)
+        deadline_at_s = time.monotonic() + deadline_s
         try:
             async with asyncio.timeout(deadline_s):
                 response, attempts = await self._send_with_retries(
                     clip_request_json, headers, deadline_s
                 )
+                if not response.is_success:  # a problem: small, read whole to map it
+                    try:
+                        await response.aread()
+                    except httpx.TransportError as error:
+                        raise AnimatorProtocolError(
+                            f"The connection to the animator broke while it sent its error "
+                            f"({type(error).__name__})."
+                        ) from error
+                    finally:
+                        await response.aclose()
         except TimeoutError:
             logger.warning(
                 "The animator at %s gave no clip within %.1f s", self.base_url, deadline_s,
@@ -269,7 +333,16 @@ class AnimatorClient:
             ) from None
         # Where the animator's time went (queue, realize, encode) joins this request's timing.
         server_timing.record_upstream("animator", response.headers.get("server-timing"))
-        return _clip_of(response, attempts)
+        if not response.is_success:
+            raise _rejected(response)
+        return ClipStream(
+            media_type=response.headers.get("content-type", "application/octet-stream"),
+            content_disposition=response.headers.get("content-disposition"),
+            content_length=response.headers.get("content-length"),
+            attempts=attempts,
+            response=response,
+            deadline_at_s=deadline_at_s,
+        )
 
     async def _send_with_retries(
         self, content: bytes, headers: Mapping[str, str], deadline_s: float
@@ -285,10 +358,11 @@ class AnimatorClient:
         while True:
             attempt += 1
             try:
-                response = await self._http.post(
-                    CLIPS_PATH, content=content, headers=headers, timeout=timeout
+                request = self._http.build_request(
+                    "POST", CLIPS_PATH, content=content, headers=headers, timeout=timeout
                 )
-                return response, attempt
+                # stream=True: back at the response head, the body is read as it is passed on.
+                return await self._http.send(request, stream=True), attempt
             except RETRIED_ERRORS as error:
                 self._log_failure(error, attempt)
                 if attempt >= attempts + resets:
@@ -374,8 +448,13 @@ def _clip_of(response: httpx.Response, attempts: int) -> Clip:
             content_disposition=response.headers.get("content-disposition"),
             attempts=attempts,
         )
+    raise _rejected(response)
+
+
+def _rejected(response: httpx.Response) -> AnimatorRejectedError:
+    """The animator's error answer (its body read) as an AnimatorRejectedError."""
     problem = _problem_of(response)
-    raise AnimatorRejectedError(
+    return AnimatorRejectedError(
         str(problem["detail"]),
         status=response.status_code,
         problem=problem,

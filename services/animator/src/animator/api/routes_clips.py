@@ -37,7 +37,7 @@ from animator.api.character_lookup import (
 )
 from animator.api.examples import CLIP_EXAMPLES, CUP_TEXT_SCRIPT
 from animator.character.avatar_store import AvatarStore
-from animator.character.character import Character
+from animator.character.character import Character, character_ids
 from animator.export.clip_formats import FILE_EXTENSIONS, encode_clip
 from animator.motion.sampled import SampledMotion
 from animator.planning import realize_kinematic
@@ -460,7 +460,15 @@ async def create_clip(
     _check_length(parsed, request.app.state.settings)
     _check_lexemes(parsed)
     with server_timing.timed("character"):
-        character_model = await run_in_threadpool(_character, parsed, store, request_owner(request))
+        owner = request_owner(request)
+        if parsed.options.character in character_ids():
+            # Shipped: parsed once per process (preloaded before the fork), so a dictionary
+            # look-up. The hop to the default thread pool took 0.3 ms with one client and 5.5-12
+            # ms under 4 and 64 (Server-Timing `character`): the way back waits for the GIL
+            # that the worker's lane thread holds.
+            character_model = _character(parsed, store, owner)
+        else:  # an upload: read from disk and built on first use
+            character_model = await run_in_threadpool(_character, parsed, store, owner)
     lane = work_lane(request, lane_of(parsed.options))
     content = await lane.run(
         request,

@@ -3,8 +3,9 @@
 Planning is `POST /v1/scripts`' own work (`routes_scripts.plan_script`, in the `plan` lane), so
 both routes check, default and plan a request the same way. The script then goes to the animator's
 `POST /v1/clips` through the client on `app.state.animator_client` (`nova.animator_client`), with
-this request's id as `X-Request-ID`. The clip comes back with the animator's content type and
-Content-Disposition, and the planning step's headers (`X-Speech-Format`, `X-Timing-Source`, ...):
+this request's id as `X-Request-ID`. The clip comes back streamed as the animator sends it (never
+held whole in NOVA), with the animator's content type, Content-Length and Content-Disposition,
+and the planning step's headers (`X-Speech-Format`, `X-Timing-Source`, ...):
 `speech` may be plain text (`{"format": "text", ...}`), as for `/v1/scripts`.
 
 Errors besides those of `/v1/scripts` (each RFC 9457 problem+json):
@@ -14,7 +15,8 @@ Errors besides those of `/v1/scripts` (each RFC 9457 problem+json):
   and the animator's whole problem is the extension member `upstream`;
 * the animator failed (5xx): 502, the upstream detail quoted and its problem in `upstream`;
 * the animator answered nothing within the clip's deadline (`nova.animator_deadline`): 504;
-  the connection broke mid-answer, also when repeated once: 502;
+  the connection broke before the clip's head, also when repeated once: 502 (once the head
+  has gone on, a break can only end the streamed clip short of its Content-Length);
 * the animator cannot be reached (after the client's connect retries), or is busy (its own 503):
   503 with Retry-After. Errors never name the animator's address.
 """
@@ -26,7 +28,8 @@ from typing import Annotated, Any, Final
 
 from fastapi import APIRouter, Body, Request
 from pydantic import Field
-from starlette.responses import Response
+from starlette.background import BackgroundTask
+from starlette.responses import Response, StreamingResponse
 
 from gesture_schemas.clip import AnimationOptions
 from gesture_schemas.problem import FieldError
@@ -189,8 +192,8 @@ async def animate(
         cap_s=client.settings.read_timeout_s,
     )
     try:
-        with server_timing.timed("animator"):
-            clip = await client.create_clip(
+        with server_timing.timed("animator"):  # to the clip's head: its body streams after
+            clip = await client.open_clip(
                 clip_request_json(script_json, body.animation), deadline_s=deadline_s
             )
     except AnimatorError as error:
@@ -203,4 +206,13 @@ async def animate(
     }
     if clip.content_disposition is not None:
         headers["Content-Disposition"] = clip.content_disposition
-    return Response(content=clip.content, media_type=clip.media_type, headers=headers)
+    if clip.content_length is not None:
+        headers["Content-Length"] = clip.content_length
+    # Streamed as it arrives (`nova.animator_client`, "Streaming"); the connection to the
+    # animator is released when the body ends, and also if the client leaves first.
+    return StreamingResponse(
+        clip.chunks(),
+        media_type=clip.media_type,
+        headers=headers,
+        background=BackgroundTask(clip.aclose),
+    )
