@@ -215,7 +215,7 @@ PHASES: tuple[tuple[str, str], ...] = (
     ("plan-wait", "NOVA: waiting for a plan thread (plan-wait)"),
     ("plan", "NOVA: planning (plan)"),
     ("nova-other", "NOVA: the rest of its app (body, validation, headers: app − plan − call)"),
-    ("hop", "NOVA's animator call − the animator's app (hops, the clip's read into NOVA)"),
+    ("hop", "NOVA's animator call − the animator's app (the request there, the head back)"),
     ("animator-character", "animator: character lookup"),
     ("animator-kinematic-wait", "animator: waiting for a kinematic thread"),
     ("animator-realize", "animator: realize"),
