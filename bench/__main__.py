@@ -88,7 +88,7 @@ def _http_rows(requests: int, clicks: int, parts: Sequence[str] = HTTP_PARTS) ->
                     rows += _guarded(
                         "admission control",
                         lambda n: admission_figures(
-                            services.nova_url, services.animator_url, n < 2
+                            services.nova_url, services.animator_url, n < 2, services.process.pid
                         ),
                         requests,
                     )

@@ -24,12 +24,14 @@ import socket
 import threading
 import time
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import httpx
 import numpy as np
 
 from bench.figures import Figure, Row
+from bench.process_cpu import tree_cpu_s
 from gesture_tools.bench_support.raw_http import RawConnection, post_request_bytes
 from service_common.server_timing import APP_ENTRY, parse
 
@@ -302,20 +304,84 @@ def breakdown_rows(accepted: list[Sample]) -> list[Row]:
     return rows
 
 
-def admission_figures(nova_url: str, animator_url: str, smoke: bool) -> list[Row]:
+def _children(pid: int) -> list[int]:
+    """The living child processes of `pid` (Linux `/proc/<pid>/task/*/children`)."""
+    found: list[int] = []
+    for task in Path(f"/proc/{pid}/task").glob("*"):
+        try:
+            found += [int(child) for child in (task / "children").read_text().split()]
+        except OSError:
+            continue
+    return found
+
+
+def nova_processes(launcher_pid: int) -> tuple[int, list[int]] | None:
+    """NOVA's supervisor under the launcher and its worker processes; None if not found."""
+    for child in _children(launcher_pid):
+        try:
+            command = Path(f"/proc/{child}/cmdline").read_bytes()
+        except OSError:
+            continue
+        if b"nova.api.app" in command:
+            return child, _children(child)
+    return None
+
+
+def _cpu_s(pids: list[int]) -> list[float]:
+    """CPU seconds of each process (and its descendants)."""
+    used = tree_cpu_s({str(pid): pid for pid in pids})
+    return [used[str(pid)] for pid in pids]
+
+
+def cpu_rows(single_ms: float, load_s: list[float], accepted: int, refused: int) -> list[Row]:
+    """NOVA's CPU: per request of one client, per accepted request over the 64-client run, what
+    a refusal cost beyond that, and how the run's CPU fell on NOVA's workers (`load_s`: each
+    worker's CPU seconds over the run)."""
+    total_ms = 1000.0 * sum(load_s)
+    rows: list[Row] = [
+        Figure("admission_nova_cpu_1c_ms", "  NOVA's CPU per request, one client", single_ms, "ms"),
+        Figure("admission_nova_cpu_64c_ms", "  NOVA's CPU over the 64-client run, per accepted "
+               "request", total_ms / max(1, accepted), "ms"),
+    ]  # fmt: skip
+    if refused:
+        per_refusal = (total_ms - accepted * single_ms) / refused
+        rows.append(Figure("admission_nova_cpu_per_refusal_ms", "  NOVA's CPU per refusal "
+                           "(the run's, less the accepted at one client's cost)", per_refusal,
+                           "ms"))  # fmt: skip
+    if len(load_s) > 1 and sum(load_s) > 0:
+        rows.append(Figure("admission_nova_busiest_worker_share", "  NOVA's busiest worker's "
+                           f"share of its {len(load_s)} workers' CPU over the run",
+                           max(load_s) / sum(load_s), ""))  # fmt: skip
+    return rows
+
+
+def admission_figures(
+    nova_url: str, animator_url: str, smoke: bool, launcher_pid: int | None = None
+) -> list[Row]:
     url, body = nova_url + "/v1/animate", _animate_body()
     with httpx.Client(timeout=120, trust_env=False) as client:
         script = client.post(
             nova_url + "/v1/scripts", json={k: v for k, v in body.items() if k != "animation"}
         ).json()
     asyncio.run(_alone(url, body, 3))  # warm-up
+    nova = nova_processes(launcher_pid) if launcher_pid is not None else None
+    workers = nova[1] if nova else []
+    nova_before_s = _cpu_s(workers)
     single = asyncio.run(_alone(url, body, 3 if smoke else 20))
+    single_cpu_ms = 1000.0 * (sum(_cpu_s(workers)) - sum(nova_before_s)) / len(single)
     clients = SMOKE_CLIENTS if smoke else CLIENTS
     render_clients = SMOKE_RENDER_CLIENTS if smoke else RENDER_CLIENTS
     cpu_before_s = time.process_time()
+    nova_before_s = _cpu_s(workers)
     samples = asyncio.run(_load(url, body, clients, 1.0 if smoke else LOAD_S))
+    nova_load_s = [
+        after - before for after, before in zip(_cpu_s(workers), nova_before_s, strict=True)
+    ]
     client_cpu_s = time.process_time() - cpu_before_s
     rows = _load_rows(samples, single, clients, client_cpu_s)
+    if workers:
+        accepted = sum(1 for s in samples if s.status == 200)
+        rows += cpu_rows(single_cpu_ms, nova_load_s, accepted, len(samples) - accepted)
     clips = animator_url + "/v1/clips"
     glb, mp4 = {"script": script, "format": "glb"}, {"script": script, "format": "mp4", "fps": 10}
     with httpx.Client(timeout=120, trust_env=False) as client:
