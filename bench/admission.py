@@ -315,16 +315,17 @@ def _children(pid: int) -> list[int]:
     return found
 
 
-def nova_processes(launcher_pid: int) -> tuple[int, list[int]] | None:
-    """NOVA's supervisor under the launcher and its worker processes; None if not found."""
+def service_workers(launcher_pid: int, factory: bytes) -> list[int]:
+    """The worker processes of the service under the launcher whose command names `factory`
+    (`b"nova.api.app"`, `b"animator.api.app"`); empty if not found."""
     for child in _children(launcher_pid):
         try:
             command = Path(f"/proc/{child}/cmdline").read_bytes()
         except OSError:
             continue
-        if b"nova.api.app" in command:
-            return child, _children(child)
-    return None
+        if factory in command:
+            return _children(child)
+    return []
 
 
 def _cpu_s(pids: list[int]) -> list[float]:
@@ -333,10 +334,16 @@ def _cpu_s(pids: list[int]) -> list[float]:
     return [used[str(pid)] for pid in pids]
 
 
-def cpu_rows(single_ms: float, load_s: list[float], accepted: int, refused: int) -> list[Row]:
+def _less(after_s: list[float], before_s: list[float]) -> list[float]:
+    return [after - before for after, before in zip(after_s, before_s, strict=True)]
+
+
+def cpu_rows(
+    single_ms: float, load_s: list[float], animator_s: list[float], accepted: int, refused: int
+) -> list[Row]:
     """NOVA's CPU: per request of one client, per accepted request over the 64-client run, what
     a refusal cost beyond that, and how the run's CPU fell on NOVA's workers (`load_s`: each
-    worker's CPU seconds over the run)."""
+    worker's CPU seconds over the run), and on the animator's (`animator_s`)."""
     total_ms = 1000.0 * sum(load_s)
     rows: list[Row] = [
         Figure("admission_nova_cpu_1c_ms", "  NOVA's CPU per request, one client", single_ms, "ms"),
@@ -348,10 +355,11 @@ def cpu_rows(single_ms: float, load_s: list[float], accepted: int, refused: int)
         rows.append(Figure("admission_nova_cpu_per_refusal_ms", "  NOVA's CPU per refusal "
                            "(the run's, less the accepted at one client's cost)", per_refusal,
                            "ms"))  # fmt: skip
-    if len(load_s) > 1 and sum(load_s) > 0:
-        rows.append(Figure("admission_nova_busiest_worker_share", "  NOVA's busiest worker's "
-                           f"share of its {len(load_s)} workers' CPU over the run",
-                           max(load_s) / sum(load_s), ""))  # fmt: skip
+    for service, used_s in (("NOVA", load_s), ("animator", animator_s)):
+        if len(used_s) > 1 and sum(used_s) > 0:
+            label = f"  {service}'s busiest worker's share of its {len(used_s)} workers' CPU"
+            share = max(used_s) / sum(used_s)
+            rows.append(Figure(f"admission_{service.lower()}_busiest_share", label, share, ""))
     return rows
 
 
@@ -364,24 +372,25 @@ def admission_figures(
             nova_url + "/v1/scripts", json={k: v for k, v in body.items() if k != "animation"}
         ).json()
     asyncio.run(_alone(url, body, 3))  # warm-up
-    nova = nova_processes(launcher_pid) if launcher_pid is not None else None
-    workers = nova[1] if nova else []
+    workers = service_workers(launcher_pid, b"nova.api.app") if launcher_pid else []
+    animator_workers = service_workers(launcher_pid, b"animator.api.app") if launcher_pid else []
     nova_before_s = _cpu_s(workers)
     single = asyncio.run(_alone(url, body, 3 if smoke else 20))
     single_cpu_ms = 1000.0 * (sum(_cpu_s(workers)) - sum(nova_before_s)) / len(single)
     clients = SMOKE_CLIENTS if smoke else CLIENTS
     render_clients = SMOKE_RENDER_CLIENTS if smoke else RENDER_CLIENTS
     cpu_before_s = time.process_time()
-    nova_before_s = _cpu_s(workers)
+    nova_before_s, animator_before_s = _cpu_s(workers), _cpu_s(animator_workers)
     samples = asyncio.run(_load(url, body, clients, 1.0 if smoke else LOAD_S))
-    nova_load_s = [
-        after - before for after, before in zip(_cpu_s(workers), nova_before_s, strict=True)
-    ]
+    nova_load_s = _less(_cpu_s(workers), nova_before_s)
+    animator_load_s = _less(_cpu_s(animator_workers), animator_before_s)
     client_cpu_s = time.process_time() - cpu_before_s
     rows = _load_rows(samples, single, clients, client_cpu_s)
     if workers:
         accepted = sum(1 for s in samples if s.status == 200)
-        rows += cpu_rows(single_cpu_ms, nova_load_s, accepted, len(samples) - accepted)
+        rows += cpu_rows(
+            single_cpu_ms, nova_load_s, animator_load_s, accepted, len(samples) - accepted
+        )
     clips = animator_url + "/v1/clips"
     glb, mp4 = {"script": script, "format": "glb"}, {"script": script, "format": "mp4", "fps": 10}
     with httpx.Client(timeout=120, trust_env=False) as client:

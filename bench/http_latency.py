@@ -72,12 +72,13 @@ def animatable_seeds(count: int) -> list[int]:
     return seeds
 
 
-async def _one(connection: RawConnection, request: bytes) -> float:
+async def _one(connection: RawConnection, request: bytes, refusals: list[float]) -> float:
     start = time.perf_counter()
     response = await connection.send(request)
     while response.status == 503 and "retry-after" in response.headers:
         # Busy (admission control): a polite client comes back as told; it counts as latency.
-        await asyncio.sleep(float(response.headers["retry-after"]))
+        refusals.append(float(response.headers["retry-after"]))
+        await asyncio.sleep(refusals[-1])
         response = await connection.send(request)
     elapsed = time.perf_counter() - start
     if response.status != 200:
@@ -85,8 +86,9 @@ async def _one(connection: RawConnection, request: bytes) -> float:
     return elapsed
 
 
-async def _run(nova_url: str, seeds: Sequence[int], clients: int) -> tuple[list[float], float]:
-    """Latencies (s) of one request per seed from `clients` concurrent clients, and wall time.
+async def _run(nova_url: str, seeds: Sequence[int], clients: int) -> tuple[list[float], float, int]:
+    """Latencies (s) of one request per seed from `clients` concurrent clients, wall time, and
+    how many times a request was refused (503) and sent again after its Retry-After.
 
     Each client is one keep-alive connection of `gesture_tools.bench_support.raw_http` (the
     request bytes built before the clock starts): an httpx client spent about 10 ms of CPU per
@@ -96,18 +98,19 @@ async def _run(nova_url: str, seeds: Sequence[int], clients: int) -> tuple[list[
     for seed in seeds:
         queue.put_nowait(post_request_bytes(host, int(port), "/v1/animate", request_body(seed)))
     latencies: list[float] = []
+    refusals: list[float] = []
 
     async def worker() -> None:
         connection = RawConnection(host, int(port))
         try:
             while not queue.empty():
-                latencies.append(await _one(connection, queue.get_nowait()))
+                latencies.append(await _one(connection, queue.get_nowait(), refusals))
         finally:
             await connection.close()
 
     start = time.perf_counter()
     await asyncio.gather(*(worker() for _ in range(clients)))
-    return latencies, time.perf_counter() - start
+    return latencies, time.perf_counter() - start, len(refusals)
 
 
 def services_cpu_s(root_pid: int) -> float:
@@ -129,8 +132,12 @@ def latency_figures(nova_url: str, requests: int, services_pid: int | None = Non
         batch = seeds[WARMUP + k * requests : WARMUP + (k + 1) * requests]
         cpu_before_s = services_cpu_s(services_pid) if services_pid else 0.0
         client_before_s = time.process_time()
-        latencies, wall_s = asyncio.run(_run(nova_url, batch, clients))
+        latencies, wall_s, refused = asyncio.run(_run(nova_url, batch, clients))
         rows += _figures(latencies, wall_s, clients, clip_s)
+        rows.append(
+            Figure(f"animate_{clients}c_refused", "  refused (503), sent again after Retry-After",
+                   float(refused), "")
+        )  # fmt: skip
         throughput[clients] = len(latencies) / wall_s
         if services_pid:
             cpu_s = services_cpu_s(services_pid) - cpu_before_s
