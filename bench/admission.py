@@ -24,12 +24,14 @@ import socket
 import threading
 import time
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import httpx
 import numpy as np
 
 from bench.figures import Figure, Row
+from bench.process_cpu import tree_cpu_s
 from gesture_tools.bench_support.raw_http import RawConnection, post_request_bytes
 from service_common.server_timing import APP_ENTRY, parse
 
@@ -67,9 +69,16 @@ class Sample:
 
     latency_s: float
     """Client side: from writing the request to its last byte read."""
+    start_s: float
+    """When it was written (`time.perf_counter`), to count the requests in flight with it."""
     status: int
-    app_ms: float | None
-    """The server's own time for it (`Server-Timing` `app`), None when it sent none."""
+    timing_ms: dict[str, float]
+    """Its `Server-Timing` entries (ms; `app` is the server's own time), empty when none."""
+
+    @property
+    def app_ms(self) -> float | None:
+        """The server's own time for it (`Server-Timing` `app`), None when it sent none."""
+        return self.timing_ms.get(APP_ENTRY)
 
 
 def _split(url: str) -> tuple[str, int, str]:
@@ -92,8 +101,10 @@ async def _load(url: str, body: dict[str, Any], clients: int, load_s: float) -> 
             while time.monotonic() < until_s:
                 start = time.perf_counter()
                 response = await connection.send(request)
-                app_ms = parse(response.headers.get("server-timing")).get(APP_ENTRY)
-                samples.append(Sample(time.perf_counter() - start, response.status, app_ms))
+                timing_ms = parse(response.headers.get("server-timing"))
+                samples.append(
+                    Sample(time.perf_counter() - start, start, response.status, timing_ms)
+                )
                 if response.status != 200:
                     retry_after_s = float(response.headers.get("retry-after", "1"))
                     await asyncio.sleep(min(1.0, retry_after_s))
@@ -198,23 +209,188 @@ def _load_rows(
         Figure("admission_load_average", "  load average (1 min) after the 64-client run",
                os.getloadavg()[0], ""),
     ]  # fmt: skip
+    return rows + breakdown_rows(accepted)
+
+
+PHASES: tuple[tuple[str, str], ...] = (
+    ("outside", "client latency − NOVA's app (connection, event loop, the clip's way back)"),
+    ("plan-wait", "NOVA: waiting for a plan thread (plan-wait)"),
+    ("plan", "NOVA: planning (plan)"),
+    ("nova-other", "NOVA: the rest of its app (body, validation, headers: app − plan − call)"),
+    ("hop", "NOVA's animator call − the animator's app (the request there, the head back)"),
+    ("animator-character", "animator: character lookup"),
+    ("animator-kinematic-wait", "animator: waiting for a kinematic thread"),
+    ("animator-realize", "animator: realize"),
+    ("animator-encode", "animator: encode (.glb)"),
+    ("animator-other", "animator: the rest of its app (body, parse, response)"),
+)
+"""Where an accepted `/v1/animate` request's time went, from its `Server-Timing`: the phases
+add up to the client's latency (`phases_ms`)."""
+TAIL_SHARE = 0.02
+"""The slowest accepted requests whose phases the breakdown shows (the top 2 %)."""
+
+
+def phases_ms(sample: Sample) -> dict[str, float]:
+    """The `PHASES` of one accepted request (ms), from its `Server-Timing` and its latency."""
+    t = sample.timing_ms
+    app, call, animator_app = (
+        t.get(APP_ENTRY, 0.0),
+        t.get("animator", 0.0),
+        t.get("animator-app", 0.0),
+    )
+    plan_wait, plan = t.get("plan-wait", 0.0), t.get("plan", 0.0)
+    animator_named = sum(
+        t.get(k, 0.0)
+        for k in ("animator-character", "animator-kinematic-wait", "animator-realize",
+                  "animator-encode")
+    )  # fmt: skip
+    return {
+        "outside": 1000.0 * sample.latency_s - app,
+        "plan-wait": plan_wait,
+        "plan": plan,
+        "nova-other": app - plan_wait - plan - call,
+        "hop": call - animator_app,
+        "animator-character": t.get("animator-character", 0.0),
+        "animator-kinematic-wait": t.get("animator-kinematic-wait", 0.0),
+        "animator-realize": t.get("animator-realize", 0.0),
+        "animator-encode": t.get("animator-encode", 0.0),
+        "animator-other": animator_app - animator_named,
+    }
+
+
+def in_flight_with(accepted: list[Sample]) -> np.ndarray:
+    """For each accepted request, the accepted requests in flight with it on average over its
+    life (itself included), from the clients' clocks: the K of "K requests share 2 cores".
+
+    Returns: shape (len(accepted),)."""
+    start = np.array([s.start_s for s in accepted])
+    end = start + np.array([s.latency_s for s in accepted])
+    overlap = np.clip(
+        np.minimum(end[:, None], end[None, :]) - np.maximum(start[:, None], start[None, :]),
+        0.0,
+        None,
+    )
+    return np.asarray(overlap.sum(axis=1) / (end - start))
+
+
+def breakdown_rows(accepted: list[Sample]) -> list[Row]:
+    """The `PHASES` of the accepted requests around the median latency (the middle 20 %) and
+    of the slowest `TAIL_SHARE`, each the mean over its requests, with the requests in flight
+    with them."""
+    order = np.argsort([s.latency_s for s in accepted])
+    n = len(order)
+    bands = {
+        "median": order[int(0.4 * n) : max(int(0.6 * n), int(0.4 * n) + 1)],
+        "slowest": order[min(n - 1, int((1.0 - TAIL_SHARE) * n)) :],
+    }
+    concurrency = in_flight_with(accepted)
+    rows: list[Row] = []
+    for band, members in bands.items():
+        chosen = [accepted[i] for i in members]
+        title = (
+            f"  around the median (p40–p60, {len(chosen)} requests), mean"
+            if band == "median"
+            else f"  the slowest {100 * TAIL_SHARE:g} % ({len(chosen)} requests), mean"
+        )
+        rows.append(_ms(f"admission_{band}_latency_ms", f"{title} client latency",
+                        np.mean([s.latency_s for s in chosen])))  # fmt: skip
+        phases = [phases_ms(s) for s in chosen]
+        for key, label in PHASES:
+            value_ms = float(np.mean([p[key] for p in phases]))
+            rows.append(Figure(f"admission_{band}_{key}_ms", f"    {label}", value_ms, "ms"))
+        in_flight = float(np.mean(concurrency[members]))
+        label = "    accepted requests in flight with it (itself included)"
+        rows.append(Figure(f"admission_{band}_in_flight", label, in_flight, ""))
     return rows
 
 
-def admission_figures(nova_url: str, animator_url: str, smoke: bool) -> list[Row]:
+def _children(pid: int) -> list[int]:
+    """The living child processes of `pid` (Linux `/proc/<pid>/task/*/children`)."""
+    found: list[int] = []
+    for task in Path(f"/proc/{pid}/task").glob("*"):
+        try:
+            found += [int(child) for child in (task / "children").read_text().split()]
+        except OSError:
+            continue
+    return found
+
+
+def service_workers(launcher_pid: int, factory: bytes) -> list[int]:
+    """The worker processes of the service under the launcher whose command names `factory`
+    (`b"nova.api.app"`, `b"animator.api.app"`); empty if not found."""
+    for child in _children(launcher_pid):
+        try:
+            command = Path(f"/proc/{child}/cmdline").read_bytes()
+        except OSError:
+            continue
+        if factory in command:
+            return _children(child)
+    return []
+
+
+def _cpu_s(pids: list[int]) -> list[float]:
+    """CPU seconds of each process (and its descendants)."""
+    used = tree_cpu_s({str(pid): pid for pid in pids})
+    return [used[str(pid)] for pid in pids]
+
+
+def _less(after_s: list[float], before_s: list[float]) -> list[float]:
+    return [after - before for after, before in zip(after_s, before_s, strict=True)]
+
+
+def cpu_rows(
+    single_ms: float, load_s: list[float], animator_s: list[float], accepted: int, refused: int
+) -> list[Row]:
+    """NOVA's CPU: per request of one client, per accepted request over the 64-client run, what
+    a refusal cost beyond that, and how the run's CPU fell on NOVA's workers (`load_s`: each
+    worker's CPU seconds over the run), and on the animator's (`animator_s`)."""
+    total_ms = 1000.0 * sum(load_s)
+    rows: list[Row] = [
+        Figure("admission_nova_cpu_1c_ms", "  NOVA's CPU per request, one client", single_ms, "ms"),
+        Figure("admission_nova_cpu_64c_ms", "  NOVA's CPU over the 64-client run, per accepted "
+               "request", total_ms / max(1, accepted), "ms"),
+    ]  # fmt: skip
+    if refused:
+        per_refusal = (total_ms - accepted * single_ms) / refused
+        rows.append(Figure("admission_nova_cpu_per_refusal_ms", "  NOVA's CPU per refusal "
+                           "(the run's, less the accepted at one client's cost)", per_refusal,
+                           "ms"))  # fmt: skip
+    for service, used_s in (("NOVA", load_s), ("animator", animator_s)):
+        if len(used_s) > 1 and sum(used_s) > 0:
+            label = f"  {service}'s busiest worker's share of its {len(used_s)} workers' CPU"
+            share = max(used_s) / sum(used_s)
+            rows.append(Figure(f"admission_{service.lower()}_busiest_share", label, share, ""))
+    return rows
+
+
+def admission_figures(
+    nova_url: str, animator_url: str, smoke: bool, launcher_pid: int | None = None
+) -> list[Row]:
     url, body = nova_url + "/v1/animate", _animate_body()
     with httpx.Client(timeout=120, trust_env=False) as client:
         script = client.post(
             nova_url + "/v1/scripts", json={k: v for k, v in body.items() if k != "animation"}
         ).json()
     asyncio.run(_alone(url, body, 3))  # warm-up
+    workers = service_workers(launcher_pid, b"nova.api.app") if launcher_pid else []
+    animator_workers = service_workers(launcher_pid, b"animator.api.app") if launcher_pid else []
+    nova_before_s = _cpu_s(workers)
     single = asyncio.run(_alone(url, body, 3 if smoke else 20))
+    single_cpu_ms = 1000.0 * (sum(_cpu_s(workers)) - sum(nova_before_s)) / len(single)
     clients = SMOKE_CLIENTS if smoke else CLIENTS
     render_clients = SMOKE_RENDER_CLIENTS if smoke else RENDER_CLIENTS
     cpu_before_s = time.process_time()
+    nova_before_s, animator_before_s = _cpu_s(workers), _cpu_s(animator_workers)
     samples = asyncio.run(_load(url, body, clients, 1.0 if smoke else LOAD_S))
+    nova_load_s = _less(_cpu_s(workers), nova_before_s)
+    animator_load_s = _less(_cpu_s(animator_workers), animator_before_s)
     client_cpu_s = time.process_time() - cpu_before_s
     rows = _load_rows(samples, single, clients, client_cpu_s)
+    if workers:
+        accepted = sum(1 for s in samples if s.status == 200)
+        rows += cpu_rows(
+            single_cpu_ms, nova_load_s, animator_load_s, accepted, len(samples) - accepted
+        )
     clips = animator_url + "/v1/clips"
     glb, mp4 = {"script": script, "format": "glb"}, {"script": script, "format": "mp4", "fps": 10}
     with httpx.Client(timeout=120, trust_env=False) as client:
