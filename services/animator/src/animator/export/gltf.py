@@ -35,6 +35,7 @@ import pygltflib
 from animator.character.mesh import BodyMesh, body_mesh, face_morph_targets
 from animator.character.skeleton import Skeleton, load_skeleton
 from animator.export.gltf_morph import add_morph_targets, weights_channel
+from animator.export.humanoid_pose import hemisphere_continuous
 from animator.frames import quaternions_to_gltf_xyzw, vectors_to_y_up
 from animator.motion.sampled import SampledMotion
 from animator.quaternion import FloatArray
@@ -214,19 +215,14 @@ def _static_document() -> _StaticDocument:
     return _StaticDocument(gltf, binary, static.skeleton)
 
 
-def _continuous(q: FloatArray) -> FloatArray:
-    """Flip signs so consecutive quaternions lie in one hemisphere. q: (T, J, 4)."""
-    if q.shape[0] < 2:
-        return q
-    dots = np.sum(q[1:] * q[:-1], axis=-1)
-    flips = np.concatenate((np.zeros((1, q.shape[1])), np.cumsum(dots < 0, axis=0)))
-    return np.asarray(np.where((flips % 2 == 1)[..., None], -q, q), dtype=np.float64)
-
-
 def _unit_float32(q: FloatArray) -> FloatArray:
+    """q: (..., 4) rounded to float32, then scaled to unit length (the norm of the float32
+    values taken in float64; the squares summed left to right, the bits of `np.linalg.norm`)."""
     q32 = q.astype(np.float32)
-    norm = np.linalg.norm(q32.astype(np.float64), axis=-1, keepdims=True)
-    return np.asarray((q32 / norm).astype(np.float32), dtype=np.float32)
+    wide = q32.astype(np.float64)
+    squares = wide * wide
+    norm = np.sqrt(squares[..., 0] + squares[..., 1] + squares[..., 2] + squares[..., 3])
+    return np.asarray((q32 / norm[..., None]).astype(np.float32), dtype=np.float32)
 
 
 def encode_glb(motion: SampledMotion) -> bytes:
@@ -245,8 +241,9 @@ def encode_glb(motion: SampledMotion) -> bytes:
         raise GltfExportError(
             f"{frame_count} frames at {motion.fps} fps do not have distinct float32 times"
         )
-    q = _continuous(quaternions_to_gltf_xyzw(motion.local_rotations))
-    rotations = _unit_float32(np.ascontiguousarray(q.transpose(1, 0, 2)))  # (J, T, 4)
+    q = hemisphere_continuous(quaternions_to_gltf_xyzw(motion.local_rotations))
+    # elementwise, so rounded before the transpose (which then moves half the bytes)
+    rotations = np.ascontiguousarray(_unit_float32(q).transpose(1, 0, 2))  # (J, T, 4)
     translations = vectors_to_y_up(motion.root_position_w).astype(np.float32)
 
     base = len(static.binary)

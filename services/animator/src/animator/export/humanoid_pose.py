@@ -101,6 +101,18 @@ def hemisphere_continuous(q: FloatArray) -> FloatArray:
     """Signs flipped so consecutive quaternions lie in one hemisphere. q: (T, B, 4)."""
     if q.shape[0] < 2:
         return q
-    dots = np.sum(q[1:] * q[:-1], axis=-1)
-    flips = np.concatenate((np.zeros((1, q.shape[1])), np.cumsum(dots < 0, axis=0)))
-    return np.asarray(np.where((flips % 2 == 1)[..., None], -q, q), dtype=np.float64)
+    later, earlier = q[1:], q[:-1]
+    # the 4-term dot products summed left to right, as `np.sum(..., axis=-1)` does (same bits),
+    # without numpy's slow reduction over a length-4 axis
+    dots = (
+        later[..., 0] * earlier[..., 0]
+        + later[..., 1] * earlier[..., 1]
+        + later[..., 2] * earlier[..., 2]
+        + later[..., 3] * earlier[..., 3]
+    )
+    # a frame is flipped iff an odd number of sign changes precede it
+    flipped = np.zeros(q.shape[:2], dtype=bool)
+    np.logical_xor.accumulate(dots < 0.0, axis=0, out=flipped[1:])
+    out = np.array(q, dtype=np.float64)
+    np.negative(out, out=out, where=flipped[..., None])
+    return out

@@ -29,6 +29,8 @@ class _Group:
     """For each of the 2^k terms: which DOFs contribute a sine (the others a cosine)."""
     constants: FloatArray
     """(G, 2^k, 4) each term's constant quaternion per joint."""
+    sine_bits: NDArray[np.int64]
+    """(k, 2^k) 1 where DOF i contributes its sine to term m, else 0 (its cosine)."""
 
 
 _CACHE: dict[int, tuple[Skeleton, tuple[_Group, ...]]] = {}
@@ -63,6 +65,7 @@ def _groups(skeleton: Skeleton) -> tuple[_Group, ...]:
                 np.array([d for _, d, _ in members], dtype=np.int64),
                 terms,
                 constants,
+                np.array([[int(i in sines) for sines in terms] for i in range(k)], np.int64),
             )
         )
     out = tuple(groups)
@@ -80,15 +83,15 @@ def local_rotations(skeleton: Skeleton, angles_rad: FloatArray) -> FloatArray:
     out = np.zeros((t, len(skeleton.joints), 4))
     out[..., 0] = 1.0
     for group in _groups(skeleton):
-        c = cos[:, group.dofs].transpose(1, 0, 2)  # (G, T, k)
-        s = sin[:, group.dofs].transpose(1, 0, 2)
-        k = group.dofs.shape[1]
-        weights = np.empty((group.joints.shape[0], t, len(group.terms)))
-        for m, sines in enumerate(group.terms):
-            w = s[..., 0] if 0 in sines else c[..., 0]
-            for i in range(1, k):
-                w = w * (s[..., i] if i in sines else c[..., i])
-            weights[..., m] = w
+        # each term's weight is the product over the DOFs, in DOF order, of the cosine or
+        # sine of the half angle: factor i is DOF i's (cos, sin) pair picked by the term's bit
+        weights: FloatArray | None = None
+        for i, bits in enumerate(group.sine_bits):
+            dofs = group.dofs[:, i]
+            pair = np.stack((cos[:, dofs].T, sin[:, dofs].T), axis=-1)  # (G, T, 2)
+            factor = pair[..., bits]  # (G, T, 2^k)
+            weights = factor if weights is None else weights * factor
+        assert weights is not None
         # per joint: (T, 2^k) weights times its (2^k, 4) constant quaternions
         out[:, group.joints] = np.matmul(weights, group.constants).transpose(1, 0, 2)
     return out

@@ -149,7 +149,7 @@ class MotionTracks:
         main[:, self.main_dofs] = self.main.sample(times).T
         offset = np.zeros((t, n_dof))
         if self.offsets is not None:
-            np.add.at(offset.T, self.offset_dofs, self.offsets.sample(times))
+            _sum_layers(offset, self.offset_dofs, self.offsets.sample(times))
         total = main + offset
 
         yaw, roll, drop, shift_x, shift_y = self.root.sample(times)
@@ -180,7 +180,8 @@ class MotionTracks:
             + r_spine @ np.array(chest.offset_m)
             + r_chest @ np.array(neck.offset_m)
         )
-        gaze = look_at(self.character, r_chest, neck_w, self.gaze.sample(times).T)
+        gaze_target = self.gaze.sample(times).T
+        gaze = look_at(self.character, r_chest, neck_w, gaze_target)
         for name, value in (
             ("neck.axial", gaze.neck_axial_rad),
             ("head.axial", gaze.head_axial_rad),
@@ -216,7 +217,9 @@ class MotionTracks:
             angles = wrap_near(angles, limits[sl].mean(axis=1))
             main[:, sl] = angles - offset[:, sl]
             total[:, sl] = angles
-        return _Evaluated(main, offset, total, root_pos, quat.from_matrix(root_rot), arms, worst)
+        return _Evaluated(
+            main, offset, total, root_pos, quat.from_matrix(root_rot), arms, worst, gaze_target
+        )
 
     def _foot(self, side: str) -> tuple[FloatArray, FloatArray]:
         skeleton = self.character.skeleton
@@ -225,24 +228,27 @@ class MotionTracks:
 
     def pose_at(self, times_s: FloatArray) -> tuple[FloatArray, FloatArray]:
         """Local rotations (T, J, 4) and root positions (T, 3) at arbitrary times."""
-        ev = self._evaluate(np.asarray(times_s, dtype=np.float64), shoulder_hinges=False)
+        local, ev = self._pose(np.asarray(times_s, dtype=np.float64))
+        return local, ev.root_position
+
+    def _pose(self, times: FloatArray) -> tuple[FloatArray, _Evaluated]:
+        ev = self._evaluate(times, shoulder_hinges=False)
         local = local_rotations(self.character.skeleton, ev.total)
         local[:, 0] = ev.root_rotation
         for a, j in enumerate(self.upper_arm_joints):
             local[:, j] = ev.upper_arms[a]
-        return local, ev.root_position
+        return local, ev
 
     def sample(self, fps: int) -> SampledMotion:
         """The motion at `fps` frames per second (all frames at once)."""
-        times = self.frame_times(fps)
-        local, root = self.pose_at(times)
+        local, ev = self._pose(self.frame_times(fps))
         return SampledMotion(
             skeleton=self.character.skeleton,
             fps=fps,
             local_rotations=local,
-            root_position_w=root,
+            root_position_w=ev.root_position,
             markers=self.markers,
-            gaze_target_w=np.ascontiguousarray(self.gaze.sample(times).T),
+            gaze_target_w=np.ascontiguousarray(ev.gaze_target_w),
         )
 
     def desired_angles(self, fps: int) -> DesiredAngles:
@@ -279,3 +285,20 @@ class _Evaluated:
     root_rotation: FloatArray
     upper_arms: FloatArray
     leg_overreach_m: float
+    gaze_target_w: FloatArray
+    """(T, 3) the look-at target (sampled once, for the IK and the clip)."""
+
+
+def _sum_layers(out: FloatArray, dofs: NDArray[np.int64], values: FloatArray) -> None:
+    """out[:, d] += every layer row of `values` that targets DOF d, in row order.
+
+    out: (T, D); dofs: (O,); values: (O, T). The sums of `np.add.at(out.T, dofs, values)`
+    (same order, same bits), as one fancy-indexed add per rank of repetition (the first layer
+    of every DOF, then the second, ...) instead of numpy's slow unbuffered loop.
+    """
+    remaining = np.arange(dofs.shape[0])
+    while remaining.size:
+        _, first = np.unique(dofs[remaining], return_index=True)
+        rows = remaining[first]
+        out[:, dofs[rows]] += values[rows].T
+        remaining = np.delete(remaining, first)

@@ -42,6 +42,10 @@ class _Layout:
     """(K,) m0 of the segment arriving at each key (unused for a track's first key)."""
     tangent_end: FloatArray
     warp: FloatArray
+    any_tangent_start: bool
+    any_tangent_end: bool
+    any_warp: bool
+    """Whether any key has a nonzero tangent / a warp other than 1 (else progress skips it)."""
 
     def segments(self, times_s: FloatArray) -> tuple[NDArray[np.int64], FloatArray]:
         """Index of the later key of each (track, frame) segment and the eased progress.
@@ -58,7 +62,12 @@ class _Layout:
         t0 = self.times_s[later - 1]
         t1 = self.times_s[later]
         u = (times_s[None, :] - t0) / (t1 - t0)
-        s = progress(u, self.tangent_start[later], self.tangent_end[later], self.warp[later])
+        s = progress(
+            u,
+            self.tangent_start[later] if self.any_tangent_start else 0.0,
+            self.tangent_end[later] if self.any_tangent_end else 0.0,
+            self.warp[later] if self.any_warp else 1.0,
+        )
         return later, s
 
 
@@ -81,7 +90,20 @@ def _layout(
     m0 = np.array([tr.tangent_start for trs in transitions for tr in trs])
     m1 = np.array([tr.tangent_end for trs in transitions for tr in trs])
     gamma = np.array([tr.warp_exponent for trs in transitions for tr in trs])
-    return _Layout(starts, counts, flat_t, packed, stride, t_min, m0, m1, gamma)
+    return _Layout(
+        starts,
+        counts,
+        flat_t,
+        packed,
+        stride,
+        t_min,
+        m0,
+        m1,
+        gamma,
+        bool(np.any(m0 != 0.0)),
+        bool(np.any(m1 != 0.0)),
+        bool(np.any(gamma != 1.0)),
+    )
 
 
 def _padded(

@@ -63,23 +63,36 @@ def warped_ease(exponent: float) -> Transition:
 
 
 def progress(
-    u: FloatArray, tangent_start: FloatArray, tangent_end: FloatArray, warp: FloatArray
+    u: FloatArray,
+    tangent_start: FloatArray | float,
+    tangent_end: FloatArray | float,
+    warp: FloatArray | float,
 ) -> FloatArray:
-    """Normalized progress s(u) of the Hermite transitions; all arrays broadcast together.
+    """Normalized progress s(u) of the Hermite transitions; all arrays broadcast together
+    (a scalar for a uniform argument: warp 1 or tangent 0 then costs nothing).
 
     u is clipped to [0, 1] first (times outside a segment hold its end values).
     """
     w = np.array(np.clip(u, 0.0, 1.0), dtype=np.float64)
-    warp = np.broadcast_to(warp, w.shape)
-    late = warp > 1.0
-    if np.any(late):
-        w[late] = w[late] ** warp[late]
-    early = warp < 1.0
-    if np.any(early):
-        w[early] = 1.0 - (1.0 - w[early]) ** (1.0 / warp[early])
+    if not _is_scalar(warp, 1.0):
+        warp = np.broadcast_to(warp, w.shape)
+        late = warp > 1.0
+        if np.any(late):
+            w[late] = w[late] ** warp[late]
+        early = warp < 1.0
+        if np.any(early):
+            w[early] = 1.0 - (1.0 - w[early]) ** (1.0 / warp[early])
     w2 = w * w
     w3 = w2 * w
-    return np.asarray(
-        (3.0 * w2 - 2.0 * w3) + tangent_start * (w3 - 2.0 * w2 + w) + tangent_end * (w3 - w2),
-        dtype=np.float64,
-    )
+    s = 3.0 * w2 - 2.0 * w3
+    # a zero tangent's term is ±0 and s >= +0 for w in [0, 1], so adding it changes no bit
+    if not _is_scalar(tangent_start, 0.0):
+        s = s + tangent_start * (w3 - 2.0 * w2 + w)
+    if not _is_scalar(tangent_end, 0.0):
+        s = s + tangent_end * (w3 - w2)
+    return np.asarray(s, dtype=np.float64)
+
+
+def _is_scalar(x: FloatArray | float, value: float) -> bool:
+    """True iff `x` is a scalar equal to `value` (callers pass one for a uniform argument)."""
+    return np.ndim(x) == 0 and float(x) == value

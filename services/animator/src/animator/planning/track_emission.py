@@ -82,6 +82,26 @@ def _rest_values(character: Character, pose: RestPose) -> tuple[FloatArray, Floa
     return angles, q
 
 
+_REST_CACHE: dict[int, tuple[Character, dict[RestPose, tuple[FloatArray, FloatArray]]]] = {}
+"""`_rest_values` of every rest pose per character: static data of the character (characters
+are loaded once and live for the process), computed once instead of for every clip."""
+_REST_CACHE_SIZE = 16
+
+
+def _all_rest_values(character: Character) -> dict[RestPose, tuple[FloatArray, FloatArray]]:
+    """Every rest pose's `_rest_values` (read-only arrays: shared between clips)."""
+    hit = _REST_CACHE.get(id(character))
+    if hit is not None and hit[0] is character:
+        return hit[1]
+    rest = {pose: _rest_values(character, pose) for pose in RestPose}
+    for _, q in rest.values():
+        q.setflags(write=False)
+    if len(_REST_CACHE) >= _REST_CACHE_SIZE:  # uploaded avatars are characters too: bounded
+        del _REST_CACHE[next(iter(_REST_CACHE))]
+    _REST_CACHE[id(character)] = (character, rest)
+    return rest
+
+
 def emit_arm(
     planner: KeyCollector, tracks: TrackBuilders, side: Side, poses: ArmPoses | None
 ) -> None:
@@ -92,7 +112,7 @@ def emit_arm(
     qtrack = tracks.upper_arms.setdefault(side, QuaternionTrack(f"{side}UpperArm"))
     mirror = QUATERNION_MIRROR if side == "right" else np.ones(4)
 
-    rest = {pose: _rest_values(character, pose) for pose in RestPose}
+    rest = _all_rest_values(character)
     rest_lists = {pose: (a.tolist(), q * mirror) for pose, (a, q) in rest.items()}
     # plain Python floats: each key below is a handful of scalar appends
     solved_angles: list[list[float]] = [] if poses is None else poses.angles_rad.tolist()

@@ -223,20 +223,21 @@ def _hand_angles(
     chest_w: FloatArray,
 ) -> _HandResult:
     n = len(requests)
-    sup = np.zeros(n)
-    flex = np.zeros(n)
-    dev = np.zeros(n)
+    orientations = [r.orientation for r in requests]
     error = np.zeros(n)
-    chest_rows = [i for i, r in enumerate(requests) if r.orientation.frame == "chest"]
-    for i, r in enumerate(requests):
-        o = r.orientation
-        sup[i], flex[i], dev[i] = o.supination_rad, o.wrist_flexion_rad, o.wrist_deviation_rad
+    chest_rows = [i for i, o in enumerate(orientations) if o.frame == "chest"]
+    # one array built from a list, not 3 n scalar stores (the candidates' requests number ~1000)
+    given = np.array(
+        [(o.supination_rad, o.wrist_flexion_rad, o.wrist_deviation_rad) for o in orientations],
+        dtype=np.float64,
+    ).reshape(n, 3)
+    sup, flex, dev = given[:, 0].copy(), given[:, 1].copy(), given[:, 2].copy()
     if chest_rows:
         idx = np.array(chest_rows)
         mirror = np.array([1.0, -1.0, 1.0])  # authored for the right hand; canonical is left
-        normals = np.array([requests[i].orientation.palm_normal for i in chest_rows]) * mirror
+        normals = np.array([orientations[i].palm_normal for i in chest_rows]) * mirror
         normals_w = np.einsum("nij,nj->ni", chest_w[idx], normals)
-        fingers_given = [requests[i].orientation.fingers for i in chest_rows]
+        fingers_given = [orientations[i].fingers for i in chest_rows]
         fingers_w: FloatArray | None = None
         if any(f is not None for f in fingers_given):
             fallback = forearm_w[idx][:, :, 1]
