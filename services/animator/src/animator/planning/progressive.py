@@ -99,13 +99,13 @@ def progressive_keys(
     x_thetas = [ends[0], *extrema(0.0), ends[1]]
     y_thetas = [ends[0], *extrema(0.5 * np.pi), ends[1]]
 
-    upper: list[tuple[float, FloatArray]] = []
-    for theta in x_thetas:
-        t = time_of(theta)
-        p = (t - start_s) / (end_s - start_s)
-        q_translate = quat.slerp(q0, q1, p)  # eq. 9
-        twist = quat.from_axis_angle(UPPER_ARM_AXIS_LOCAL, x_sign * alpha * np.cos(theta))
-        upper.append((t, quat.multiply(q_translate, twist)))
+    # all keys of eq. 9 at once (elementwise: the values of one call per key)
+    x_times = [time_of(theta) for theta in x_thetas]
+    x_progress = np.array([(t - start_s) / (end_s - start_s) for t in x_times])
+    q_translate = quat.slerp(q0, q1, x_progress)  # eq. 9
+    twist = quat.from_axis_angle(UPPER_ARM_AXIS_LOCAL, x_sign * alpha * np.cos(np.array(x_thetas)))
+    upper_q = quat.multiply(q_translate, twist)
+    upper = [(t, upper_q[k]) for k, t in enumerate(x_times)]
     elbow: list[tuple[float, float]] = []
     wrist: list[tuple[float, float]] = []
     for theta in y_thetas:

@@ -430,19 +430,29 @@ def key_poses(planner: KeyCollector, poses: ArmPoses | None, lead_s: float) -> t
     if poses is None:
         return ()
     plan = planner.plan
+    if not plan.arrivals:
+        return ()
+    # every arrival's row mirrored at once (x * 1.0 and x * -1.0 are exact: the same values
+    # as one small product per key)
+    rows = np.array([i for _, i, _ in plan.arrivals], dtype=np.int64)
     mirror = np.array([1.0, -1.0, 1.0])
+    signs = np.where(
+        np.array([plan.meta[i].side == "right" for i in rows.tolist()])[:, None], mirror, 1.0
+    )
+    targets_w = poses.target_w[rows] * signs
+    wrists_w = poses.wrist_w[rows] * signs
+    out_of_reach = poses.out_of_reach[rows].tolist()
     out = []
-    for t, i, exact in plan.arrivals:
+    for k, (t, i, exact) in enumerate(plan.arrivals):
         meta = plan.meta[i]
-        m = mirror if meta.side == "right" else np.ones(3)
         out.append(
             KeyPose(
                 time_s=t - lead_s,
                 side=meta.side,
                 where=meta.where,
-                target_w=poses.target_w[i] * m,
-                wrist_w=poses.wrist_w[i] * m,
-                out_of_reach=bool(poses.out_of_reach[i]),
+                target_w=targets_w[k],
+                wrist_w=wrists_w[k],
+                out_of_reach=bool(out_of_reach[k]),
                 exact=exact and i not in plan.inexact,
             )
         )

@@ -178,8 +178,7 @@ def solve_arm_poses(
     forearm_all = forearm_frame(
         skeleton, cands.trial.upper_arm_rotation_w, cands.trial.elbow_flexion_rad
     )
-    expanded = [requests[int(i)] for i in rep]
-    hand_all = _hand_angles(character, expanded, forearm_all, torso.chest_rotation_w[rep])
+    hand_all = _hand_angles(character, requests, forearm_all, torso.chest_rotation_w[rep], rep)
     error = hand_all.error_rad.reshape(n, k)
     score = (
         LIMIT_PENALTY * cands.violation_rad
@@ -221,23 +220,38 @@ def _hand_angles(
     requests: Sequence[ArmPoseRequest],
     forearm_w: FloatArray,
     chest_w: FloatArray,
+    rows: NDArray[np.int64] | None = None,
 ) -> _HandResult:
-    n = len(requests)
+    """Hand angles of every row: row r is `requests[rows[r]]` (every request once, in order,
+    when `rows` is None) with forearm and chest frames `forearm_w[r]`, `chest_w[r]`.
+
+    What the requests give is read once per request and gathered by `rows`: the swivel
+    candidates repeat each request ~13 times.
+    """
     orientations = [r.orientation for r in requests]
-    error = np.zeros(n)
-    chest_rows = [i for i, o in enumerate(orientations) if o.frame == "chest"]
-    # one array built from a list, not 3 n scalar stores (the candidates' requests number ~1000)
+    source = np.arange(len(requests)) if rows is None else rows
     given = np.array(
         [(o.supination_rad, o.wrist_flexion_rad, o.wrist_deviation_rad) for o in orientations],
         dtype=np.float64,
-    ).reshape(n, 3)
+    ).reshape(len(requests), 3)[source]
+    chest_u = [o.frame == "chest" for o in orientations]
+    n = source.shape[0]
+    error = np.zeros(n)
     sup, flex, dev = given[:, 0].copy(), given[:, 1].copy(), given[:, 2].copy()
-    if chest_rows:
-        idx = np.array(chest_rows)
+    idx = np.flatnonzero(np.array(chest_u, dtype=bool)[source])
+    if idx.size:
         mirror = np.array([1.0, -1.0, 1.0])  # authored for the right hand; canonical is left
-        normals = np.array([orientations[i].palm_normal for i in chest_rows]) * mirror
+        from_request = source[idx]
+        normals_u = np.array(
+            [
+                o.palm_normal if c else (0.0, 0.0, 0.0)
+                for o, c in zip(orientations, chest_u, strict=True)
+            ],
+            dtype=np.float64,
+        ).reshape(len(requests), 3)
+        normals = normals_u[from_request] * mirror
         normals_w = np.einsum("nij,nj->ni", chest_w[idx], normals)
-        fingers_given = [orientations[i].fingers for i in chest_rows]
+        fingers_given = [orientations[i].fingers for i in from_request.tolist()]
         fingers_w: FloatArray | None = None
         if any(f is not None for f in fingers_given):
             fallback = forearm_w[idx][:, :, 1]
