@@ -48,15 +48,27 @@ class _KeyedTrack(ABC, Generic[V]):
         return self.values[-1]
 
     def _store(self, time_s: float, value: V, transition: Transition) -> None:
-        """Append a key, or replace the last one when it is at the same time."""
-        slot = self._slot(time_s)
-        if slot is None:
-            self.times_s.append(float(time_s))
-            self.values.append(value)
-            self.transitions.append(transition)
-        else:
-            self.values[slot] = value
-            self.transitions[slot] = transition
+        """Append a key, or replace the last one when it is at the same time.
+
+        Runs for every key of a clip (~1700): the checks of `_slot` inlined, one call less.
+        """
+        if not math.isfinite(time_s):
+            raise TrackError(f"track {self.name!r}: key time {time_s} is not finite")
+        times = self.times_s
+        if times:
+            last = times[-1]
+            if time_s <= last + KEY_TIME_EPS_S:
+                if time_s < last - KEY_TIME_EPS_S:
+                    raise TrackError(
+                        f"track {self.name!r}: key at {time_s:.6f} s is earlier than the last "
+                        f"key at {last:.6f} s; keys must be added in time order"
+                    )
+                self.values[-1] = value
+                self.transitions[-1] = transition
+                return
+        times.append(float(time_s))
+        self.values.append(value)
+        self.transitions.append(transition)
 
     @abstractmethod
     def key(self, time_s: float, value: V, transition: Transition = EASE_IN_OUT) -> None:
@@ -87,22 +99,6 @@ class _KeyedTrack(ABC, Generic[V]):
         if not self.times_s:
             raise TrackError(f"track {self.name!r} has no keys yet")
         return self.times_s[-1]
-
-    def _slot(self, time_s: float) -> int | None:
-        """Index of an existing key at `time_s` to overwrite, None to append."""
-        if not math.isfinite(time_s):
-            raise TrackError(f"track {self.name!r}: key time {time_s} is not finite")
-        if not self.times_s:
-            return None
-        last = self.times_s[-1]
-        if time_s < last - KEY_TIME_EPS_S:
-            raise TrackError(
-                f"track {self.name!r}: key at {time_s:.6f} s is earlier than the last key at "
-                f"{last:.6f} s; keys must be added in time order"
-            )
-        if time_s <= last + KEY_TIME_EPS_S:
-            return len(self.times_s) - 1
-        return None
 
 
 class ScalarTrack(_KeyedTrack[float]):
