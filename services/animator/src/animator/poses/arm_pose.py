@@ -251,14 +251,24 @@ def _hand_angles(
         ).reshape(len(requests), 3)
         normals = normals_u[from_request] * mirror
         normals_w = np.einsum("nij,nj->ni", chest_w[idx], normals)
-        fingers_given = [orientations[i].fingers for i in from_request.tolist()]
+        has_fingers_u = [
+            c and o.fingers is not None for o, c in zip(orientations, chest_u, strict=True)
+        ]
         fingers_w: FloatArray | None = None
-        if any(f is not None for f in fingers_given):
-            fallback = forearm_w[idx][:, :, 1]
-            fingers_w = fallback.copy()
-            for j, f in enumerate(fingers_given):
-                if f is not None:
-                    fingers_w[j] = chest_w[idx[j]] @ (np.array(f) * mirror)
+        given_rows = np.flatnonzero(np.array(has_fingers_u, dtype=bool)[from_request])
+        if given_rows.size:
+            fingers_u = np.array(
+                [
+                    o.fingers if f else (0.0, 0.0, 0.0)
+                    for o, f in zip(orientations, has_fingers_u, strict=True)
+                ],
+                dtype=np.float64,
+            ).reshape(len(requests), 3)
+            fingers_w = forearm_w[idx][:, :, 1].copy()
+            # one batched matrix-vector product (numpy's per-item gemv: the bits of one `@`
+            # per row)
+            mirrored = fingers_u[from_request[given_rows]] * mirror
+            fingers_w[given_rows] = np.matmul(chest_w[idx[given_rows]], mirrored[..., None])[..., 0]
         desired = desired_hand_frame(forearm_w[idx], normals_w, fingers_w)
         solved = solve_hand(character.skeleton, forearm_w[idx], desired)
         reached = hand_frame_from_angles(character.skeleton, forearm_w[idx], solved)
