@@ -247,16 +247,19 @@ def encode_glb(motion: SampledMotion) -> bytes:
     translations = vectors_to_y_up(motion.root_position_w).astype(np.float32)
 
     base = len(static.binary)
-    times_bytes = times.tobytes()
-    translation_bytes = translations.tobytes()
-    rotation_bytes = rotations.tobytes()
-    animation_binary = times_bytes + translation_bytes + rotation_bytes
+    # the arrays' own buffers (C-contiguous: the bytes of `tobytes()`), joined once with
+    # everything else at the end: each `tobytes` or `+` of megabytes is a copy
+    times_bytes = np.ascontiguousarray(times).data.cast("B")
+    translation_bytes = np.ascontiguousarray(translations).data.cast("B")
+    rotation_bytes = rotations.data.cast("B")
+    animation_parts: list[bytes | memoryview] = [times_bytes, translation_bytes, rotation_bytes]
+    animation_length = len(times_bytes) + len(translation_bytes) + len(rotation_bytes)
     gltf = static.gltf
     view_index = len(gltf["bufferViews"])
     accessor_index = len(gltf["accessors"])
     buffer_views = [
         *gltf["bufferViews"],
-        {"buffer": 0, "byteOffset": base, "byteLength": len(animation_binary)},
+        {"buffer": 0, "byteOffset": base, "byteLength": animation_length},
     ]
     accessors: list[dict[str, Any]] = [
         *gltf["accessors"],
@@ -310,30 +313,34 @@ def encode_glb(motion: SampledMotion) -> bytes:
                 f"mesh's {names}"
             )
         data, accessor, sampler, channel = weights_channel(
-            motion.face.weights, times_accessor, joint_count, len(animation_binary), view_index
+            motion.face.weights, times_accessor, joint_count, animation_length, view_index
         )
-        animation_binary += data
-        buffer_views[-1]["byteLength"] = len(animation_binary)
+        animation_parts.append(data)
+        animation_length += len(data)
+        buffer_views[-1]["byteLength"] = animation_length
         samplers.append({**sampler, "output": len(accessors)})
         channels.append({**channel, "sampler": len(samplers) - 1})
         accessors.append(accessor)
-    binary = static.binary + _pad4(animation_binary)
+    padding = b"\x00" * (-animation_length % 4)
+    binary_length = len(static.binary) + animation_length + len(padding)
     document = {
         **gltf,
         "accessors": accessors,
         "bufferViews": buffer_views,
-        "buffers": [{"byteLength": len(binary)}],
+        "buffers": [{"byteLength": binary_length}],
         "animations": [{"name": ANIMATION_NAME, "samplers": samplers, "channels": channels}],
     }
     json_chunk = _pad4(json.dumps(document, separators=(",", ":")).encode("utf-8"), b" ")
-    total = 12 + 8 + len(json_chunk) + 8 + len(binary)
+    total = 12 + 8 + len(json_chunk) + 8 + binary_length
     return b"".join(
         (
             struct.pack("<III", GLB_MAGIC, GLB_VERSION, total),
             struct.pack("<II", len(json_chunk), CHUNK_JSON),
             json_chunk,
-            struct.pack("<II", len(binary), CHUNK_BIN),
-            binary,
+            struct.pack("<II", binary_length, CHUNK_BIN),
+            static.binary,
+            *animation_parts,
+            padding,
         )
     )
 
