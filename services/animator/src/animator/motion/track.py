@@ -153,8 +153,10 @@ class QuaternionTrack(_KeyedTrack[FloatArray]):
 def _lead_starts(times: list[float], is_hold: Callable[[int, int], bool], lead_s: float) -> None:
     if lead_s <= 0.0:
         return
+    # held[i] = is_hold(i, i + 1), asked once per pair (it depends on the values alone)
+    held = [is_hold(i, i + 1) for i in range(len(times) - 1)]
     for i in range(1, len(times) - 1):
-        if is_hold(i - 1, i) and not is_hold(i, i + 1):
+        if held[i - 1] and not held[i]:
             times[i] -= min(lead_s, 0.5 * (times[i] - times[i - 1]))
 
 
