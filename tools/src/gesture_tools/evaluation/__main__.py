@@ -166,6 +166,9 @@ def _jsonable(result: EvaluationResult) -> dict[str, Any]:
         "held_out_separation": [dataclasses.asdict(p) for p in result.separation],
         "split_balance": [dataclasses.asdict(b) for b in result.balance],
         "split_balance_chance": dict(result.chance),
+        "real_material_ceiling": None
+        if result.real_material is None
+        else dataclasses.asdict(result.real_material),
         "second_texts": [t.name for t in result.second_texts],
         "unit_formation": {
             s.speaker: None

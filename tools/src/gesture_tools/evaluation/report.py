@@ -43,6 +43,7 @@ def render(result: EvaluationResult) -> str:
         f"'{config.handedness_combination}', rest poses '{config.rest_poses}'",
         "",
         *_study_rows(result),
+        *_ceiling_rows(result),
         *_separation_rows(result),
         *_variant_rows(result),
         "",
@@ -199,6 +200,44 @@ def _study_rows(result: EvaluationResult) -> list[str]:
             lines.append(f"  {t.speaker:<8} {t.scripts:>7}" + cells)
     for text_set, m in result.motion.items():
         lines += _motion_rows(text_set, m, paper.single_recognition, paper.side_by_side_recognition)
+    return lines
+
+
+def _ceiling_rows(result: EvaluationResult) -> list[str]:
+    """Both observers on the build part's real segments: the protocol's ceiling, printed with
+    no paper column (it is not a result of the generator)."""
+    c = result.real_material
+    if c is None:
+        return []
+    segments = ", ".join(f"{k} {v}" for k, v in c.segments.items())
+    lines = [
+        "",
+        "The real speakers, build-part segments, same observers: each build segment re-created as",
+        f"the held-out ones ({segments} segments), judged by the observers learned from the",
+        "held-out part above. A ceiling of the protocol (the speakers' own material, never seen by",
+        "the observers), not a result of the generator; Test 2 pairs every jl segment with every",
+        "mr segment (interval: segments resampled)                            real  [95 % CI]",
+    ]
+    figures = [c.scripts] + ([c.motion] if c.motion is not None else [])
+    for f in figures:
+        r = f.recognition
+        what = "script" if f.observer == "scripts" else "clip"
+        extra = (
+            f", '{c.cut}' cut, {c.fps} fps; gestures the animator does not model left out: "
+            + ", ".join(f"{k} {v}" for k, v in c.gestures_left_out.items())
+            if f.observer == "motion"
+            else ""
+        )
+        lines += [
+            f"  {f.observer} observer{extra}",
+            f"    Test 1, one {what} ({r.single_count} {what}s)".ljust(70)
+            + f"{_num(r.single_accuracy)}  {_interval(f.single_interval)}",
+            "      by true speaker: "
+            + ", ".join(f"{k} {_num(v)}" for k, v in r.single_by_speaker.items())
+            + (f"; {r.empty_scripts} without gestures" if r.empty_scripts else ""),
+            f"    Test 2, side by side ({r.pair_count} pairs)".ljust(70)
+            + f"{_num(r.pair_accuracy)}  {_interval(f.pair_interval)}",
+        ]
     return lines
 
 

@@ -37,6 +37,7 @@ from gesture_tools.evaluation.errors import EvaluationError
 from gesture_tools.evaluation.fidelity import Fidelity, fidelity
 from gesture_tools.evaluation.held_out_separation import PropertySeparation, separation
 from gesture_tools.evaluation.motion_study import MotionStudy, motion_study
+from gesture_tools.evaluation.real_material import RealMaterial, real_material
 from gesture_tools.evaluation.recognizability import (
     LabelledScript,
     Recognizability,
@@ -181,6 +182,9 @@ class EvaluationResult:
     """Per speaker and split rule, how alike the build and held-out parts are."""
     chance: Mapping[str, tuple[tuple[float, ...], tuple[float, ...]]] = field(default_factory=dict)
     """Speaker -> (median, 90th percentile) of the same distances over random segment splits."""
+    real_material: RealMaterial | None = None
+    """Both observers on the build part's re-created segments: the protocol's ceiling (real
+    material the observers never saw), not a result of the generator."""
 
 
 def generate_all(
@@ -438,6 +442,11 @@ def run(
             for speaker in profiles
         },
     )
+    ceiling = (
+        real_material(splits, config.motion_fps, config.motion_cut, motion=config.motion_seeds > 0)
+        if len(splits) == 2
+        else None
+    )
     return EvaluationResult(
         config,
         texts,
@@ -454,4 +463,5 @@ def run(
         separated,
         balance,
         chance,
+        ceiling,
     )

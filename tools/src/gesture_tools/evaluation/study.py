@@ -135,13 +135,18 @@ def split_speakers(
     return tuple(out)
 
 
+def script_observers(splits: Sequence[SpeakerSplit]) -> dict[str, ScriptObserver]:
+    """Speaker -> the script observer learned from its held-out re-creations only."""
+    return {
+        s.speaker: ScriptObserver.learn([ScriptFeatures.of(x) for x in s.held_out]) for s in splits
+    }
+
+
 def script_study(
     splits: Sequence[SpeakerSplit], tested: Sequence[LabelledScript[ScriptFeatures]]
 ) -> StudyFigures:
     """The script observer, trained on each speaker's held-out re-creations, judges `tested`."""
-    observers = {
-        s.speaker: ScriptObserver.learn([ScriptFeatures.of(x) for x in s.held_out]) for s in splits
-    }
+    observers = script_observers(splits)
     result = recognizability(tested, observers)
     return StudyFigures(
         observer="scripts",
