@@ -35,6 +35,7 @@ import pygltflib
 from animator.character.mesh import BodyMesh, body_mesh, face_morph_targets
 from animator.character.skeleton import Skeleton, load_skeleton
 from animator.export.gltf_morph import add_morph_targets, weights_channel
+from animator.export.humanoid_pose import hemisphere_continuous
 from animator.frames import quaternions_to_gltf_xyzw, vectors_to_y_up
 from animator.motion.sampled import SampledMotion
 from animator.quaternion import FloatArray
@@ -214,19 +215,14 @@ def _static_document() -> _StaticDocument:
     return _StaticDocument(gltf, binary, static.skeleton)
 
 
-def _continuous(q: FloatArray) -> FloatArray:
-    """Flip signs so consecutive quaternions lie in one hemisphere. q: (T, J, 4)."""
-    if q.shape[0] < 2:
-        return q
-    dots = np.sum(q[1:] * q[:-1], axis=-1)
-    flips = np.concatenate((np.zeros((1, q.shape[1])), np.cumsum(dots < 0, axis=0)))
-    return np.asarray(np.where((flips % 2 == 1)[..., None], -q, q), dtype=np.float64)
-
-
 def _unit_float32(q: FloatArray) -> FloatArray:
+    """q: (..., 4) rounded to float32, then scaled to unit length (the norm of the float32
+    values taken in float64; the squares summed left to right, the bits of `np.linalg.norm`)."""
     q32 = q.astype(np.float32)
-    norm = np.linalg.norm(q32.astype(np.float64), axis=-1, keepdims=True)
-    return np.asarray((q32 / norm).astype(np.float32), dtype=np.float32)
+    wide = q32.astype(np.float64)
+    squares = wide * wide
+    norm = np.sqrt(squares[..., 0] + squares[..., 1] + squares[..., 2] + squares[..., 3])
+    return np.asarray((q32 / norm[..., None]).astype(np.float32), dtype=np.float32)
 
 
 def encode_glb(motion: SampledMotion) -> bytes:
@@ -245,21 +241,25 @@ def encode_glb(motion: SampledMotion) -> bytes:
         raise GltfExportError(
             f"{frame_count} frames at {motion.fps} fps do not have distinct float32 times"
         )
-    q = _continuous(quaternions_to_gltf_xyzw(motion.local_rotations))
-    rotations = _unit_float32(np.ascontiguousarray(q.transpose(1, 0, 2)))  # (J, T, 4)
+    q = hemisphere_continuous(quaternions_to_gltf_xyzw(motion.local_rotations))
+    # elementwise, so rounded before the transpose (which then moves half the bytes)
+    rotations = np.ascontiguousarray(_unit_float32(q).transpose(1, 0, 2))  # (J, T, 4)
     translations = vectors_to_y_up(motion.root_position_w).astype(np.float32)
 
     base = len(static.binary)
-    times_bytes = times.tobytes()
-    translation_bytes = translations.tobytes()
-    rotation_bytes = rotations.tobytes()
-    animation_binary = times_bytes + translation_bytes + rotation_bytes
+    # the arrays' own buffers (C-contiguous: the bytes of `tobytes()`), joined once with
+    # everything else at the end: each `tobytes` or `+` of megabytes is a copy
+    times_bytes = np.ascontiguousarray(times).data.cast("B")
+    translation_bytes = np.ascontiguousarray(translations).data.cast("B")
+    rotation_bytes = rotations.data.cast("B")
+    animation_parts: list[bytes | memoryview] = [times_bytes, translation_bytes, rotation_bytes]
+    animation_length = len(times_bytes) + len(translation_bytes) + len(rotation_bytes)
     gltf = static.gltf
     view_index = len(gltf["bufferViews"])
     accessor_index = len(gltf["accessors"])
     buffer_views = [
         *gltf["bufferViews"],
-        {"buffer": 0, "byteOffset": base, "byteLength": len(animation_binary)},
+        {"buffer": 0, "byteOffset": base, "byteLength": animation_length},
     ]
     accessors: list[dict[str, Any]] = [
         *gltf["accessors"],
@@ -313,30 +313,34 @@ def encode_glb(motion: SampledMotion) -> bytes:
                 f"mesh's {names}"
             )
         data, accessor, sampler, channel = weights_channel(
-            motion.face.weights, times_accessor, joint_count, len(animation_binary), view_index
+            motion.face.weights, times_accessor, joint_count, animation_length, view_index
         )
-        animation_binary += data
-        buffer_views[-1]["byteLength"] = len(animation_binary)
+        animation_parts.append(data)
+        animation_length += len(data)
+        buffer_views[-1]["byteLength"] = animation_length
         samplers.append({**sampler, "output": len(accessors)})
         channels.append({**channel, "sampler": len(samplers) - 1})
         accessors.append(accessor)
-    binary = static.binary + _pad4(animation_binary)
+    padding = b"\x00" * (-animation_length % 4)
+    binary_length = len(static.binary) + animation_length + len(padding)
     document = {
         **gltf,
         "accessors": accessors,
         "bufferViews": buffer_views,
-        "buffers": [{"byteLength": len(binary)}],
+        "buffers": [{"byteLength": binary_length}],
         "animations": [{"name": ANIMATION_NAME, "samplers": samplers, "channels": channels}],
     }
     json_chunk = _pad4(json.dumps(document, separators=(",", ":")).encode("utf-8"), b" ")
-    total = 12 + 8 + len(json_chunk) + 8 + len(binary)
+    total = 12 + 8 + len(json_chunk) + 8 + binary_length
     return b"".join(
         (
             struct.pack("<III", GLB_MAGIC, GLB_VERSION, total),
             struct.pack("<II", len(json_chunk), CHUNK_JSON),
             json_chunk,
-            struct.pack("<II", len(binary), CHUNK_BIN),
-            binary,
+            struct.pack("<II", binary_length, CHUNK_BIN),
+            static.binary,
+            *animation_parts,
+            padding,
         )
     )
 

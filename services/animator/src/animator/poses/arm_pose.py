@@ -178,8 +178,7 @@ def solve_arm_poses(
     forearm_all = forearm_frame(
         skeleton, cands.trial.upper_arm_rotation_w, cands.trial.elbow_flexion_rad
     )
-    expanded = [requests[int(i)] for i in rep]
-    hand_all = _hand_angles(character, expanded, forearm_all, torso.chest_rotation_w[rep])
+    hand_all = _hand_angles(character, requests, forearm_all, torso.chest_rotation_w[rep], rep)
     error = hand_all.error_rad.reshape(n, k)
     score = (
         LIMIT_PENALTY * cands.violation_rad
@@ -221,29 +220,55 @@ def _hand_angles(
     requests: Sequence[ArmPoseRequest],
     forearm_w: FloatArray,
     chest_w: FloatArray,
+    rows: NDArray[np.int64] | None = None,
 ) -> _HandResult:
-    n = len(requests)
-    sup = np.zeros(n)
-    flex = np.zeros(n)
-    dev = np.zeros(n)
+    """Hand angles of every row: row r is `requests[rows[r]]` (every request once, in order,
+    when `rows` is None) with forearm and chest frames `forearm_w[r]`, `chest_w[r]`.
+
+    What the requests give is read once per request and gathered by `rows`: the swivel
+    candidates repeat each request ~13 times.
+    """
+    orientations = [r.orientation for r in requests]
+    source = np.arange(len(requests)) if rows is None else rows
+    given = np.array(
+        [(o.supination_rad, o.wrist_flexion_rad, o.wrist_deviation_rad) for o in orientations],
+        dtype=np.float64,
+    ).reshape(len(requests), 3)[source]
+    chest_u = [o.frame == "chest" for o in orientations]
+    n = source.shape[0]
     error = np.zeros(n)
-    chest_rows = [i for i, r in enumerate(requests) if r.orientation.frame == "chest"]
-    for i, r in enumerate(requests):
-        o = r.orientation
-        sup[i], flex[i], dev[i] = o.supination_rad, o.wrist_flexion_rad, o.wrist_deviation_rad
-    if chest_rows:
-        idx = np.array(chest_rows)
+    sup, flex, dev = given[:, 0].copy(), given[:, 1].copy(), given[:, 2].copy()
+    idx = np.flatnonzero(np.array(chest_u, dtype=bool)[source])
+    if idx.size:
         mirror = np.array([1.0, -1.0, 1.0])  # authored for the right hand; canonical is left
-        normals = np.array([requests[i].orientation.palm_normal for i in chest_rows]) * mirror
+        from_request = source[idx]
+        normals_u = np.array(
+            [
+                o.palm_normal if c else (0.0, 0.0, 0.0)
+                for o, c in zip(orientations, chest_u, strict=True)
+            ],
+            dtype=np.float64,
+        ).reshape(len(requests), 3)
+        normals = normals_u[from_request] * mirror
         normals_w = np.einsum("nij,nj->ni", chest_w[idx], normals)
-        fingers_given = [requests[i].orientation.fingers for i in chest_rows]
+        has_fingers_u = [
+            c and o.fingers is not None for o, c in zip(orientations, chest_u, strict=True)
+        ]
         fingers_w: FloatArray | None = None
-        if any(f is not None for f in fingers_given):
-            fallback = forearm_w[idx][:, :, 1]
-            fingers_w = fallback.copy()
-            for j, f in enumerate(fingers_given):
-                if f is not None:
-                    fingers_w[j] = chest_w[idx[j]] @ (np.array(f) * mirror)
+        given_rows = np.flatnonzero(np.array(has_fingers_u, dtype=bool)[from_request])
+        if given_rows.size:
+            fingers_u = np.array(
+                [
+                    o.fingers if f else (0.0, 0.0, 0.0)
+                    for o, f in zip(orientations, has_fingers_u, strict=True)
+                ],
+                dtype=np.float64,
+            ).reshape(len(requests), 3)
+            fingers_w = forearm_w[idx][:, :, 1].copy()
+            # one batched matrix-vector product (numpy's per-item gemv: the bits of one `@`
+            # per row)
+            mirrored = fingers_u[from_request[given_rows]] * mirror
+            fingers_w[given_rows] = np.matmul(chest_w[idx[given_rows]], mirrored[..., None])[..., 0]
         desired = desired_hand_frame(forearm_w[idx], normals_w, fingers_w)
         solved = solve_hand(character.skeleton, forearm_w[idx], desired)
         reached = hand_frame_from_angles(character.skeleton, forearm_w[idx], solved)
