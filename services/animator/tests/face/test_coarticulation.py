@@ -12,7 +12,7 @@ import pytest
 from animator.face.coarticulation import articulator_tracks, build_segments
 from animator.face.coarticulation_data import coarticulation_tables
 from animator.face.face_tracks import face_tracks
-from animator.face.segments import FaceInputError, FaceScript, PhonemeSegment
+from animator.face.segments import FaceInputError, FaceScript, PhonemeColumns, PhonemeSegment
 from animator.quaternion import FloatArray
 
 Timed = Callable[..., tuple[PhonemeSegment, ...]]
@@ -123,7 +123,7 @@ def test_every_frame_mixes_the_same_as_the_whole_model(timed: Timed) -> None:
     for i in range(20, 300, 37):
         symbols.insert(i, f"_{int(rng.integers(100, 900))}")
     phonemes = timed(symbols, seed=5)
-    segments = build_segments(phonemes, phonemes[-1].end_s + 1.0)
+    segments = build_segments(PhonemeColumns.of(phonemes), phonemes[-1].end_s + 1.0)
     times = np.arange(0.0, phonemes[-1].end_s + 1.0, 0.03)
     windowed = articulator_tracks(segments, times)
     full = articulator_tracks(segments, times, window=None)
@@ -138,7 +138,7 @@ def test_a_window_over_every_segment_is_the_whole_model_to_float32_precision(
     rng = np.random.default_rng(11)
     symbols = [*rng.choice(list(coarticulation_tables().symbols), 40), "_300", "u", "m", "a"]
     phonemes = timed(symbols, seed=11)
-    segments = build_segments(phonemes, phonemes[-1].end_s + 0.5)
+    segments = build_segments(PhonemeColumns.of(phonemes), phonemes[-1].end_s + 0.5)
     times = np.arange(0.0, phonemes[-1].end_s + 0.5, 1.0 / 30)
     everything = articulator_tracks(segments, times, window=len(segments.rows))
     full = articulator_tracks(segments, times, window=None)
@@ -166,3 +166,18 @@ def test_overlapping_phonemes_are_refused(timed: Timed) -> None:
     a, b = timed(["a", "m"])
     with pytest.raises(FaceInputError, match="must be in time order"):
         FaceScript((b, a))
+
+
+@pytest.mark.parametrize(
+    ("start_s", "end_s", "match"),
+    [
+        ((0.0, 0.2), (0.1, float("nan")), r"'m': times must be finite"),
+        ((0.0, 0.2), (0.1, 0.15), r"'m': end 0.15 s is before start 0.2 s"),
+        ((0.0, 0.05), (0.1, 0.2), r"'m' at 0.05 s starts before 'a' ends"),
+    ],
+)
+def test_phoneme_columns_refuse_what_a_segment_would(
+    start_s: tuple[float, float], end_s: tuple[float, float], match: str
+) -> None:
+    with pytest.raises(FaceInputError, match=match):
+        PhonemeColumns(("a", "m"), np.array(start_s), np.array(end_s), np.zeros(2, np.int64))

@@ -113,7 +113,7 @@ def test_a_1_0_script_gets_a_face_at_rest(script: GestureScript) -> None:
             ),
         }
     )
-    assert face_script(bare).phonemes == ()
+    assert len(face_script(bare).phoneme_columns) == 0
     face = realize_kinematic(bare, load_character("jl"), fps=FPS, seed=3).face
     assert face is not None and np.abs(face.weights).max() == 0.0
 

@@ -25,7 +25,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from animator.face.coarticulation_data import CoarticulationTables, coarticulation_tables
-from animator.face.segments import FaceInputError, PhonemeSegment
+from animator.face.segments import FaceInputError, PhonemeColumns
 from animator.quaternion import FloatArray
 
 FAR_S = 1000.0
@@ -49,7 +49,7 @@ class Segments:
 
 
 def build_segments(
-    phonemes: tuple[PhonemeSegment, ...],
+    phonemes: PhonemeColumns,
     duration_s: float,
     tables: CoarticulationTables | None = None,
 ) -> Segments:
@@ -58,11 +58,10 @@ def build_segments(
     tables = tables or coarticulation_tables()
     data = tables.data
     try:
-        rows = [tables.row(p.symbol) for p in phonemes]
+        rows = tables.rows(phonemes.symbols)
     except KeyError as error:
         raise FaceInputError(str(error.args[0])) from None
-    starts = np.array([p.start_s for p in phonemes], dtype=np.float64)
-    ends = np.array([p.end_s for p in phonemes], dtype=np.float64)
+    starts, ends = phonemes.start_s, phonemes.end_s
     last_end = float(ends.max()) if len(ends) else 0.0
     # Pauses: [previous end, start] before each phoneme, and [last end, clip end] after them.
     gap_from = np.concatenate(([0.0], ends))
@@ -83,9 +82,7 @@ def build_segments(
     order = np.argsort(order_key, kind="stable")
     all_start = np.concatenate((rest_start, starts))[order]
     all_end = np.concatenate((rest_end, ends))[order]
-    all_rows = np.concatenate(
-        (np.zeros(len(pause), dtype=np.int64), np.asarray(rows, dtype=np.int64))
-    )
+    all_rows = np.concatenate((np.zeros(len(pause), dtype=np.int64), rows))
     return Segments(all_start, all_end, all_rows[order])
 
 

@@ -9,6 +9,7 @@ class (with per-parameter overrides); targets per phoneme symbol (IPA).
 from __future__ import annotations
 
 import json
+from collections.abc import Sequence
 from functools import cache
 from importlib import resources
 from typing import Self
@@ -152,6 +153,16 @@ class CoarticulationTables:
             raise KeyError(
                 f"phoneme {symbol!r} has no articulatory targets; known: {' '.join(self.symbols)}"
             ) from None
+
+    def rows(self, symbols: Sequence[str]) -> NDArray[np.int64]:
+        """(N,) table rows of N IPA symbols (KeyError naming the first unknown one and the
+        known symbols)."""
+        row_of_symbol = self.row_of_symbol
+        try:
+            return np.array([row_of_symbol[s] for s in symbols], dtype=np.int64)
+        except KeyError as error:
+            self.row(error.args[0])  # raises the named KeyError
+            raise
 
 
 @cache

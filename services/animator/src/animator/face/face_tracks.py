@@ -68,7 +68,7 @@ def face_tracks(face: FaceScript, fps: int, frame_count: int) -> FaceTracks:
     tables = coarticulation_tables()
     times_s = np.arange(frame_count, dtype=np.float64) / fps
     duration_s = (frame_count - 1) / fps
-    articulators = articulator_tracks(build_segments(face.phonemes, duration_s), times_s)
+    articulators = articulator_tracks(build_segments(face.phoneme_columns, duration_s), times_s)
     weights = mouth_weights(articulators, shapes)
     if face.brow_raises:
         raise_curve = brow_raise_curve(times_s, face.brow_raises)

@@ -8,8 +8,12 @@ depend on the contract's field names. Times are seconds from the start of the cl
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
+import numpy as np
+from numpy.typing import NDArray
+
+from animator.quaternion import FloatArray
 from service_common.domain_errors import DomainError
 
 
@@ -90,17 +94,83 @@ class Blink:
 
 
 @dataclass(frozen=True)
+class PhonemeColumns:
+    """Timed phonemes as columns (one entry per phoneme, in time order): what the mouth is
+    mixed from. A clip has hundreds of phonemes; columns are built and checked at once instead
+    of one value object each."""
+
+    symbols: tuple[str, ...]
+    """(N,) IPA symbols."""
+    start_s: FloatArray
+    """(N,) seconds."""
+    end_s: FloatArray
+    """(N,) seconds."""
+    stress: NDArray[np.int64]
+    """(N,) 0 unstressed, 1 primary, 2 secondary (as the contract's `stress`)."""
+
+    def __post_init__(self) -> None:
+        n = len(self.symbols)
+        if not (self.start_s.shape == self.end_s.shape == self.stress.shape == (n,)):
+            raise ValueError(
+                f"phoneme columns must all be ({n},), got {self.start_s.shape}, "
+                f"{self.end_s.shape} and {self.stress.shape}"
+            )
+        bad = ~(np.isfinite(self.start_s) & np.isfinite(self.end_s))
+        if bad.any():
+            k = int(np.argmax(bad))
+            raise FaceInputError(f"phoneme {self.symbols[k]!r}: times must be finite")
+        backwards = self.end_s < self.start_s
+        if backwards.any():
+            k = int(np.argmax(backwards))
+            raise FaceInputError(
+                f"phoneme {self.symbols[k]!r}: end {self.end_s[k]} s is before start "
+                f"{self.start_s[k]} s"
+            )
+        overlap = self.start_s[1:] + 1e-6 < self.end_s[:-1]
+        if overlap.any():
+            k = int(np.argmax(overlap))
+            a, b = self.symbols[k], self.symbols[k + 1]
+            raise FaceInputError(
+                f"phoneme {b!r} at {self.start_s[k + 1]} s starts before {a!r} ends at "
+                f"{self.end_s[k]} s: phonemes must be in time order and not overlap"
+            )
+
+    def __len__(self) -> int:
+        return len(self.symbols)
+
+    @classmethod
+    def of(cls, phonemes: tuple[PhonemeSegment, ...]) -> PhonemeColumns:
+        """The columns of hand-built value objects (each already checked on its own)."""
+        return cls(
+            tuple(p.symbol for p in phonemes),
+            np.array([p.start_s for p in phonemes], dtype=np.float64),
+            np.array([p.end_s for p in phonemes], dtype=np.float64),
+            np.array([p.stress for p in phonemes], dtype=np.int64),
+        )
+
+
+@dataclass(frozen=True)
 class FaceScript:
-    """Everything the face of one clip is made from."""
+    """Everything the face of one clip is made from.
+
+    The phonemes come either as value objects (`phonemes`, handy for hand-built scripts and
+    tests) or as ready columns (`columns`, what `animator.planning.script_face` builds straight
+    from a script's words); after construction `columns` always holds them.
+    """
 
     phonemes: tuple[PhonemeSegment, ...] = ()
     brow_raises: tuple[BrowRaise, ...] = ()
     blinks: tuple[Blink, ...] = ()
+    columns: PhonemeColumns | None = field(default=None, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        for a, b in zip(self.phonemes, self.phonemes[1:], strict=False):
-            if b.start_s + 1e-6 < a.end_s:
-                raise FaceInputError(
-                    f"phoneme {b.symbol!r} at {b.start_s} s starts before {a.symbol!r} ends at "
-                    f"{a.end_s} s: phonemes must be in time order and not overlap"
-                )
+        if self.columns is None:
+            object.__setattr__(self, "columns", PhonemeColumns.of(self.phonemes))
+        elif self.phonemes:
+            raise ValueError("give the phonemes either as value objects or as columns, not both")
+
+    @property
+    def phoneme_columns(self) -> PhonemeColumns:
+        """(N,) columns of every phoneme, in time order."""
+        assert self.columns is not None  # set in __post_init__
+        return self.columns

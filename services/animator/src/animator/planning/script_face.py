@@ -12,10 +12,12 @@ from __future__ import annotations
 
 from functools import cache
 
+import numpy as np
+
 from animator.face.face_tracks import face_tracks
-from animator.face.segments import Blink, BrowRaise, FaceScript, PhonemeSegment
+from animator.face.segments import Blink, BrowRaise, FaceScript, PhonemeColumns
 from animator.motion.sampled import SampledMotion
-from gesture_schemas.phonemes import Phoneme, phoneme_inventory
+from gesture_schemas.phonemes import phoneme_inventory
 from gesture_schemas.script import GestureScript
 
 
@@ -25,40 +27,50 @@ def _components() -> dict[str, tuple[str, ...]]:
     return {p.symbol: p.components for p in phoneme_inventory().phonemes if p.components}
 
 
-def _parts(phoneme: Phoneme, parts: tuple[str, ...]) -> list[PhonemeSegment]:
-    """An affricate or diphthong as its components, each an equal share of its span."""
-    step = (phoneme.end - phoneme.start) / len(parts)
-    return [
-        PhonemeSegment(
-            symbol,
-            phoneme.start + i * step,
-            phoneme.end if i == len(parts) - 1 else phoneme.start + (i + 1) * step,
-            phoneme.stress,
-        )
-        for i, symbol in enumerate(parts)
-    ]
+def _phoneme_columns(script: GestureScript) -> PhonemeColumns:
+    """Every phoneme of the script's words, affricates and diphthongs split into their parts,
+    as columns: one pass over the words, no value object per phoneme."""
+    components = _components()  # looked up once: this runs for every phoneme of a clip
+    symbols: list[str] = []
+    starts: list[float] = []
+    ends: list[float] = []
+    stresses: list[int] = []
+    for word in script.words:
+        for phoneme in word.phonemes or ():
+            symbol, start, end, stress = phoneme.symbol, phoneme.start, phoneme.end, phoneme.stress
+            parts = components.get(symbol)
+            if parts is None:
+                symbols.append(symbol)
+                starts.append(start)
+                ends.append(end)
+                stresses.append(stress)
+                continue
+            step = (end - start) / len(parts)
+            for i, part in enumerate(parts):
+                symbols.append(part)
+                starts.append(start + i * step)
+                ends.append(start + (i + 1) * step)
+                stresses.append(stress)
+            ends[-1] = end  # the last part ends where the phoneme does, whatever the rounding
+    return PhonemeColumns(
+        tuple(symbols),
+        np.array(starts, dtype=np.float64),
+        np.array(ends, dtype=np.float64),
+        np.array(stresses, dtype=np.int64),
+    )
 
 
 def face_script(script: GestureScript) -> FaceScript:
     """What the script says about the face, as the animator's value objects."""
-    components = _components()  # looked up once: this runs for every phoneme of a clip
-    phonemes: list[PhonemeSegment] = []
-    for word in script.words:
-        for phoneme in word.phonemes or ():
-            parts = components.get(phoneme.symbol)
-            if parts is None:
-                segment = PhonemeSegment(phoneme.symbol, phoneme.start, phoneme.end, phoneme.stress)
-                phonemes.append(segment)
-            else:
-                phonemes += _parts(phoneme, parts)
+    columns = _phoneme_columns(script)
     face = script.face
     if face is None:
-        return FaceScript(tuple(phonemes))
+        return FaceScript(columns=columns)
     raises = tuple(
         BrowRaise(e.start, e.apex, e.release, e.end, e.amplitude) for e in face.eyebrow_raises
     )
     blinks = tuple(Blink(e.start, e.duration_s) for e in face.blinks)
-    return FaceScript(tuple(phonemes), raises, blinks)
+    return FaceScript((), raises, blinks, columns)
 
 
 def attach_face(motion: SampledMotion, script: GestureScript) -> SampledMotion:
