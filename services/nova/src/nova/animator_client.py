@@ -202,11 +202,14 @@ class ClipStream:
         deadline AnimatorTimeoutError."""
         try:
             async for chunk in self.response.aiter_raw():
-                yield chunk
+                # Checked before a chunk goes on, never after the last: a client that has every
+                # byte may already be sending its next request on the connection, which an
+                # error here would close under it.
                 if time.monotonic() > self.deadline_at_s:
                     raise AnimatorTimeoutError(
                         "The animator did not deliver the whole clip within its deadline."
                     )
+                yield chunk
         except httpx.TimeoutException as error:
             raise AnimatorTimeoutError(
                 f"The animator stalled while sending the clip ({type(error).__name__})."
