@@ -4,38 +4,19 @@ character, MJCF, and every mode and format with `character: "<uploaded id>"`."""
 from __future__ import annotations
 
 import json
-from collections.abc import AsyncIterator, Callable
-from pathlib import Path
+from collections.abc import Callable
 from typing import Any
 
 import httpx
 import mujoco
 import numpy as np
 import pytest
-from fastapi import FastAPI
 
-from animator.api.app import create_app
 from animator.settings import AnimatorSettings
 from gesture_schemas import CLIP_MEDIA_TYPES, ClipFormat
 from gesture_tools.synthetic.scripts import dense_script
 
 pytestmark = pytest.mark.anyio
-
-
-@pytest.fixture
-def settings(tmp_path: Path) -> AnimatorSettings:
-    return AnimatorSettings(data_dir=tmp_path / "state", max_avatar_bytes=2_000_000)
-
-
-@pytest.fixture
-async def client(settings: AnimatorSettings) -> AsyncIterator[httpx.AsyncClient]:
-    app: FastAPI = create_app(settings)
-    transport = httpx.ASGITransport(app=app)
-    async with (
-        app.router.lifespan_context(app),
-        httpx.AsyncClient(transport=transport, base_url="http://animator", timeout=120) as c,
-    ):
-        yield c
 
 
 def script_body(character: str, fmt: str) -> dict[str, Any]:

@@ -7,36 +7,19 @@ from __future__ import annotations
 
 import errno
 import os
-from collections.abc import AsyncIterator, Callable
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 import httpx
 import pytest
-from fastapi import FastAPI
 
-from animator.api.app import create_app
 from animator.settings import AnimatorSettings
 from gesture_schemas.problem import PROBLEM_MEDIA_TYPE
 
 TYPES = "https://schemas.gesture-nova.dev/problems/"
 
 pytestmark = pytest.mark.anyio
-
-
-@pytest.fixture
-def settings(tmp_path: Path) -> AnimatorSettings:
-    return AnimatorSettings(data_dir=tmp_path / "state", max_avatar_bytes=2_000_000)
-
-
-@pytest.fixture
-async def client(settings: AnimatorSettings) -> AsyncIterator[httpx.AsyncClient]:
-    app: FastAPI = create_app(settings)
-    async with (
-        app.router.lifespan_context(app),
-        httpx.AsyncClient(transport=httpx.ASGITransport(app=app), base_url="http://animator") as c,
-    ):
-        yield c
 
 
 def _failing(code: int) -> Callable[..., Any]:
