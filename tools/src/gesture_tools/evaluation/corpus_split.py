@@ -19,6 +19,11 @@ assign the segments to the parts (`SplitRule`), both fixed before any score was 
   contiguous tail of one talk is unlike the talk as a whole (mr's held-out lexemes were 0.40
   from his build part's), which `split_balance` prints.
 
+`alternate` has ROTATIONS rotations (`rotation_flags`): rotation r shifts the pattern by r
+segments, so segment k goes to the build part when ALTERNATE_PATTERN[(k - r) % 5]. Rotation 0 is
+the split above; over all five rotations every segment is held out twice and built three times
+(`gesture_tools.evaluation.rotations` runs the ceiling and the study over them).
+
 The build part is itself a valid AnnotatedCorpus, so the shipped profile builder builds from it
 unchanged. Each held-out segment is re-created (`nova.recreation`) from the first start to the
 last end of its units, in corpus time.
@@ -43,6 +48,9 @@ HELD_OUT_UNITS_PER_SCRIPT: Final = 3
 ALTERNATE_PATTERN: Final = (True, False, True, False, True)
 """`alternate`: segment k goes to the build part when ALTERNATE_PATTERN[k % 5] (3 of 5, the
 same 60 % as BUILD_SHARE), else to the held-out part."""
+
+ROTATIONS: Final = len(ALTERNATE_PATTERN)
+"""How many distinct rotations the alternate pattern has."""
 
 _Span = TypeVar("_Span", bound=WordSpan)
 _Timed = TypeVar("_Timed", bound=TimedAnnotation)
@@ -224,14 +232,35 @@ def segment_count(corpus: AnnotatedCorpus) -> int:
     return len(_segments(corpus))
 
 
-def split_corpus(corpus: AnnotatedCorpus, rule: SplitRule = "alternate") -> CorpusSplit:
-    """Split `corpus` by `rule` (module docstring). Raises EvaluationError."""
+def segment_spans_s(corpus: AnnotatedCorpus) -> tuple[tuple[float, float], ...]:
+    """[start, end) in corpus time of every segment (module docstring), in time order."""
+    return tuple(_segments(corpus))
+
+
+def rotation_flags(count: int, rotation: int) -> tuple[bool, ...]:
+    """Build flag of each of `count` segments under the alternate pattern's `rotation`
+    (0..ROTATIONS-1; module docstring). Raises EvaluationError for another rotation."""
+    if not 0 <= rotation < ROTATIONS:
+        raise EvaluationError(
+            f"rotation {rotation} does not exist; the alternate split has rotations "
+            f"0..{ROTATIONS - 1}"
+        )
+    return tuple(ALTERNATE_PATTERN[(k - rotation) % ROTATIONS] for k in range(count))
+
+
+def split_corpus(
+    corpus: AnnotatedCorpus, rule: SplitRule = "alternate", rotation: int = 0
+) -> CorpusSplit:
+    """Split `corpus` by `rule` (module docstring); `rotation` only for `alternate`.
+
+    Raises EvaluationError."""
     if not corpus.units:
         raise EvaluationError(f"corpus {corpus.speaker} has no g-units to split by")
     if rule == "alternate":
-        count = segment_count(corpus)
-        return split_by_segments(
-            corpus, [ALTERNATE_PATTERN[k % len(ALTERNATE_PATTERN)] for k in range(count)]
+        return split_by_segments(corpus, rotation_flags(segment_count(corpus), rotation))
+    if rotation != 0:
+        raise EvaluationError(
+            f"the contiguous split has no rotations (got rotation {rotation}); use 'alternate'"
         )
     units = sorted(corpus.units, key=lambda u: u.start)
     t = _contiguous_boundary(corpus, BUILD_SHARE)

@@ -335,6 +335,17 @@ def _options(
     )
 
 
+def main_run_options(config: EvaluationConfig) -> GenerationOptions:
+    """The planner options of the main run (the config's lexemes, θ_unit, hands, rest poses)."""
+    return _options(
+        config,
+        config.tag_lexemes,
+        config.theta_unit_source,
+        config.handedness_combination,
+        config.rest_poses,
+    )
+
+
 def motion_figures(
     generated: Sequence[GeneratedScript], splits: Sequence[SpeakerSplit], config: EvaluationConfig
 ) -> MotionStudy | None:
@@ -382,13 +393,7 @@ def run(
     """The whole evaluation (module docstring)."""
     texts = load_texts(config.speech_dir)
     second = load_texts(config.second_speech_dir) if config.second_speech_dir else ()
-    main_options = _options(
-        config,
-        config.tag_lexemes,
-        config.theta_unit_source,
-        config.handedness_combination,
-        config.rest_poses,
-    )
+    main_options = main_run_options(config)
     splits = split_speakers(
         config.speakers,
         analyzer,

@@ -96,12 +96,14 @@ def split_speakers(
     fit_options: GenerationOptions | None = None,
     rule: SplitRule = "alternate",
     theta_fit: ThetaFit = "sizes",
+    rotation: int = 0,
 ) -> tuple[SpeakerSplit, ...]:
     """Per profile id (e.g. 'jl'): the split demo corpus, build-part profile, held-out scripts.
 
     With `fit_options`, θ_unit is fitted per speaker on the build part (re-planning its own text
     with those options, `nova.planner.unit_threshold`) and stored in the profile; `theta_fit`
-    "sizes_and_rate" fits it to the build part's units per minute as well as its unit sizes."""
+    "sizes_and_rate" fits it to the build part's units per minute as well as its unit sizes;
+    `rotation` is the alternate split's rotation (`corpus_split.rotation_flags`, 0 by default)."""
     spec = load_demo_spec()
     by_profile = {s.profile_id: s for s in spec.speakers}
     missing = [s for s in speakers if s not in by_profile]
@@ -113,7 +115,7 @@ def split_speakers(
     for speaker in speakers:
         speaker_spec = by_profile[speaker]
         corpus = demo_corpus(speaker_spec.corpus_id)
-        split = split_corpus(corpus, rule)
+        split = split_corpus(corpus, rule, rotation)
         profile = build_speaker_profile(speaker_spec, split.build, analyzer)
         if fit_options is not None:
             fit = fit_theta_unit(
