@@ -2,12 +2,16 @@
 
 from __future__ import annotations
 
+import copy
+import gc
+import weakref
+
 import numpy as np
 import pytest
 
 from animator import quaternion as quat
 from animator.character.skeleton import load_skeleton
-from animator.motion.local_rotations import local_rotations
+from animator.motion.local_rotations import MAX_CACHED_SKELETONS, local_rotations
 from animator.motion.packed import PackedQuaternionTracks, PackedScalarTracks
 from animator.motion.track import QuaternionTrack, ScalarTrack, TrackError, VectorTrack
 from animator.motion.transition import EASE_IN_OUT, LINEAR, progress, warped_ease
@@ -128,3 +132,23 @@ def test_local_rotations_match_the_skeletons_own_map() -> None:
     np.testing.assert_allclose(
         local_rotations(skeleton, angles), skeleton.local_rotations(angles), atol=1e-12
     )
+
+
+def test_local_rotations_keep_a_bounded_number_of_skeletons_alive() -> None:
+    # Every uploaded avatar brings its own fitted skeleton: the per-skeleton groups must not
+    # keep all of them alive, and a skeleton whose groups were evicted still maps right.
+    base = load_skeleton()
+    angles = np.random.default_rng(SEED).uniform(-0.5, 0.5, (4, len(base.dofs)))
+    references = []
+    first = copy.copy(base)
+    expected = base.local_rotations(angles)
+    np.testing.assert_allclose(local_rotations(first, angles), expected, atol=1e-12)
+    for _ in range(3 * MAX_CACHED_SKELETONS):
+        skeleton = copy.copy(base)
+        references.append(weakref.ref(skeleton))
+        local_rotations(skeleton, angles)
+        del skeleton
+    gc.collect()
+    alive = sum(reference() is not None for reference in references)
+    assert alive <= MAX_CACHED_SKELETONS
+    np.testing.assert_allclose(local_rotations(first, angles), expected, atol=1e-12)

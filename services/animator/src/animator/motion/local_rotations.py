@@ -9,6 +9,8 @@ and each group is one batched sum over its terms, for all frames.
 
 from __future__ import annotations
 
+import threading
+from collections import OrderedDict
 from dataclasses import dataclass
 
 import numpy as np
@@ -33,14 +35,24 @@ class _Group:
     """(k, 2^k) 1 where DOF i contributes its sine to term m, else 0 (its cosine)."""
 
 
-_CACHE: dict[int, tuple[Skeleton, tuple[_Group, ...]]] = {}
-"""Groups per skeleton (skeletons are loaded once and live for the process)."""
+MAX_CACHED_SKELETONS = 64
+"""Skeletons whose groups are kept. The shipped characters' skeletons live for the process, but
+every uploaded avatar loaded brings its own fitted skeleton (`avatar_skeleton.fit_skeleton`):
+an unbounded cache would keep each of them, and its groups, alive for ever."""
+_CACHE: OrderedDict[int, tuple[Skeleton, tuple[_Group, ...]]] = OrderedDict()
+"""Groups per skeleton, least recently used first; the entry holds the skeleton, so that its
+`id` is not reused by another object while the entry lives."""
+_CACHE_LOCK = threading.Lock()
+"""The kinematic lane's threads share the cache (an entry evicted between a lookup and its
+`move_to_end` would raise)."""
 
 
 def _groups(skeleton: Skeleton) -> tuple[_Group, ...]:
-    hit = _CACHE.get(id(skeleton))
-    if hit is not None and hit[0] is skeleton:
-        return hit[1]
+    with _CACHE_LOCK:
+        hit = _CACHE.get(id(skeleton))
+        if hit is not None and hit[0] is skeleton:
+            _CACHE.move_to_end(id(skeleton))
+            return hit[1]
     by_k: dict[int, list[tuple[int, list[int], list[FloatArray]]]] = {}
     k0 = 0
     for joint in skeleton.joints:
@@ -69,7 +81,11 @@ def _groups(skeleton: Skeleton) -> tuple[_Group, ...]:
             )
         )
     out = tuple(groups)
-    _CACHE[id(skeleton)] = (skeleton, out)
+    with _CACHE_LOCK:
+        _CACHE[id(skeleton)] = (skeleton, out)
+        _CACHE.move_to_end(id(skeleton))
+        while len(_CACHE) > MAX_CACHED_SKELETONS:
+            _CACHE.popitem(last=False)
     return out
 
 
