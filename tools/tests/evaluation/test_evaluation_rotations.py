@@ -32,7 +32,8 @@ from gesture_tools.evaluation.errors import EvaluationError
 from gesture_tools.evaluation.real_material import pair_table_interval
 from gesture_tools.evaluation.recognizability import LabelledScript
 from gesture_tools.evaluation.rotation_pool import RotationFigures, pool
-from gesture_tools.evaluation.rotations import judge_segments, judge_trials, main, segment_of
+from gesture_tools.evaluation.rotation_study import judge_segments, judge_trials, segment_of
+from gesture_tools.evaluation.rotations import main
 from gesture_tools.evaluation.script_observer import ScriptObserver
 from gesture_tools.evaluation.study import demo_corpus
 from gesture_tools.evaluation.style_model import ScriptFeatures

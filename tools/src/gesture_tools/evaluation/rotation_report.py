@@ -7,7 +7,7 @@ import math
 from gesture_tools.evaluation.corpus_split import ALTERNATE_PATTERN
 from gesture_tools.evaluation.paper_results import paper_results
 from gesture_tools.evaluation.rotation_pool import PooledFigures
-from gesture_tools.evaluation.rotations import RotationStudy
+from gesture_tools.evaluation.rotation_study import RotationStudy
 
 
 def _num(value: float) -> str:
