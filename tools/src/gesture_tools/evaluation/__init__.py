@@ -1,6 +1,8 @@
 """Evaluation of generated gestures on novel text: style, fidelity, timing (`make eval`).
 
     python -m gesture_tools.evaluation [--seeds N] [--no-timing] [--json PATH]    the table (README)
+    python -m gesture_tools.evaluation.rotations [--rotations 0,1,2,3,4] [--no-motion]
+                                              the ceiling and study over the split's rotations
 
 Modules, one idea each:
 
@@ -16,6 +18,10 @@ Modules, one idea each:
     lexeme_mix       the lexeme mix traced through the planner's stages (a diagnosis)
     held_out_separation  what separates the speakers' held-out parts; carried by generation?
     bootstrap        seeded percentile bootstrap interval of an accuracy
+    cluster_bootstrap  the same interval resampling clusters (segments, texts x seeds)
+    rotation_study   the ceiling and the study over the rotations of the alternate split
+    rotation_pool    judgements of several rotations pooled, with cluster intervals
+    rotation_report, rotations  its printed table and its command (not in `make eval`)
     style_model      log L(script | profile): the upper-bound classifier
     recognizability  §7.1's Test 1 (one script) and Test 2 (side by side) by either scorer
     fidelity         total variation of generated vs profile (and Table I) distributions
