@@ -67,7 +67,7 @@ def render(study: RotationStudy) -> str:
         ]
         for f in study.generated:
             lines += _rows(f, "texts x seeds")
-    elif study.config.generated is False:
+    elif not study.config.generated:
         lines += ["", "Generated side not run (--no-generated)."]
     return "\n".join(lines)
 
