@@ -6,7 +6,10 @@ and what to do, and leave no job behind.
   (`NOVA_JOB_STORE_BUSY_TIMEOUT_S`, short here): 503, `Retry-After`, type storage-busy;
 * full: the file may not grow (`PRAGMA max_page_count` at its current size) and a job of 40
   items needs new pages: SQLITE_FULL, 507;
-* read-only: the store's connections are `query_only`: SQLITE_READONLY, 500 storage-not-writable.
+* read-only: the store's connections are `query_only`: SQLITE_READONLY, 500 storage-not-writable;
+* a poll (`GET /v1/jobs/{id}`, `GET /v1/jobs`) while another connection holds the file in
+  exclusive locking mode beyond the busy timeout: 503, `Retry-After`, storage-busy, "could not
+  read".
 """
 
 from __future__ import annotations
@@ -131,6 +134,31 @@ async def test_a_read_only_store_is_a_typed_500_and_keeps_no_job(
     assert _job_rows(tmp_path) == 0
 
 
+async def test_a_poll_of_a_store_locked_beyond_its_timeout_is_503_with_retry_after(
+    app: FastAPI, client: httpx.AsyncClient, tmp_path: Path
+) -> None:
+    created = await _submit(client)
+    assert created.status_code == 202, created.text
+    location = created.headers["location"]
+    # A WAL database is locked for readers only by a connection in exclusive locking mode,
+    # which it can take once the store's own connections are closed.
+    app.state.job_service.store.engine.dispose()
+    with contextlib.closing(sqlite3.connect(tmp_path / "jobs.sqlite")) as holder:
+        holder.isolation_level = None
+        holder.execute("PRAGMA locking_mode=EXCLUSIVE")
+        holder.execute("BEGIN EXCLUSIVE")
+        polled = await client.get(location)
+        listed = await client.get("/v1/jobs")
+        holder.execute("COMMIT")
+    for response in (polled, listed):
+        assert response.status_code == 503, response.text
+        assert int(response.headers["retry-after"]) >= 1
+        problem = response.json()
+        assert problem["type"] == TYPES + "storage-busy" and problem["store"] == "job store"
+        assert "could not read" in problem["detail"] and str(tmp_path) not in response.text
+    assert (await client.get(location)).status_code == 200  # the lock released, the same works
+
+
 async def test_the_job_routes_document_their_storage_problems(client: httpx.AsyncClient) -> None:
     paths = (await client.get("/openapi.json")).json()["paths"]
     for responses in (paths["/v1/jobs"]["post"]["responses"],
@@ -138,3 +166,9 @@ async def test_the_job_routes_document_their_storage_problems(client: httpx.Asyn
         assert responses["507"]["content"][PROBLEM_MEDIA_TYPE]["example"]["status"] == 507
         assert "storage-busy" in responses["503"]["description"]
         assert "Retry-After" in responses["503"]["headers"]
+    for path in ("/v1/jobs", "/v1/jobs/{job_id}", "/v1/jobs/{job_id}/items/{n}",
+                 "/v1/jobs/{job_id}/results"):  # fmt: skip
+        responses = paths[path]["get"]["responses"]
+        assert "storage-busy" in responses["503"]["description"], path
+        assert "Retry-After" in responses["503"]["headers"], path
+        assert "storage-failed" in responses["500"]["description"], path

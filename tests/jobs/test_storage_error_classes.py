@@ -19,6 +19,7 @@ from service_common.storage_errors import (
     StorageFullError,
     StorageNotWritableError,
     classify,
+    storage_reads,
     storage_writes,
 )
 
@@ -73,3 +74,21 @@ def test_storage_writes_keeps_the_cause_and_lets_other_errors_through() -> None:
     assert isinstance(raised.value.__cause__, OSError)
     with pytest.raises(KeyError), storage_writes("profile store"):
         raise KeyError("not storage")
+
+
+def test_storage_reads_say_read_and_keep_the_classes() -> None:
+    with pytest.raises(StorageNotWritableError) as raised, storage_reads("job store"):
+        raise OSError(errno.EACCES, "Permission denied", "/srv/jobs.sqlite")
+    detail = raised.value.detail
+    assert detail.startswith("The job store could not read: it is not accessible")
+    assert "/srv" not in detail and raised.value.operation == "read"
+    engine = sa.create_engine("sqlite://")
+    with (
+        pytest.raises(StorageNotWritableError) as read_only,
+        storage_reads("job store"),
+        engine.connect() as connection,
+    ):
+        connection.execute(sa.text("PRAGMA query_only=ON"))
+        connection.execute(sa.text("CREATE TABLE t (x)"))
+    assert read_only.value.cause == "SQLITE_READONLY"
+    assert "could not read" in read_only.value.detail

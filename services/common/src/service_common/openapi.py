@@ -126,6 +126,40 @@ def storage_write_responses(
     return responses
 
 
+def storage_read_responses(store: str) -> dict[int | str, dict[str, Any]]:
+    """The `responses` entries of a route that reads a database `store` ("job store"): 503 with
+    Retry-After when it stayed locked beyond its timeout, 500 with the storage problem types
+    (`service_common.storage_errors.storage_reads`). Merge them first into the route's own; a
+    route that documents 503 or 500 for another reason says both in its own description."""
+    return {
+        503: problem_doc(
+            503,
+            f"The {store} stayed locked beyond its timeout (type storage-busy); retry after "
+            "Retry-After.",
+            f"The {store} could not read: it stayed locked by other writers beyond its timeout "
+            "(SQLITE_BUSY). Nothing was changed. Retry after the Retry-After header's seconds.",
+            type=_STORAGE_TYPE_BASE + "storage-busy",
+            title="Storage busy",
+            store=store,
+            cause="SQLITE_BUSY",
+            retry_after_s=2.0,
+        ),
+        500: problem_doc(
+            500,
+            f"Unexpected server error, or the {store} could not read (type storage-failed: an "
+            "I/O error; storage-not-writable: permission denied). The detail carries the "
+            "request id to quote.",
+            f"The {store} could not read: it failed with an I/O error (SQLITE_IOERR_READ). "
+            "Nothing was changed. Try again later; if it persists, tell the server's operator "
+            "(quote the request id).",
+            type=_STORAGE_TYPE_BASE + "storage-failed",
+            title="Storage failed",
+            store=store,
+            cause="SQLITE_IOERR_READ",
+        ),
+    }
+
+
 def document_problems(schema: dict[str, Any]) -> dict[str, Any]:
     """Rewrite `schema` (an OpenAPI document) in place as described above; returns it."""
     components = schema.setdefault("components", {}).setdefault("schemas", {})

@@ -1,12 +1,15 @@
-"""A store that could not write, said as what failed and what the client can do, not as a 500.
+"""A store that could not write (or read), said as what failed and what the client can do,
+not as a bare 500.
 
-    StorageError                 a store's write failed (`store` names which; nothing changed)
+    StorageError                 a store's write or read failed (`store` names which; nothing
+                                 changed)
     ├── StorageFullError         the disk (or a quota of the filesystem, or the database) is full
     ├── StorageBusyError         the database stayed locked beyond its timeout: try again
     ├── StorageNotWritableError  a read-only filesystem or database, or permission denied
     └── StorageFailedError       any other I/O error of the disk or the database
 
-`storage_writes(store)` turns the operating system's and the database's errors raised inside
+`storage_writes(store)` (and `storage_reads(store)`, for a request that only reads: the same
+classes, said as a read) turns the operating system's and the database's errors raised inside
 it into these (`classify`), by errno (`ENOSPC`, `EDQUOT`, `EROFS`, `EACCES`, `EPERM`), SQLite's
 result code (`SQLITE_FULL`, `SQLITE_BUSY`/`LOCKED`, `SQLITE_READONLY`/`PERM`/`CANTOPEN`,
 `SQLITE_IOERR`; Python 3.11's `sqlite3.Error.sqlite_errorcode`) or PostgreSQL's SQLSTATE
@@ -26,7 +29,7 @@ import contextlib
 import errno
 import sqlite3
 from collections.abc import Iterator
-from typing import ClassVar, Final
+from typing import ClassVar, Final, Literal
 
 from service_common.domain_errors import DomainError
 
@@ -43,24 +46,32 @@ _PG_BUSY: Final = frozenset({"55P03", "40P01", "40001"})
 _PG_NOT_WRITABLE: Final = frozenset({"25006", "42501"})
 
 
+Operation = Literal["write", "read"]
+
+
 class StorageError(DomainError):
-    """A store could not write; nothing it holds was changed. `store` names it ("profile
-    store"), `cause` is the errno name or database result code ("ENOSPC", "SQLITE_BUSY")."""
+    """A store could not write (or read); nothing it holds was changed. `store` names it
+    ("profile store"), `cause` is the errno name or database result code ("ENOSPC",
+    "SQLITE_BUSY"), `operation` what the request was doing."""
 
     reason: ClassVar[str] = "failed with an I/O error"
+    read_reason: ClassVar[str | None] = None
+    """The reason when a read met it, where that differs (None: `reason`)."""
     advice: ClassVar[str] = (
         "Nothing was changed. Try again later; if it persists, tell the server's operator "
         "(quote the request id)."
     )
 
-    def __init__(self, store: str, cause: str) -> None:
+    def __init__(self, store: str, cause: str, operation: Operation = "write") -> None:
+        reason = (self.read_reason or self.reason) if operation == "read" else self.reason
         super().__init__(
-            f"The {store} could not write: it {self.reason} ({cause}). {self.advice}",
+            f"The {store} could not {operation}: it {reason} ({cause}). {self.advice}",
             store=store,
             cause=cause,
         )
         self.store = store
         self.cause = cause
+        self.operation = operation
 
 
 class StorageFullError(StorageError):
@@ -78,13 +89,14 @@ class StorageBusyError(StorageError):
     advice = "Nothing was changed. Retry after the Retry-After header's seconds."
     retry_after_s: float = BUSY_RETRY_AFTER_S
 
-    def __init__(self, store: str, cause: str) -> None:
-        super().__init__(store, cause)
+    def __init__(self, store: str, cause: str, operation: Operation = "write") -> None:
+        super().__init__(store, cause, operation)
         self.extensions["retry_after_s"] = self.retry_after_s
 
 
 class StorageNotWritableError(StorageError):
     reason = "is read-only or not writable by the service"
+    read_reason = "is not accessible to the service (permission denied)"
     advice = (
         "Nothing was changed. Retrying will not help until the server's operator makes its "
         "storage writable (quote the request id)."
@@ -147,7 +159,7 @@ def _classify_sqlstate(sqlstate: str) -> tuple[type[StorageError], str] | None:
 
 
 @contextlib.contextmanager
-def storage_writes(store: str) -> Iterator[None]:
+def storage_writes(store: str, operation: Operation = "write") -> Iterator[None]:
     """Raise the `StorageError` of any OS or database error that `classify` knows, raised in
     the body, from it (the original stays the `__cause__`, for the log)."""
     try:
@@ -159,4 +171,11 @@ def storage_writes(store: str) -> Iterator[None]:
         if found is None:
             raise
         kind, cause = found
-        raise kind(store, cause) from error
+        raise kind(store, cause, operation) from error
+
+
+def storage_reads(store: str) -> contextlib.AbstractContextManager[None]:
+    """`storage_writes` for a body that only reads: the same classes, their detail says
+    "could not read" (a database locked beyond its timeout is 503 + Retry-After for a reader
+    too, an I/O error a typed 500)."""
+    return storage_writes(store, "read")

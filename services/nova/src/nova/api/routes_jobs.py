@@ -46,7 +46,7 @@ from service_common.errors import (
     ServiceUnavailableError,
     UnprocessableError,
 )
-from service_common.openapi import storage_write_responses
+from service_common.openapi import storage_read_responses, storage_write_responses
 
 MAX_IDEMPOTENCY_KEY_CHARS: Final = 255
 JOB_ID: Final = Path(
@@ -113,6 +113,12 @@ class JobList(BaseModel):
 
 class WebhookSecret(BaseModel):
     secret: str = Field(description="HMAC-SHA256 key of this API key's webhook signatures.")
+
+
+_STORES_BUSY = (
+    "The result store (folder or bucket) did not answer, or the job store stayed locked beyond "
+    "its timeout (type storage-busy); retry after Retry-After."
+)
 
 
 def _owner(request: Request) -> str:
@@ -271,6 +277,7 @@ async def create_job(
 @router.get(
     "/jobs",
     response_model=JobList,
+    responses=storage_read_responses("job store"),
     summary="Your jobs, newest first, a page at a time",
 )
 async def list_jobs(
@@ -301,7 +308,7 @@ async def webhook_secret(request: Request) -> WebhookSecret:
 @router.get(
     "/jobs/{job_id}",
     response_model=JobResource,
-    responses=_PROBLEMS,
+    responses={**storage_read_responses("job store"), **_PROBLEMS},
     summary="A job's state, counts, progress and items",
 )
 async def get_job(request: Request, job_id: Annotated[str, JOB_ID]) -> JobResource:
@@ -330,12 +337,13 @@ async def cancel_job(request: Request, job_id: Annotated[str, JOB_ID]) -> JobRes
     "/jobs/{job_id}/items/{n}",
     response_class=Response,
     responses={
+        **storage_read_responses("job store"),
         200: {"description": "The item's clip or script, with its media type."},
         404: {"description": "No such job of yours, or no such item."},
         409: {"description": "The item has not finished; Retry-After."},
         410: {"description": "The item succeeded, but its result was deleted from the store."},
         422: {"description": "The item failed: its own problem (status as it failed)."},
-        503: {"description": "The result store (folder or bucket) did not answer; Retry-After."},
+        503: {**storage_read_responses("job store")[503], "description": _STORES_BUSY},
     },
     summary="One item's result, or its problem",
 )
@@ -367,9 +375,10 @@ async def get_item(
             "description": "A zip of every succeeded item and manifest.json.",
             "content": {ZIP_MEDIA_TYPE: {"schema": {"type": "string", "format": "binary"}}},
         },
+        **storage_read_responses("job store"),
         **_PROBLEMS,
         410: {"description": "A succeeded item's result was deleted from the store (`item`)."},
-        503: {"description": "The result store (folder or bucket) did not answer; Retry-After."},
+        503: {**storage_read_responses("job store")[503], "description": _STORES_BUSY},
     },
     summary="All results as a zip, with a manifest",
 )

@@ -28,7 +28,7 @@ from typing import Any, Final, Literal
 import sqlalchemy as sa
 from sqlalchemy.engine import Connection, Engine
 
-from service_common.storage_errors import storage_writes
+from service_common.storage_errors import storage_reads, storage_writes
 
 ItemState = Literal["queued", "running", "succeeded", "failed", "cancelled"]
 JobState = Literal["queued", "running", "succeeded", "failed", "cancelled"]
@@ -207,6 +207,14 @@ class JobStore:
         with storage_writes("job store"), self.engine.begin() as connection:
             yield connection
 
+    @contextmanager
+    def _reading(self) -> Iterator[Connection]:
+        """A connection for reads whose storage errors (a file locked beyond the timeout, an
+        I/O error) are `StorageError`s said as a read: a poll meets a 503 with Retry-After or
+        a typed 500, not a bare one."""
+        with storage_reads("job store"), self.engine.connect() as connection:
+            yield connection
+
     def ping(self) -> None:
         with self.engine.connect() as connection:
             connection.execute(sa.text("SELECT 1"))
@@ -321,7 +329,7 @@ class JobStore:
 
     def unfinished_jobs(self, owner: str) -> int:
         """How many of the owner's jobs still have queued or running items."""
-        with self.engine.connect() as connection:
+        with self._reading() as connection:
             count = connection.execute(
                 sa.select(sa.func.count(sa.distinct(items.c.job_id)))
                 .select_from(items.join(jobs, jobs.c.id == items.c.job_id))
@@ -330,7 +338,7 @@ class JobStore:
         return int(count)
 
     def job(self, job_id: str) -> JobView | None:
-        with self.engine.connect() as connection:
+        with self._reading() as connection:
             row = connection.execute(sa.select(jobs).where(jobs.c.id == job_id)).first()
             if row is None:
                 return None
@@ -342,7 +350,7 @@ class JobStore:
     def job_ids(self, owner: str, *, after: str | None, limit: int) -> list[str]:
         """The owner's job ids, newest first, after the cursor `after` (a job id)."""
         query = sa.select(jobs.c.id, jobs.c.created_at).where(jobs.c.owner == owner)
-        with self.engine.connect() as connection:
+        with self._reading() as connection:
             if after is not None:
                 cursor = connection.execute(
                     sa.select(jobs.c.created_at).where(jobs.c.id == after, jobs.c.owner == owner)
@@ -387,7 +395,7 @@ class JobStore:
     def unpublished(self, older_than_s: float) -> list[tuple[str, int]]:
         """Queued items never published (NOVA stopped between commit and publish)."""
         cutoff = _now() - older_than_s
-        with self.engine.connect() as connection:
+        with self._reading() as connection:
             rows = connection.execute(
                 sa.select(items.c.job_id, items.c.n)
                 .select_from(items.join(jobs, jobs.c.id == items.c.job_id))
@@ -404,7 +412,7 @@ class JobStore:
         the broker holds no message, these are items whose message was lost (a broker restarted
         without it, a delivery cut off by a dropped connection)."""
         cutoff = _now() - older_than_s
-        with self.engine.connect() as connection:
+        with self._reading() as connection:
             rows = connection.execute(
                 sa.select(items.c.job_id, items.c.n).where(
                     items.c.state == "queued", items.c.published_at < cutoff
