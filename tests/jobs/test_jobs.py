@@ -66,6 +66,13 @@ def test_a_job_runs_every_item_once_with_the_bytes_of_a_direct_request(
                 == embedded.client.get(f"/v1/jobs/{job['id']}/items/{n}").content
             )
     assert embedded.client.get(f"/v1/jobs/{job['id']}/results").content == archive.content
+    # The worker froze what it had loaded once it was ready (`NOVA_GC_FREEZE`, on by default).
+    frozen = [
+        json.loads(line)
+        for line in embedded.workers[0].log_path.read_text().splitlines()
+        if line.startswith("{") and '"frozen_objects"' in line
+    ]
+    assert len(frozen) == 1 and frozen[0]["frozen_objects"] > 10_000, frozen
 
 
 def test_a_bad_item_fails_alone_with_its_problem(embedded: Any) -> None:

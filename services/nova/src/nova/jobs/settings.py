@@ -95,6 +95,12 @@ class JobSettings(BaseSettings):
     worker_concurrency: int = Field(
         default=1, ge=1, le=64, description="Items one worker process runs at once (threads)."
     )
+    gc_freeze: bool = Field(
+        default=True,
+        description="The worker freezes what it loaded (Celery, kombu, SQLAlchemy: ~90,000 "
+        "objects) into the garbage collector's permanent generation once it is ready "
+        "(`service_common.gc_freeze`), as the services' workers do; false: CPython's default.",
+    )
     job_store_busy_timeout_s: float = Field(
         default=30.0,
         gt=0,

@@ -10,6 +10,9 @@ the process runs:
   queued items published a while ago, their messages were lost (a broker restarted without
   them, a delivery cut off by a dropped connection, a message Celery dropped on reconnecting)
   and they are published again (a duplicate is harmless: the store lets one claim win);
+* once Celery's worker is ready, what the process loaded is frozen out of the garbage
+  collector's way (`service_common.gc_freeze`, `NOVA_GC_FREEZE`): a full collection of its
+  ~90,000 objects took 30-60 ms, and an item's objects trigger one every few items;
 * health endpoints on `NOVA_WORKER_HEALTH_PORT` (0: a free port, printed on stderr):
   `/healthz` 200 while the process runs, `/readyz` 200 when the job store, the result store
   and the broker answer.
@@ -28,11 +31,13 @@ from collections.abc import Sequence
 from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 
 from celery import Celery
+from celery.signals import worker_ready
 
 from nova.jobs.health import jobs_down
 from nova.jobs.queue import make_celery, publish_items, queued_messages
 from nova.jobs.store import JobStore
 from nova.jobs.tasks import register_tasks, worker_context
+from service_common.gc_freeze import freeze_loaded_data
 from service_common.logging import configure_logging
 
 logger = logging.getLogger("nova.jobs.worker")
@@ -104,6 +109,13 @@ def _health_server(app: Celery, port: int) -> ThreadingHTTPServer:
     return server
 
 
+def _freeze_when_ready(**_signal: object) -> None:
+    """Celery's `worker_ready`: everything is loaded and the consumer is about to take items."""
+    frozen = freeze_loaded_data()
+    logger.info("Froze %d loaded objects out of the collector's way", frozen,
+                extra={"frozen_objects": frozen})  # fmt: skip
+
+
 def pool_for(concurrency: int) -> str:
     """Celery's pool for `concurrency` items at once: `solo` for one (the item runs in the
     consuming loop, which asks for the next message as soon as the item is acknowledged; with
@@ -121,6 +133,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     settings = context.settings
     app = make_celery(settings)
     register_tasks(app)
+    if settings.gc_freeze:
+        worker_ready.connect(_freeze_when_ready, weak=False)
     server = _health_server(app, settings.worker_health_port)
     print(
         json.dumps({"msg": "worker health", "port": server.server_address[1]}),
