@@ -16,6 +16,7 @@ Modules, one idea each:
     motion_observer  a speaker learned from clips' motion features (per-feature Gaussians)
     motion_study     the study by the motion observer (kinematic clips from the animator core)
     lexeme_mix       the lexeme mix traced through the planner's stages (a diagnosis)
+    hand_mix         LH / RH / 2H traced from the annotation to the motion (a diagnosis)
     held_out_separation  what separates the speakers' held-out parts; carried by generation?
     bootstrap        seeded percentile bootstrap interval of an accuracy
     cluster_bootstrap  the same interval resampling clusters (segments, texts x seeds)
