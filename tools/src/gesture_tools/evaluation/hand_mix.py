@@ -204,7 +204,8 @@ def render(speaker: str, rows: Sequence[HandShares]) -> str:
     lines = [f"{speaker}: {'stage':<24} {'n':>7} " + " ".join(f"{h:>5}" for h in HANDS)]
     for r in rows:
         cells = " ".join(f"{r.shares[h]:5.2f}" for h in HANDS)
-        lines.append(f"{'':<{len(speaker) + 2}}{r.stage:<24} {r.count:7.1f} {cells}")
+        count = f"{r.count:7.1f}" if r.count >= 10 else f"{r.count:7.2f}"  # π shares: 2 places
+        lines.append(f"{'':<{len(speaker) + 2}}{r.stage:<24} {count} {cells}")
     return "\n".join(lines)
 
 
