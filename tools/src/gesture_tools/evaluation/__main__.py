@@ -22,6 +22,8 @@ Run from the repository root (the texts are in `tests/data/evaluation`). Options
     --motion-fps N      frame rate of the motion observer's clips (default 15)
     --motion-cut RULE   'units' (default: every clip, held out and generated, from its first
                         unit's start to its last unit's end) or 'script' (whole scripts)
+    --motion-frame F    'body' (default: the motion observer measures the wrists in a frame that
+                        turns with the torso) or 'world' (world axes, as before)
     --split RULE        'alternate' (default: segments of three g-units, 3 of every 5 to the
                         build part) or 'contiguous' (the first 60 % of the words)
     --no-second-set     skip text set B (tests/data/evaluation/speech-b)
@@ -39,6 +41,7 @@ from pathlib import Path
 from typing import Any
 
 from gesture_tools.evaluation.errors import EvaluationError
+from gesture_tools.evaluation.motion_features import MOTION_FRAMES
 from gesture_tools.evaluation.report import render
 from gesture_tools.evaluation.run import MODES, EvaluationConfig, EvaluationResult, run
 from gesture_tools.evaluation.texts import (
@@ -86,6 +89,7 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("--motion-seeds", type=int, default=4)
     parser.add_argument("--motion-fps", type=int, default=15)
     parser.add_argument("--motion-cut", choices=("units", "script"), default="units")
+    parser.add_argument("--motion-frame", choices=MOTION_FRAMES, default="body")
     parser.add_argument("--split", choices=("alternate", "contiguous"), default="alternate")
     parser.add_argument("--write-speech", action="store_true")
     return parser
@@ -129,6 +133,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             motion_seeds=args.motion_seeds,
             motion_fps=args.motion_fps,
             motion_cut=args.motion_cut,
+            motion_frame=args.motion_frame,
             split=args.split,
         )
         from nova.speech import SpeechAnalyzer

@@ -51,6 +51,7 @@ from gesture_schemas.lexemes import lexeme_registry
 from gesture_schemas.profile import GestureProfile
 from gesture_schemas.script import GestureScript
 from gesture_tools.evaluation.animatable import animatable_part
+from gesture_tools.evaluation.motion_features import MOTION_FRAMES, MotionFrame
 from gesture_tools.evaluation.texts import SPEECH_DIRECTORY
 
 HANDS: tuple[str, ...] = tuple(h.value for h in (Handedness.LH, Handedness.RH, Handedness.BOTH))
@@ -157,10 +158,13 @@ class FrameClass:
     both: float
 
 
-def frame_classes(scripts: Sequence[GestureScript], fps: int) -> tuple[FrameClass, ...]:
-    """The active frames of the kinematic clips of `scripts` (animatable parts) by class."""
+def frame_classes(
+    scripts: Sequence[GestureScript], fps: int, frame: MotionFrame = "body"
+) -> tuple[FrameClass, ...]:
+    """The active frames of the kinematic clips of `scripts` (animatable parts) by class, the
+    wrists measured in `frame` as the motion observer does (`motion_features`)."""
     from animator.planning.realize import realize_kinematic
-    from gesture_tools.evaluation.motion_features import ACTIVE_FORWARD_M, ACTIVE_HEIGHT
+    from gesture_tools.evaluation.motion_features import active_wrists, wrists_from_hips
     from gesture_tools.evaluation.motion_study import _character
 
     active_n = dict.fromkeys(FRAME_CLASSES, 0)
@@ -171,11 +175,8 @@ def frame_classes(scripts: Sequence[GestureScript], fps: int) -> tuple[FrameClas
             continue
         motion = realize_kinematic(part, _character(), fps=fps, seed=0, face=False)
         positions_w = motion.world_positions()  # (T, J, 3)
-        index = {name: k for k, name in enumerate(motion.skeleton.joint_names)}
-        hips = positions_w[:, index["hips"]]
-        wrists = positions_w[:, [index["leftHand"], index["rightHand"]]] - hips[:, None, :]
-        scale = max(float(positions_w[0, index["leftUpperArm"], 2] - hips[0, 2]), 1e-3)
-        active = ((wrists[..., 2] / scale) > ACTIVE_HEIGHT) | (wrists[..., 0] > ACTIVE_FORWARD_M)
+        wrists, scale = wrists_from_hips(positions_w, motion.skeleton.joint_names, frame)
+        active = active_wrists(wrists, scale)  # (T, 2)
         times_s = np.arange(len(active)) / fps
         # later classes overwrite earlier ones: a frame in a 2H gesture counts as 2H
         label = np.zeros(len(active), dtype=np.int64) + 2
@@ -220,6 +221,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         action="store_true",
         help="generate without §5.3's head and body rotations (the re-creations have none)",
     )
+    parser.add_argument(
+        "--motion-frame",
+        choices=MOTION_FRAMES,
+        default="body",
+        help="the frame the motion observer measures the wrists in (motion_features)",
+    )
     args = parser.parse_args(argv)
     from gesture_tools.evaluation.motion_features import MOTION_FEATURES
     from gesture_tools.evaluation.motion_study import clip_features
@@ -231,7 +238,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     from nova.script import assemble_script
     from nova.speech import SpeechAnalyzer
 
-    config = EvaluationConfig()
+    config = EvaluationConfig(motion_frame=args.motion_frame)
     options = main_run_options(config)
     analyzer = SpeechAnalyzer.load()
     splits = split_speakers(
@@ -244,7 +251,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     def both_share(scripts: Sequence[GestureScript]) -> float:
         values = [
-            clip_features(p, config.motion_fps, config.motion_cut).values[both_index]
+            clip_features(p, fps, config.motion_cut, config.motion_frame).values[both_index]
             for p in (animatable_part(s) for s in scripts)
             if p is not None and p.units
         ]
@@ -268,12 +275,17 @@ def main(argv: Sequence[str] | None = None) -> int:
             lexeme_mix("dropped Σπ P̂(h|l)", *mix, animated, inside=False),
         ]
         motion: list[tuple[str, float, float, tuple[FrameClass, ...]]] = [
-            ("build part", both_sides(build), both_share(build), frame_classes(build, fps)),
+            (
+                "build part",
+                both_sides(build),
+                both_share(build),
+                frame_classes(build, fps, config.motion_frame),
+            ),
             (
                 "held out",
                 both_sides(s.held_out),
                 both_share(s.held_out),
-                frame_classes(s.held_out, fps),
+                frame_classes(s.held_out, fps, config.motion_frame),
             ),
         ]
         for mode in MODES:
@@ -315,7 +327,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                     f"generated {mode}",
                     both_sides(shown),
                     both_share(shown),
-                    frame_classes(shown, fps),
+                    frame_classes(shown, fps, config.motion_frame),
                 )
             )
         print(render(s.speaker, rows))

@@ -2,10 +2,11 @@
 
 Input: world joint positions of a rendered clip, (T, J, 3) in metres, Z up, the character facing
 +X with its left at +Y (DESIGN §5), and the joint names. Everything is measured relative to the
-hips, and heights are scaled by the hips-to-shoulder height of the first frame so that a taller
-character does not look like another speaker. A wrist is *active* when it is raised above the
-hips by more than ACTIVE_HEIGHT of that height or reaches forward more than ACTIVE_FORWARD_M; a
-frame where neither is active is a rest frame (hands hanging, clasped low or in pockets).
+hips, in the frame `frame` names (`MOTION_FRAMES`, below), and heights are scaled by the
+hips-to-shoulder height of the first frame so that a taller character does not look like
+another speaker. A wrist is *active* when it is raised above the hips by more than ACTIVE_HEIGHT
+of that height or reaches forward more than ACTIVE_FORWARD_M; a frame where neither is active is
+a rest frame (hands hanging, clasped low or in pockets).
 
 Features (`MOTION_FEATURES`, one value per clip):
 
@@ -27,6 +28,21 @@ Features (`MOTION_FEATURES`, one value per clip):
     rest_apart_share    share of rest frames with the wrists farther apart than HANDS_APART_M
                         (hands hanging at the sides)
 
+The frame. Gesture space is the speaker's, not the room's (McNeill's gesture space; the paper's
+Table III locations are relative to the body), so by default ("body") the wrists are measured in
+a frame that turns with the torso: origin at the hips, up = world up (heights unchanged),
+left = the horizontal part of the rightShoulder -> leftShoulder vector, forward = left × up. The
+animator turns §5.3's body rotations into pelvis, abdomen (spine) and chest yaw (§6.3.2,
+`animator.planning.track_emission.emit_body_rotations`); the arms hang from the chest, and the
+two shoulder (clavicle) joints are the chest's children, so their positions turn by exactly the
+sum of the three (the turn the arms are carried through), whatever the clavicles themselves do.
+The hips' own frame would miss the abdomen and chest parts; the upper arms' line would move with
+every shrug. An unturned body gives the world-axis figures: the shoulder line of the default
+character is along the world Y axis. "world" measures in world axes (forward = world +X, as
+before issue 15's third round) and is kept so those figures stay reproducible. Speeds and
+amplitudes are then those of the wrists in the body frame: the torso's own turn does not count
+as wrist motion.
+
 The two rest shares tell the rest poses apart, as §7.1's reviewers did ("others paid more
 attention to rest pose"): a mean width over the rest frames mixes them (on the default
 character the wrists are 0.09 m apart clasped, 0.32 m in the pockets, 0.47 m at the sides, so
@@ -39,7 +55,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Final
+from typing import Final, Literal
 
 import numpy as np
 import numpy.typing as npt
@@ -75,6 +91,11 @@ MOTION_FEATURES: Final = (
 )
 
 
+MotionFrame = Literal["body", "world"]
+MOTION_FRAMES: Final[tuple[MotionFrame, ...]] = ("body", "world")
+"""The frames the wrists can be measured in (module docstring); the first is the default."""
+
+
 @dataclass(frozen=True)
 class MotionFeatures:
     """One clip's features (module docstring), in `MOTION_FEATURES` order, shape (F,)."""
@@ -95,20 +116,55 @@ def _mean(values: FloatArray) -> float:
     return float(values.mean()) if values.size else 0.0
 
 
+def wrists_from_hips(
+    positions_w: FloatArray, joint_names: Sequence[str], frame: MotionFrame = "body"
+) -> tuple[FloatArray, float]:
+    """The (left, right) wrists relative to the hips in `frame`, (T, 2, 3) m as (forward, left,
+    up), and the hips-to-shoulder height of the first frame, m (the height scale)."""
+    index = {name: k for k, name in enumerate(joint_names)}
+    hips = positions_w[:, index["hips"]]  # (T, 3)
+    wrists = positions_w[:, [index["leftHand"], index["rightHand"]]] - hips[:, None, :]  # (T,2,3)
+    scale = max(float(positions_w[0, index["leftUpperArm"], 2] - hips[0, 2]), 1e-3)
+    if frame == "world":
+        return wrists, scale
+    if frame != "body":
+        raise ValueError(f"frame must be one of {MOTION_FRAMES}, got {frame!r}")
+    across = positions_w[:, index["leftShoulder"]] - positions_w[:, index["rightShoulder"]]
+    left = across * np.array((1.0, 1.0, 0.0))  # (T, 3), horizontal
+    left /= np.maximum(np.linalg.norm(left, axis=1, keepdims=True), 1e-9)
+    forward = np.cross(left, np.array((0.0, 0.0, 1.0)))  # (T, 3): left × up
+    wrists_b = np.stack(
+        (
+            np.einsum("tkc,tc->tk", wrists, forward),
+            np.einsum("tkc,tc->tk", wrists, left),
+            wrists[..., 2],
+        ),
+        axis=-1,
+    )  # (T, 2, 3)
+    return wrists_b, scale
+
+
+def active_wrists(wrists: FloatArray, scale: float) -> npt.NDArray[np.bool_]:
+    """(T, 2) whether each wrist of `wrists` (`wrists_from_hips`) is active (module docstring)."""
+    active: npt.NDArray[np.bool_] = ((wrists[..., 2] / scale) > ACTIVE_HEIGHT) | (
+        wrists[..., 0] > ACTIVE_FORWARD_M
+    )
+    return active
+
+
 def motion_features(
-    positions_w: FloatArray, joint_names: Sequence[str], fps: float
+    positions_w: FloatArray,
+    joint_names: Sequence[str],
+    fps: float,
+    frame: MotionFrame = "body",
 ) -> MotionFeatures:
-    """The features of one clip; positions_w (T, J, 3) m, T >= 2."""
+    """The features of one clip; positions_w (T, J, 3) m, T >= 2, wrists measured in `frame`."""
     if positions_w.ndim != 3 or positions_w.shape[0] < 2 or positions_w.shape[2] != 3:
         raise ValueError(f"positions_w must be (T >= 2, J, 3), got {positions_w.shape}")
-    index = {name: k for k, name in enumerate(joint_names)}
-    hips = positions_w[:, index["hips"]]
-    wrists = positions_w[:, [index["leftHand"], index["rightHand"]]] - hips[:, None, :]  # (T,2,3)
-    shoulder_z = float(positions_w[0, index["leftUpperArm"], 2] - hips[0, 2])
-    scale = max(shoulder_z, 1e-3)
+    wrists, scale = wrists_from_hips(positions_w, joint_names, frame)  # (T, 2, 3)
     height = wrists[..., 2] / scale  # (T, 2)
     forward = wrists[..., 0]
-    active = (height > ACTIVE_HEIGHT) | (forward > ACTIVE_FORWARD_M)  # (T, 2)
+    active = active_wrists(wrists, scale)  # (T, 2)
     any_active: npt.NDArray[np.bool_] = np.any(active, axis=1)  # (T,)
     both: npt.NDArray[np.bool_] = np.all(active, axis=1)
     left_only = int(np.sum(active[:, 0] & ~active[:, 1]))

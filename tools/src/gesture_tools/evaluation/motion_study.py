@@ -32,6 +32,7 @@ from gesture_tools.evaluation.clip_cut import CLIP_CUTS, ClipCut, clip_span_s, c
 from gesture_tools.evaluation.motion_features import (
     MOTION_FEATURES,
     MotionFeatures,
+    MotionFrame,
     motion_features,
 )
 from gesture_tools.evaluation.motion_observer import learn_observers
@@ -48,22 +49,29 @@ def _character() -> Character:
     return load_character(CHARACTER)
 
 
-def clip_features(script: GestureScript, fps: int, cut: ClipCut = "script") -> MotionFeatures:
+def clip_features(
+    script: GestureScript, fps: int, cut: ClipCut = "script", frame: MotionFrame = "body"
+) -> MotionFeatures:
     """The motion features of the kinematic clip of `script` at `fps` (animator core, seed 0),
-    cut by `cut`."""
-    return clip_features_by_cut(script, fps, (cut,))[cut]
+    cut by `cut`, the wrists measured in `frame` (`motion_features`)."""
+    return clip_features_by_cut(script, fps, (cut,), frame)[cut]
 
 
 def clip_features_by_cut(
-    script: GestureScript, fps: int, cuts: Sequence[ClipCut] = CLIP_CUTS
+    script: GestureScript,
+    fps: int,
+    cuts: Sequence[ClipCut] = CLIP_CUTS,
+    frame: MotionFrame = "body",
 ) -> dict[ClipCut, MotionFeatures]:
-    """Cut -> the features of the clip of `script` cut by it (realized once)."""
+    """Cut -> the features of the clip of `script` cut by it (realized once), in `frame`."""
     character = _character()
     motion = realize_kinematic(script, character, fps=fps, seed=0, face=False)
     positions_w = motion.world_positions()
     names = motion.skeleton.joint_names
     return {
-        cut: motion_features(cut_frames(positions_w, fps, clip_span_s(script, cut)), names, fps)
+        cut: motion_features(
+            cut_frames(positions_w, fps, clip_span_s(script, cut)), names, fps, frame
+        )
         for cut in cuts
     }
 
@@ -82,6 +90,8 @@ class MotionStudy:
     fps: int
     cut: ClipCut = "units"
     """The rule every clip of this study is cut by (`clip_cut`)."""
+    frame: MotionFrame = "body"
+    """The frame every clip's wrists are measured in (`motion_features`)."""
     by_cut: Mapping[str, StudyFigures] = dataclasses.field(default_factory=dict)
     """Cut -> the same study with every clip cut by that rule (`CLIP_CUTS`)."""
     rest_share: Mapping[str, Mapping[str, tuple[float, float]]] = dataclasses.field(
@@ -104,6 +114,7 @@ def motion_study(
     tested: Sequence[tuple[str, str, GestureScript]],
     fps: int,
     cut: ClipCut = "units",
+    frame: MotionFrame = "body",
 ) -> MotionStudy:
     """Learn from `held_out` (speaker -> re-created scripts), judge `tested` (speaker, trial,
     script) clips, every clip cut by `cut` (and, beside it, by every rule of `CLIP_CUTS`); only
@@ -112,9 +123,12 @@ def motion_study(
         speaker: [p for p in (animatable_part(s) for s in scripts) if p is not None]
         for speaker, scripts in held_out.items()
     }
-    training = {speaker: [clip_features_by_cut(s, fps) for s in v] for speaker, v in shown.items()}
+    training = {
+        speaker: [clip_features_by_cut(s, fps, frame=frame) for s in v]
+        for speaker, v in shown.items()
+    }
     tested_features = [
-        (speaker, trial, clip_features_by_cut(script, fps))
+        (speaker, trial, clip_features_by_cut(script, fps, frame=frame))
         for speaker, trial, script in tested
         if is_animatable(script)
     ]
@@ -157,6 +171,7 @@ def motion_study(
         },
         fps=fps,
         cut=cut,
+        frame=frame,
         by_cut=by_cut,
         rest_share=rest_share,
         held_out_scripts={s: len(v) for s, v in held_out.items()},

@@ -40,6 +40,7 @@ from gesture_tools.evaluation.bootstrap import (
 from gesture_tools.evaluation.clip_cut import ClipCut
 from gesture_tools.evaluation.corpus_split import CorpusSplit
 from gesture_tools.evaluation.errors import EvaluationError
+from gesture_tools.evaluation.motion_features import MotionFrame
 from gesture_tools.evaluation.motion_observer import learn_observers
 from gesture_tools.evaluation.motion_study import clip_features
 from gesture_tools.evaluation.recognizability import (
@@ -82,6 +83,8 @@ class RealMaterial:
     """Speaker -> build gestures of lexemes the animator does not model (not in the clips)."""
     fps: int
     cut: ClipCut
+    frame: MotionFrame = "body"
+    """The frame the clips' wrists are measured in (`motion_features`)."""
 
 
 def build_windows_s(corpus: AnnotatedCorpus, split: CorpusSplit) -> tuple[tuple[float, float], ...]:
@@ -172,7 +175,11 @@ def _figures(
 
 
 def real_material(
-    splits: Sequence[SpeakerSplit], fps: int, cut: ClipCut, motion: bool = True
+    splits: Sequence[SpeakerSplit],
+    fps: int,
+    cut: ClipCut,
+    motion: bool = True,
+    frame: MotionFrame = "body",
 ) -> RealMaterial:
     """Both observers, learned from the held-out part as in the study, on the build part."""
     built = {s.speaker: build_recreations(s) for s in splits}
@@ -191,11 +198,11 @@ def real_material(
             for s in splits
         }
         motion_models = learn_observers(
-            {k: [clip_features(x, fps, cut) for x in v] for k, v in held_out.items()}
+            {k: [clip_features(x, fps, cut, frame) for x in v] for k, v in held_out.items()}
         )
         motion_figures = _figures(
             "motion",
-            {k: [clip_features(x, fps, cut) for x in v] for k, v in shown.items()},
+            {k: [clip_features(x, fps, cut, frame) for x in v] for k, v in shown.items()},
             motion_models,
         )
     return RealMaterial(
@@ -208,4 +215,5 @@ def real_material(
         },
         fps=fps,
         cut=cut,
+        frame=frame,
     )

@@ -223,8 +223,8 @@ def _ceiling_rows(result: EvaluationResult) -> list[str]:
         r = f.recognition
         what = "script" if f.observer == "scripts" else "clip"
         extra = (
-            f", '{c.cut}' cut, {c.fps} fps; gestures the animator does not model left out: "
-            + ", ".join(f"{k} {v}" for k, v in c.gestures_left_out.items())
+            f", '{c.cut}' cut, {c.frame} frame, {c.fps} fps; gestures the animator does not "
+            "model left out: " + ", ".join(f"{k} {v}" for k, v in c.gestures_left_out.items())
             if f.observer == "motion"
             else ""
         )
@@ -253,7 +253,8 @@ def _motion_rows(text_set: str, m: MotionStudy, paper_1: float, paper_2: float) 
         f"Motion observer, text set {text_set}: joint positions only (kinematic clips, "
         f"{m.fps} fps, default character); learned from held-out re-creation clips, one per "
         f"held-out segment ({segments} segments; clips shown {trained}; gestures of lexemes "
-        f"the animator does not model left out: {left}); every clip cut by '{m.cut}'",
+        f"the animator does not model left out: {left}); every clip cut by '{m.cut}', wrists "
+        f"in the {m.frame} frame",
         f"  Test 1, one clip ({mr.single_count} clips)".ljust(70)
         + f"{_num(mr.single_accuracy)}  {_interval(m.figures.single_interval)}   "
         + f"{paper_1:.2f}",

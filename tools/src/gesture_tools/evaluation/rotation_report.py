@@ -47,6 +47,11 @@ def render(study: RotationStudy) -> str:
         "ceiling block, judged by that rotation's observers; pooled intervals resample each "
         "speaker's segments",
     ]
+    if study.config.motion:
+        lines.append(
+            "  (motion observer: wrists in the "
+            f"{study.config.evaluation.motion_frame} frame, `motion_features`)"
+        )
     for f in study.ceiling:
         lines += _rows(f, "segments")
     if study.generated:

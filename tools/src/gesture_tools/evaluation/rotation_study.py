@@ -31,7 +31,7 @@ from gesture_tools.evaluation.bootstrap import bootstrap_interval
 from gesture_tools.evaluation.clip_cut import ClipCut
 from gesture_tools.evaluation.corpus_split import ROTATIONS, segment_spans_s
 from gesture_tools.evaluation.errors import EvaluationError
-from gesture_tools.evaluation.motion_features import MotionFeatures
+from gesture_tools.evaluation.motion_features import MotionFeatures, MotionFrame
 from gesture_tools.evaluation.motion_observer import learn_observers
 from gesture_tools.evaluation.motion_study import clip_features
 from gesture_tools.evaluation.real_material import (
@@ -180,7 +180,7 @@ def judge_trials(
 
 
 def _motion_models(
-    splits: Sequence[SpeakerSplit], fps: int, cut: ClipCut
+    splits: Sequence[SpeakerSplit], fps: int, cut: ClipCut, frame: MotionFrame
 ) -> dict[str, StyleScorer[MotionFeatures]]:
     """The motion observer of `real_material` / `motion_study`: learned from the clips of the
     animatable part of each held-out re-creation."""
@@ -189,12 +189,19 @@ def _motion_models(
         for s in splits
     }
     return dict(
-        learn_observers({k: [clip_features(x, fps, cut) for x in v] for k, v in held_out.items()})
+        learn_observers(
+            {k: [clip_features(x, fps, cut, frame) for x in v] for k, v in held_out.items()}
+        )
     )
 
 
 def ceiling_rotation(
-    rotation: int, splits: Sequence[SpeakerSplit], fps: int, cut: ClipCut, motion: bool
+    rotation: int,
+    splits: Sequence[SpeakerSplit],
+    fps: int,
+    cut: ClipCut,
+    motion: bool,
+    frame: MotionFrame = "body",
 ) -> list[RotationFigures]:
     """Script observer (and motion observer) on one rotation's real build segments."""
     built = {s.speaker: build_scripts(s) for s in splits}
@@ -214,10 +221,10 @@ def ceiling_rotation(
             judge_segments(
                 rotation,
                 {
-                    k: {i: clip_features(x, fps, cut) for i, x in v.items()}
+                    k: {i: clip_features(x, fps, cut, frame) for i, x in v.items()}
                     for k, v in shown.items()
                 },
-                _motion_models(splits, fps, cut),
+                _motion_models(splits, fps, cut, frame),
             )
         )
     return out
@@ -245,15 +252,15 @@ def generated_rotation(
         chosen = [
             g for g in timing_scripts(generated, config.motion_seeds) if is_animatable(g.script)
         ]
-        fps, cut = evaluation.motion_fps, evaluation.motion_cut
+        fps, cut, frame = evaluation.motion_fps, evaluation.motion_cut, evaluation.motion_frame
         out.append(
             judge_trials(
                 rotation,
                 [
-                    LabelledScript(g.speaker, g.trial, clip_features(g.script, fps, cut))
+                    LabelledScript(g.speaker, g.trial, clip_features(g.script, fps, cut, frame))
                     for g in chosen
                 ],
-                _motion_models(splits, fps, cut),
+                _motion_models(splits, fps, cut, frame),
             )
         )
     return out
@@ -287,7 +294,12 @@ def run_rotations(config: RotationConfig, analyzer: SpeechAnalyzer) -> RotationS
         )
         ceiling.append(
             ceiling_rotation(
-                rotation, splits, evaluation.motion_fps, evaluation.motion_cut, config.motion
+                rotation,
+                splits,
+                evaluation.motion_fps,
+                evaluation.motion_cut,
+                config.motion,
+                evaluation.motion_frame,
             )
         )
         if config.generated:

@@ -6,6 +6,8 @@ of the alternate split (`rotation_study`), printed by `rotation_report`. Not par
     --motion-seeds N    animatable seeds per text and speaker animated (default 4)
     --no-motion         the script observer only
     --no-generated      the real material (ceiling) only
+    --motion-frame F    'body' (default) or 'world': the frame the motion observer measures the
+                        wrists in (`motion_features`)
     --json PATH         also write the figures as JSON
 """
 
@@ -20,8 +22,10 @@ from pathlib import Path
 
 from gesture_tools.evaluation.corpus_split import ROTATIONS
 from gesture_tools.evaluation.errors import EvaluationError
+from gesture_tools.evaluation.motion_features import MOTION_FRAMES
 from gesture_tools.evaluation.rotation_report import render
 from gesture_tools.evaluation.rotation_study import RotationConfig, run_rotations
+from gesture_tools.evaluation.run import EvaluationConfig
 from gesture_tools.evaluation.texts import SPEECH_DIRECTORY
 from nova.speech import SpeechAnalyzer
 
@@ -42,6 +46,7 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("--motion-seeds", type=int, default=4)
     parser.add_argument("--no-motion", action="store_true", help="script observer only")
     parser.add_argument("--no-generated", action="store_true", help="the ceiling only")
+    parser.add_argument("--motion-frame", choices=MOTION_FRAMES, default="body")
     parser.add_argument("--json", type=Path, default=None, help="write the figures here too")
     return parser
 
@@ -71,6 +76,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             motion=not args.no_motion,
             motion_seeds=args.motion_seeds,
             generated=not args.no_generated,
+            evaluation=EvaluationConfig(motion_frame=args.motion_frame),
         )
         study = run_rotations(config, SpeechAnalyzer.load())
     except EvaluationError as error:

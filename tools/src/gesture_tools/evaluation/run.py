@@ -36,6 +36,7 @@ from gesture_tools.evaluation.corpus_split import SplitRule, split_corpus
 from gesture_tools.evaluation.errors import EvaluationError
 from gesture_tools.evaluation.fidelity import Fidelity, fidelity
 from gesture_tools.evaluation.held_out_separation import PropertySeparation, separation
+from gesture_tools.evaluation.motion_features import MotionFrame
 from gesture_tools.evaluation.motion_study import MotionStudy, motion_study
 from gesture_tools.evaluation.real_material import RealMaterial, real_material
 from gesture_tools.evaluation.recognizability import (
@@ -109,6 +110,9 @@ class EvaluationConfig:
     """Frame rate of the motion observer's kinematic clips."""
     motion_cut: ClipCut = "units"
     """How every motion-observer clip, held out and generated alike, is cut (`clip_cut`)."""
+    motion_frame: MotionFrame = "body"
+    """The frame every motion-observer clip's wrists are measured in (`motion_features`): the
+    torso's ("body") or world axes ("world", before issue 15's third round)."""
     split: SplitRule = "alternate"
     """How each corpus is split into build and held-out parts (`corpus_split`)."""
 
@@ -359,6 +363,7 @@ def motion_figures(
         [(g.speaker, g.trial, g.script) for g in chosen],
         config.motion_fps,
         config.motion_cut,
+        config.motion_frame,
     )
 
 
@@ -448,7 +453,13 @@ def run(
         },
     )
     ceiling = (
-        real_material(splits, config.motion_fps, config.motion_cut, motion=config.motion_seeds > 0)
+        real_material(
+            splits,
+            config.motion_fps,
+            config.motion_cut,
+            motion=config.motion_seeds > 0,
+            frame=config.motion_frame,
+        )
         if len(splits) == 2
         else None
     )

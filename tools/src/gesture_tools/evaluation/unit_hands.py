@@ -35,9 +35,9 @@ from gesture_schemas.enums import Handedness
 from gesture_schemas.script import GestureScript
 from gesture_tools.evaluation.animatable import animatable_part
 from gesture_tools.evaluation.motion_features import (
-    ACTIVE_FORWARD_M,
-    ACTIVE_HEIGHT,
     MOTION_FEATURES,
+    active_wrists,
+    wrists_from_hips,
 )
 from gesture_tools.evaluation.motion_study import _character, clip_features
 from gesture_tools.evaluation.texts import SPEECH_DIRECTORY
@@ -68,12 +68,8 @@ def _sides(h: Handedness) -> set[str]:
 def _excursions_in_units(script: GestureScript) -> list[int]:
     """Per unit, rest -> active transitions of the wrists inside its span (kinematic clip)."""
     motion = realize_kinematic(script, _character(), fps=FPS, seed=0, face=False)
-    positions_w = motion.world_positions()
-    index = {name: k for k, name in enumerate(motion.skeleton.joint_names)}
-    hips = positions_w[:, index["hips"]]
-    wrists = positions_w[:, [index["leftHand"], index["rightHand"]]] - hips[:, None, :]
-    scale = max(float(positions_w[0, index["leftUpperArm"], 2] - hips[0, 2]), 1e-3)
-    active = ((wrists[..., 2] / scale) > ACTIVE_HEIGHT) | (wrists[..., 0] > ACTIVE_FORWARD_M)
+    wrists, scale = wrists_from_hips(motion.world_positions(), motion.skeleton.joint_names)
+    active = active_wrists(wrists, scale)  # (T, 2), in the observer's default (body) frame
     any_active = np.any(active, axis=1)
     out = []
     for unit in script.units:
