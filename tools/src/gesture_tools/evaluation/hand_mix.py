@@ -29,7 +29,9 @@ gesture, or LH and RH), the script-side cause of two active wrists. The active f
 split by what the script does at that frame (`frame_classes`): inside a 2H gesture, inside a
 one-handed gesture, or neither (between the gestures of a unit, in a retraction), each class
 with its share of the active frames and the share of its frames with both wrists active, so
-`both_share` ≈ Σ share × both (the classes are of whole clips, not cut by units).
+`both_share` ≈ Σ share × both (the classes are of whole clips, not cut by units). The wrists
+are measured as the motion observer measures them, in the body frame by default
+(`--motion-frame world`: world axes, the frame before issue 15's third round).
 
 The "E P̂(h|l)" rows are expectations, the rest counts. A stage whose 2H share departs from the
 one before it is where the share moves. A diagnosis, not part of `make eval`.
