@@ -11,7 +11,9 @@ Only for values that already satisfy the model's validators, with every field gi
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections import deque
+from collections.abc import Callable, Iterable
+from itertools import repeat
 from typing import Any, Final, TypeVar
 
 from pydantic import BaseModel
@@ -43,3 +45,27 @@ def trusted_model(cls: type[_Model], values: dict[str, Any]) -> _Model:
     set_extra(model, None)
     set_private(model, None)
     return model
+
+
+def _consume(results: Iterable[None]) -> None:
+    """Run an iterator to its end in C, keeping nothing (the setters return None)."""
+    deque(results, maxlen=0)
+
+
+def trusted_batch(
+    cls: type[_Model], values: list[dict[str, Any]], fields_set: set[str]
+) -> list[_Model]:
+    """`[trusted_model(cls, v) for v in values]` with one shared `fields_set`, slot by slot.
+
+    Each slot of all the objects is set in one `map` (a C loop) instead of five Python calls
+    per object in a Python loop: the per-object interpreter work was most of building them.
+    Every dict of `values` must name exactly the fields in `fields_set` (every field of
+    `cls`). Sharing one fields set is safe for frozen models only: pydantic adds to an
+    object's fields set on assignment, which a frozen model refuses, and `model_copy` gives
+    the copy its own set."""
+    objects = list(map(new_instance, repeat(cls, len(values))))
+    _consume(map(set_dict, objects, values))
+    _consume(map(set_fields_set, objects, repeat(fields_set)))
+    _consume(map(set_extra, objects, repeat(None)))
+    _consume(map(set_private, objects, repeat(None)))
+    return objects

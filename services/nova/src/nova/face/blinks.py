@@ -8,7 +8,8 @@ boundary: a head turn of at least `large_head_turn_steps` gaze steps (of left, l
 front, right-front, right) blinks at its start; a phrase boundary (a word followed by a pause
 of at least `phrase_boundary_min_pause_s`, or the last word) blinks at the word's end. Each
 anchor takes one blink; a blink starting less than `min_interval_s` after the previous one is
-dropped. Draws: one uniform, then one gamma per proposal, from the request's generator.
+dropped. Draws: one uniform, then one gamma per proposal (in batches; `_proposals_s`), from the
+request's generator.
 """
 
 from __future__ import annotations
@@ -16,15 +17,18 @@ from __future__ import annotations
 from bisect import bisect_left
 from collections.abc import Sequence
 from itertools import pairwise
+from typing import Final
 
 import numpy as np
+import numpy.typing as npt
 
 from gesture_schemas.enums import RotationDirection
 from gesture_schemas.face import Blink, BlinkReason, FaceStyle
 from gesture_schemas.script import RotationEvent
 from gesture_schemas.speech import Word
 from nova.face.rules import BlinkRules
-from nova.trusted_models import trusted_model
+from nova.phonetics.rounding import round_like_python
+from nova.trusted_models import trusted_batch
 
 GAZE_ORDER = (
     RotationDirection.LEFT,
@@ -35,6 +39,10 @@ GAZE_ORDER = (
 )
 """Gaze directions left to right: a turn's size is the difference of their positions."""
 TIME_DECIMALS = 6
+BATCH_MARGIN = 4
+"""Gamma intervals drawn beyond the expected count in one batch (`_proposals_s`)."""
+BLINK_FIELDS: Final = {"start", "duration_s", "reason"}
+"""Every field of `Blink`: the fields set the blinks share (`trusted_models.trusted_batch`)."""
 
 
 def phrase_boundaries_s(words: Sequence[Word], min_pause_s: float) -> tuple[float, ...]:
@@ -43,6 +51,19 @@ def phrase_boundaries_s(words: Sequence[Word], min_pause_s: float) -> tuple[floa
         word.end for word, following in pairwise(words) if following.start - word.end >= min_pause_s
     ]
     return (*ends, words[-1].end) if words else ()
+
+
+def span_phrase_boundaries_s(
+    starts_s: npt.NDArray[np.float64], ends_s: npt.NDArray[np.float64], min_pause_s: float
+) -> list[float]:
+    """`phrase_boundaries_s` of the words with these spans, starts and ends shape (W,) in s,
+    in one numpy pass (the same subtraction and comparison per pair of words)."""
+    if not len(ends_s):
+        return []
+    pauses = starts_s[1:] - ends_s[:-1] >= min_pause_s  # (W - 1,)
+    boundaries_s: list[float] = ends_s[:-1][pauses].tolist()
+    boundaries_s.append(float(ends_s[-1]))
+    return boundaries_s
 
 
 def large_head_turns_s(
@@ -73,8 +94,31 @@ def _nearest(anchors: list[float], time_s: float, window_s: float) -> int | None
     return best
 
 
+def _proposals_s(
+    rng: np.random.Generator, mean_s: float, shape: float, scale_s: float, duration_s: float
+) -> list[float]:
+    """The renewal process's proposals before `duration_s`, in time order: one uniform in
+    [0, mean_s), then running sums of gamma(shape, scale_s) intervals.
+
+    The intervals are drawn in batches of about the expected count: a batch of k gammas is
+    the same k numbers as k single draws, and the running sum (`np.cumsum`, left to right) the
+    same doubles as adding them one by one, so the proposals are those of one draw per
+    proposal; the last batch may draw a few numbers past the last proposal, which changes
+    nothing because nothing draws from `rng` after the blinks (`plan_face`)."""
+    first_s = float(rng.uniform(0.0, mean_s))
+    if first_s >= duration_s:
+        return []
+    batch = int((duration_s - first_s) / mean_s) + BATCH_MARGIN
+    times_s = np.cumsum(np.concatenate(([first_s], rng.gamma(shape, scale_s, batch))))
+    while times_s[-1] < duration_s:  # rare: the batch ended before the speech did
+        more = np.cumsum(np.concatenate(([times_s[-1]], rng.gamma(shape, scale_s, batch))))
+        times_s = np.concatenate((times_s, more[1:]))
+    proposals_s: list[float] = times_s[: int(np.searchsorted(times_s, duration_s))].tolist()
+    return proposals_s
+
+
 def plan_blinks(
-    words: Sequence[Word],
+    word_spans_s: tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]],
     head_rotations: Sequence[RotationEvent],
     style: FaceStyle,
     rules: BlinkRules,
@@ -82,23 +126,23 @@ def plan_blinks(
     duration_s: float,
     rng: np.random.Generator,
 ) -> tuple[Blink, ...]:
-    """The blinks over [0, duration_s] (rules in the module docstring)."""
+    """The blinks over [0, duration_s] (rules in the module docstring) of the words whose
+    starts and ends in s are `word_spans_s`, shape (W,) each."""
     if style.blink_rate_per_min <= 0.0 or duration_s <= 0.0:
         return ()
     mean_s = 60.0 / style.blink_rate_per_min
     scale_s = mean_s / rules.interval_shape
     turns = sorted(large_head_turns_s(head_rotations, rules.large_head_turn_steps))
-    boundaries = sorted(phrase_boundaries_s(words, rules.phrase_boundary_min_pause_s))
-    anchor_sets = ((turns, BlinkReason.HEAD_TURN), (boundaries, BlinkReason.PHRASE_BOUNDARY))
-    window_s, min_interval_s, shape = (
-        rules.snap_window_s,
-        rules.min_interval_s,
-        rules.interval_shape,
+    word_starts_s, word_ends_s = word_spans_s
+    boundaries = sorted(
+        span_phrase_boundaries_s(word_starts_s, word_ends_s, rules.phrase_boundary_min_pause_s)
     )
-    blinks: list[Blink] = []
+    anchor_sets = ((turns, BlinkReason.HEAD_TURN), (boundaries, BlinkReason.PHRASE_BOUNDARY))
+    window_s, min_interval_s = rules.snap_window_s, rules.min_interval_s
+    starts_s: list[float] = []  # of the blinks, (B,)
+    reasons: list[BlinkReason] = []
     previous_start_s = -np.inf
-    proposal_s = float(rng.uniform(0.0, mean_s))
-    while proposal_s < duration_s:
+    for proposal_s in _proposals_s(rng, mean_s, rules.interval_shape, scale_s, duration_s):
         start_s, reason, taken = proposal_s, BlinkReason.SPONTANEOUS, None
         for anchors, anchor_reason in anchor_sets:
             index = _nearest(anchors, proposal_s, window_s)
@@ -106,21 +150,23 @@ def plan_blinks(
                 start_s, reason, taken = anchors[index], anchor_reason, (anchors, index)
                 break
         if start_s >= previous_start_s + min_interval_s:
-            # Valid by construction (start >= 0, the rules' duration): built without
-            # validation; the FacePlan around the blinks is validated.
-            blinks.append(
-                trusted_model(
-                    Blink,
-                    {
-                        "start": round(start_s, TIME_DECIMALS),
-                        "duration_s": rules.duration_s,
-                        "reason": reason,
-                    },
-                )
-            )
+            starts_s.append(start_s)
+            reasons.append(reason)
             previous_start_s = start_s
             if taken is not None:
                 del taken[0][taken[1]]
-        proposal_s += float(rng.gamma(shape, scale_s))
-    blinks.sort(key=lambda b: b.start)
-    return tuple(blinks)
+    # Each start lies min_interval_s after the one before: in time order already. Valid by
+    # construction (start >= 0, the rules' duration): built without validation; the FacePlan
+    # around the blinks is validated.
+    duration = rules.duration_s
+    rounded_s = round_like_python(np.array(starts_s, dtype=np.float64), TIME_DECIMALS)
+    return tuple(
+        trusted_batch(
+            Blink,
+            [
+                {"start": start_s, "duration_s": duration, "reason": reason}
+                for start_s, reason in zip(rounded_s, reasons, strict=True)
+            ],
+            BLINK_FIELDS,
+        )
+    )

@@ -12,15 +12,15 @@ phonemes its whole span.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from functools import cache
+from typing import NamedTuple
 
-from gesture_schemas.phonemes import phoneme_entry
+from gesture_schemas.phonemes import phoneme_inventory
 from gesture_schemas.speech import Word
 from nova.face.rules import EyebrowRules
 
 
-@dataclass(frozen=True)
-class RaiseCandidate:
+class RaiseCandidate(NamedTuple):
     """A syllable an eyebrow raise may land on.
 
     Attributes:
@@ -35,11 +35,22 @@ class RaiseCandidate:
     vowel_end_s: float
 
 
-def _syllable(word: Word, rules: EyebrowRules) -> tuple[int | None, float, float]:
+@cache
+def vowel_symbols() -> frozenset[str]:
+    """The inventory's vowel symbols and their aliases (what `phoneme_entry(s).kind ==
+    "vowel"` says, as one set lookup per phoneme)."""
+    inventory = phoneme_inventory()
+    vowels = {p.symbol for p in inventory.phonemes if p.kind == "vowel"}
+    return frozenset(vowels | {a for a, t in inventory.aliases.items() if t in vowels})
+
+
+def _syllable(
+    word: Word, rules: EyebrowRules, vowel_set: frozenset[str]
+) -> tuple[int | None, float, float]:
     phonemes = word.phonemes
     if not phonemes:
         return None, word.start, word.end
-    vowels = [i for i, p in enumerate(phonemes) if phoneme_entry(p.symbol).kind == "vowel"]
+    vowels = [i for i, p in enumerate(phonemes) if p.symbol in vowel_set]
     if not vowels:
         return None, word.start, word.end
     stressed = [i for i in vowels if phonemes[i].stress in rules.qualifying_stress]
@@ -56,8 +67,8 @@ def raise_candidates(
     words: Sequence[Word], accented: Sequence[int], rules: EyebrowRules
 ) -> tuple[RaiseCandidate, ...]:
     """The qualifying syllables of the accented words (indices), one per word, in time order."""
-    found = []
-    for index in sorted(set(accented)):
-        phoneme_index, start_s, end_s = _syllable(words[index], rules)
-        found.append(RaiseCandidate(index, phoneme_index, start_s, end_s))
-    return tuple(found)
+    vowel_set = vowel_symbols()
+    return tuple(
+        RaiseCandidate(index, *_syllable(words[index], rules, vowel_set))
+        for index in sorted(set(accented))
+    )

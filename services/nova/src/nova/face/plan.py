@@ -10,6 +10,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
+import numpy.typing as npt
 
 from gesture_schemas.face import FacePlan, FaceStyle
 from gesture_schemas.profile import GestureProfile
@@ -35,12 +36,24 @@ def plan_face(
     style: FaceStyle,
     rng: np.random.Generator,
     rules: FaceRules | None = None,
+    *,
+    word_spans_s: tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]] | None = None,
 ) -> FacePlan:
     """Eyebrow raises on the stressed syllables of the `accented` words (indices into
-    `words`), then blinks; draws in that order. The speech lasts until the last word's end."""
+    `words`), then blinks; draws in that order. The speech lasts until the last word's end.
+
+    `word_spans_s`: the words' starts and ends in s, shape (W,) each, when the caller has them
+    (the generation graph does); else read from `words`."""
     rules = rules or face_rules()
+    if word_spans_s is None:
+        word_spans_s = (
+            np.array([w.start for w in words], dtype=np.float64),
+            np.array([w.end for w in words], dtype=np.float64),
+        )
     duration_s = words[-1].end if words else 0.0
     candidates = raise_candidates(words, accented, rules.eyebrows)
     raises = plan_raises(candidates, style, rules.eyebrows, duration_s=duration_s, rng=rng)
-    blinks = plan_blinks(words, head_rotations, style, rules.blinks, duration_s=duration_s, rng=rng)
+    blinks = plan_blinks(
+        word_spans_s, head_rotations, style, rules.blinks, duration_s=duration_s, rng=rng
+    )
     return FacePlan(eyebrow_raises=raises, blinks=blinks)

@@ -68,7 +68,8 @@ def with_phonemes(speech: TaggedSpeech) -> TaggedSpeech:
     # Every word or the words without phonemes, by their index in `words`.
     missing = range(len(words)) if given.count(None) == len(words) else _nones(given)
     targets: Sequence[Word] = words if len(missing) == len(words) else [words[i] for i in missing]
-    entries = _entries(list(map(_text, targets)), voice)
+    texts = list(map(_text, targets))
+    entries = _entries(texts, voice)
     counts = list(map(len, map(_symbols, entries)))
     if 0 in counts:  # words G2P gives no phones keep theirs (none)
         voiced = [k for k, count in enumerate(counts) if count]
@@ -76,6 +77,7 @@ def with_phonemes(speech: TaggedSpeech) -> TaggedSpeech:
             return speech.model_copy(update={"words": words, "schema_version": "1.1"})
         missing = [missing[k] for k in voiced]
         targets = [targets[k] for k in voiced]
+        texts = [texts[k] for k in voiced]
         entries = [entries[k] for k in voiced]
         counts = [counts[k] for k in voiced]
     starts_s = list(map(_start, targets))
@@ -83,18 +85,14 @@ def with_phonemes(speech: TaggedSpeech) -> TaggedSpeech:
     phone_starts_s, phone_ends_s = spread_times(entries, starts_s, ends_s)
     # The phonemes lie inside their word by construction: no re-validation per phoneme.
     phonemes = trusted_phonemes(
-        list(chain.from_iterable(map(_symbols, entries))),
+        chain.from_iterable(map(_symbols, entries)),
         phone_starts_s,
         phone_ends_s,
-        list(chain.from_iterable(map(_stresses, entries))),
+        chain.from_iterable(map(_stresses, entries)),
     )
     shared = iter(phonemes)  # cut into the words' tuples in order, `counts[k]` each
     built = trusted_words(
-        list(map(_text, targets)),
-        starts_s,
-        ends_s,
-        list(map(tuple, map(islice, repeat(shared), counts))),
-        "g2p",
+        texts, starts_s, ends_s, list(map(tuple, map(islice, repeat(shared), counts))), "g2p"
     )
     if len(built) == len(words):
         new_words = tuple(built)

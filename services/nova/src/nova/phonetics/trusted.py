@@ -11,12 +11,8 @@ model's validators.
 
 from __future__ import annotations
 
-from collections import deque
 from collections.abc import Iterable, Sequence
-from itertools import repeat
-from typing import Any, Final, TypeVar
-
-from pydantic import BaseModel
+from typing import Final
 
 from gesture_schemas.phonemes import Phoneme, PhonemeSource, Stress
 from gesture_schemas.speech import Word
@@ -25,10 +21,10 @@ from nova.trusted_models import set_dict as _set_dict
 from nova.trusted_models import set_extra as _set_extra
 from nova.trusted_models import set_fields_set as _set_fields_set
 from nova.trusted_models import set_private as _set_private
+from nova.trusted_models import trusted_batch
 
 PHONEME_FIELDS: Final = ("symbol", "start", "end", "stress")
 WORD_FIELDS: Final = ("text", "start", "end", "phonemes", "phoneme_source")
-_M = TypeVar("_M", bound=BaseModel)
 _PHONEME_FIELDS_SET: Final = set(PHONEME_FIELDS)
 _WORD_FIELDS_SET: Final = set(WORD_FIELDS)
 """One fields set shared by the objects of the batch constructors (a set per phoneme was a
@@ -66,38 +62,21 @@ def trusted_word(
     return word
 
 
-def _consume(results: Iterable[None]) -> None:
-    """Run an iterator to its end in C, keeping nothing (the setters return None)."""
-    deque(results, maxlen=0)
-
-
-def _build_batch(cls: type[_M], values: list[dict[str, Any]], fields_set: set[str]) -> list[_M]:
-    """`[trusted_model(cls, v) for v in values]` with one shared `fields_set`, slot by slot.
-
-    Each slot of all the objects is set in one `map` (a C loop) instead of five Python calls
-    per object in a Python loop: the per-object interpreter work was most of building them."""
-    objects = list(map(_new, repeat(cls, len(values))))
-    _consume(map(_set_dict, objects, values))
-    _consume(map(_set_fields_set, objects, repeat(fields_set)))
-    _consume(map(_set_extra, objects, repeat(None)))
-    _consume(map(_set_private, objects, repeat(None)))
-    return objects
-
-
 def trusted_phonemes(
-    symbols: Sequence[str],
-    starts_s: Sequence[float],
-    ends_s: Sequence[float],
-    stresses: Sequence[Stress],
+    symbols: Iterable[str],
+    starts_s: Iterable[float],
+    ends_s: Iterable[float],
+    stresses: Iterable[Stress],
 ) -> list[Phoneme]:
     """`[trusted_phoneme(*args) for args in zip(symbols, starts_s, ends_s, stresses)]`, without
     a Python call per phoneme (planning builds hundreds per request); P phonemes, shape (P,)
-    each. The same preconditions as `trusted_phoneme`."""
+    each (iterables of equal length: no list needed). The same preconditions as
+    `trusted_phoneme`."""
     values = [
         {"symbol": symbol, "start": start, "end": end, "stress": stress}
         for symbol, start, end, stress in zip(symbols, starts_s, ends_s, stresses, strict=True)
     ]
-    return _build_batch(Phoneme, values, _PHONEME_FIELDS_SET)
+    return trusted_batch(Phoneme, values, _PHONEME_FIELDS_SET)
 
 
 def trusted_words(
@@ -119,4 +98,4 @@ def trusted_words(
         }
         for text, start, end, word_phonemes in zip(texts, starts_s, ends_s, phonemes, strict=True)
     ]
-    return _build_batch(Word, values, _WORD_FIELDS_SET)
+    return trusted_batch(Word, values, _WORD_FIELDS_SET)

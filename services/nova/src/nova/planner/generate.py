@@ -162,7 +162,10 @@ def plan(
     if options.face == "plan":
         face_data = face_rules()
         accented = accented_words(graph, content_words_only=face_data.eyebrows.content_words_only)
-        face = plan_face(graph.words, accented, head, face_style(profile), rng, face_data)
+        spans_s = (graph.node_times_s[:-1], graph.word_ends_s)
+        face = plan_face(
+            graph.words, accented, head, face_style(profile), rng, face_data, word_spans_s=spans_s
+        )
     return GenerationTrace(
         seed=seed,
         speech=speech,
