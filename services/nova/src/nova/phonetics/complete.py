@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from collections import Counter
 from collections.abc import Sequence
-from itertools import chain, islice, repeat
+from itertools import accumulate, chain, repeat
 from operator import attrgetter
 from typing import Final
 
@@ -90,10 +90,11 @@ def with_phonemes(speech: TaggedSpeech) -> TaggedSpeech:
         phone_ends_s,
         chain.from_iterable(map(_stresses, entries)),
     )
-    shared = iter(phonemes)  # cut into the words' tuples in order, `counts[k]` each
-    built = trusted_words(
-        texts, starts_s, ends_s, list(map(tuple, map(islice, repeat(shared), counts))), "g2p"
-    )
+    # Cut into the words' tuples in order, `counts[k]` each: slices of one tuple are tuples.
+    every = tuple(phonemes)
+    ends = list(accumulate(counts))
+    cut = list(map(every.__getitem__, map(slice, chain((0,), ends), ends)))
+    built = trusted_words(texts, starts_s, ends_s, cut, "g2p")
     if len(built) == len(words):
         new_words = tuple(built)
     else:
