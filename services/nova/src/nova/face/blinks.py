@@ -27,7 +27,6 @@ from gesture_schemas.face import Blink, BlinkReason, FaceStyle
 from gesture_schemas.script import RotationEvent
 from gesture_schemas.speech import Word
 from nova.face.rules import BlinkRules
-from nova.phonetics.rounding import round_like_python
 from nova.trusted_models import trusted_batch
 
 GAZE_ORDER = (
@@ -159,13 +158,12 @@ def plan_blinks(
     # construction (start >= 0, the rules' duration): built without validation; the FacePlan
     # around the blinks is validated.
     duration = rules.duration_s
-    rounded_s = round_like_python(np.array(starts_s, dtype=np.float64), TIME_DECIMALS)
     return tuple(
         trusted_batch(
             Blink,
             [
-                {"start": start_s, "duration_s": duration, "reason": reason}
-                for start_s, reason in zip(rounded_s, reasons, strict=True)
+                {"start": round(start_s, TIME_DECIMALS), "duration_s": duration, "reason": reason}
+                for start_s, reason in zip(starts_s, reasons, strict=True)
             ],
             BLINK_FIELDS,
         )

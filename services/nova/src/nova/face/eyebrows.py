@@ -22,7 +22,6 @@ import numpy as np
 from gesture_schemas.face import EyebrowRaise, FaceStyle
 from nova.face.candidates import RaiseCandidate
 from nova.face.rules import EyebrowRules
-from nova.phonetics.rounding import round_like_python
 from nova.trusted_models import trusted_batch
 
 TIME_DECIMALS = 6
@@ -55,21 +54,17 @@ def plan_raises(
     n = len(candidates)
     p = raise_probability(style, n, duration_s)
     chosen: list[bool] = (rng.random(n) < p).tolist()  # (n,)
-    # Rounded here, all at once: Python's `round(x, 4)` of each, bit for bit.
-    amplitudes: list[float] = round_like_python(
-        np.clip(
-            style.eyebrow_amplitude_mean + style.eyebrow_amplitude_sd * rng.standard_normal(n),
-            rules.min_amplitude,
-            1.0,
-        ),
-        AMPLITUDE_DECIMALS,
-    )  # (n,)
+    amplitudes: list[float] = np.clip(
+        style.eyebrow_amplitude_mean + style.eyebrow_amplitude_sd * rng.standard_normal(n),
+        rules.min_amplitude,
+        1.0,
+    ).tolist()  # (n,)
     rise_s = style.eyebrow_rise_s if style.eyebrow_rise_s is not None else rules.rise_s
     hold_s = style.eyebrow_hold_s if style.eyebrow_hold_s is not None else rules.hold_s
     decay_s = style.eyebrow_decay_s if style.eyebrow_decay_s is not None else rules.decay_s
     offset_s = style.eyebrow_apex_offset_s
-    times_s: list[float] = []  # start, apex, release, end of each raise in turn, (4 k,)
-    kept: list[tuple[float, int, int | None]] = []  # amplitude, word and phoneme index, (k,)
+    apex_in_vowel, refractory_s = rules.apex_in_vowel, rules.refractory_s
+    values: list[dict[str, Any]] = []
     previous_end_s = -np.inf
     for candidate, take, amplitude in zip(candidates, chosen, amplitudes, strict=True):
         if not take:
@@ -77,33 +72,26 @@ def plan_raises(
         if offset_s is not None:  # learned from the speaker's corpus
             apex_s = max(0.0, candidate.vowel_start_s + offset_s)
         else:
-            apex_s = candidate.vowel_start_s + rules.apex_in_vowel * (
+            apex_s = candidate.vowel_start_s + apex_in_vowel * (
                 candidate.vowel_end_s - candidate.vowel_start_s
             )
         start_s = max(0.0, apex_s - rise_s)
-        if start_s < previous_end_s + rules.refractory_s:
+        if start_s < previous_end_s + refractory_s:
             continue
         release_s = apex_s + hold_s
         end_s = release_s + decay_s
-        times_s += (start_s, apex_s, release_s, end_s)
-        kept.append((amplitude, candidate.word_index, candidate.phoneme_index))
-        previous_end_s = end_s
-    # Python's `round(x, 6)` of every time, bit for bit, in one pass (it is slow per call).
-    rounded = round_like_python(np.array(times_s, dtype=np.float64), TIME_DECIMALS)
-    # Valid by construction (0 <= start <= apex <= release <= end, amplitude in [0, 1]),
-    # so built without validation; the FacePlan around them is validated.
-    values: list[dict[str, Any]] = [
-        {
-            "start": start,
-            "apex": apex,
-            "release": release,
-            "end": end,
-            "amplitude": amplitude,
-            "word_index": word_index,
-            "phoneme_index": phoneme_index,
-        }
-        for (amplitude, word_index, phoneme_index), start, apex, release, end in zip(
-            kept, rounded[0::4], rounded[1::4], rounded[2::4], rounded[3::4], strict=True
+        values.append(
+            {
+                "start": round(start_s, TIME_DECIMALS),
+                "apex": round(apex_s, TIME_DECIMALS),
+                "release": round(release_s, TIME_DECIMALS),
+                "end": round(end_s, TIME_DECIMALS),
+                "amplitude": round(amplitude, AMPLITUDE_DECIMALS),
+                "word_index": candidate.word_index,
+                "phoneme_index": candidate.phoneme_index,
+            }
         )
-    ]
+        previous_end_s = end_s
+    # Valid by construction (0 <= start <= apex <= release <= end, amplitude in [0, 1]),
+    # so built without validation, all at once; the FacePlan around them is validated.
     return tuple(trusted_batch(EyebrowRaise, values, RAISE_FIELDS))
