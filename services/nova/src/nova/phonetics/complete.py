@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from collections import Counter
 from collections.abc import Sequence
-from itertools import accumulate, chain, repeat
+from itertools import accumulate, chain, compress, repeat
 from operator import attrgetter
 from typing import Final
 
@@ -72,14 +72,14 @@ def with_phonemes(speech: TaggedSpeech) -> TaggedSpeech:
     entries = _entries(texts, voice)
     counts = list(map(len, map(_symbols, entries)))
     if 0 in counts:  # words G2P gives no phones keep theirs (none)
-        voiced = [k for k, count in enumerate(counts) if count]
-        if not voiced:
+        if not any(counts):
             return speech.model_copy(update={"words": words, "schema_version": "1.1"})
-        missing = [missing[k] for k in voiced]
-        targets = [targets[k] for k in voiced]
-        texts = [texts[k] for k in voiced]
-        entries = [entries[k] for k in voiced]
-        counts = [counts[k] for k in voiced]
+        # The voiced words' items, in C (`compress` keeps those whose count is not 0).
+        missing = list(compress(missing, counts))
+        targets = list(compress(targets, counts))
+        texts = list(compress(texts, counts))
+        entries = list(compress(entries, counts))
+        counts = list(compress(counts, counts))
     starts_s = list(map(_start, targets))
     ends_s = list(map(_end, targets))
     phone_starts_s, phone_ends_s = spread_times(entries, starts_s, ends_s)
