@@ -7,10 +7,11 @@ with the real `SpeechAnalyzer`; the timed part is everything after analysis (gra
 selection, handedness, handshape, units, unit planning, rotations and the contract
 GestureScript), which is what the ≤ 20 ms budget is about. Analysis is timed separately.
 
-The face (issue 12), in the same run, interleaved per seed: planning with `face="none"`, with
-the default face (G2P phonemes from espeak-ng's phonemizer, warm cache, then eyebrows and
-blinks), with the face on a speech whose words already carry their phonemes (the face planning
-alone), and the G2P step by itself with a cold cache (a speech of words never seen before).
+The face (issue 12), in the same run, interleaved per seed in an order that turns from seed to
+seed: planning with `face="none"`, with the default face (G2P phonemes from espeak-ng's
+phonemizer, warm cache, then eyebrows and blinks), and with the face on a speech whose words
+already carry their phonemes (the face planning alone); after them, the G2P step by itself
+with a cold cache (a speech of words never seen before).
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ import time
 from collections.abc import Callable, Sequence
 
 from gesture_schemas.profile import GestureProfile
+from gesture_schemas.speech import TaggedSpeech
 from gesture_tools.synthetic.speech import bench_speech
 from nova.phonetics import g2p, with_phonemes
 from nova.pipeline import generate_script
@@ -81,27 +83,33 @@ def bench_generation(
         generate_script(speech, profile, fixed, seed=0, options=options)
     if after_warm_up is not None:
         after_warm_up()
-    planning_ms: list[float] = []
-    no_face_ms: list[float] = []
-    given_ms: list[float] = []
-    g2p_cold_ms: list[float] = []
+    variants: tuple[tuple[TaggedSpeech, GenerationOptions], ...] = (
+        (speech, no_face),  # 0: no face
+        (speech, GenerationOptions()),  # 1: default: G2P (warm lexicon) + eyebrows + blinks
+        (phonemized, GenerationOptions()),  # 2: the face on given phonemes
+    )
+    times_ms: tuple[list[float], ...] = ([], [], [])
     gestures = 0
     for seed in range(repeats):
-        t0 = time.perf_counter()
-        generate_script(speech, profile, fixed, seed=seed, options=no_face)
-        t1 = time.perf_counter()
-        script = generate_script(speech, profile, fixed, seed=seed)
-        t2 = time.perf_counter()
-        generate_script(phonemized, profile, fixed, seed=seed)
-        t3 = time.perf_counter()
+        # The order turns per seed, so that no variant always runs right after the same one:
+        # a run after the cold-cache G2P pass (or after any other allocation-heavy step) was
+        # ~0.4 ms slower than the same run after planning, which made whichever variant came
+        # first the slow baseline.
+        for index in _rotated(len(variants), seed):
+            variant_speech, options = variants[index]
+            t0 = time.perf_counter()
+            script = generate_script(variant_speech, profile, fixed, seed=seed, options=options)
+            times_ms[index].append((time.perf_counter() - t0) * 1e3)
+            if index == 1:
+                gestures = len(script.gestures())
+    no_face_ms, planning_ms, given_ms = times_ms
+    g2p_cold_ms: list[float] = []
+    for _ in range(repeats):  # after the planning runs, not among them
         g2p.clear_cache()
+        t0 = time.perf_counter()
         with_phonemes(speech)
-        t4 = time.perf_counter()
-        no_face_ms.append((t1 - t0) * 1e3)
-        planning_ms.append((t2 - t1) * 1e3)
-        given_ms.append((t3 - t2) * 1e3)
-        g2p_cold_ms.append((t4 - t3) * 1e3)
-        gestures = len(script.gestures())
+        g2p_cold_ms.append((time.perf_counter() - t0) * 1e3)
+    with_phonemes(speech)  # leave the lexicon warm, as the planning runs had it
     ordered = sorted(planning_ms)
     p95 = ordered[min(len(ordered) - 1, round(0.95 * (len(ordered) - 1)))]
     return {
@@ -115,6 +123,12 @@ def bench_generation(
         "face_given_phonemes_median_ms": statistics.median(given_ms),
         "g2p_cold_median_ms": statistics.median(g2p_cold_ms),
     }
+
+
+def _rotated(n: int, shift: int) -> list[int]:
+    """`range(n)` turned left by `shift`: [shift % n, ..., n - 1, 0, ...]."""
+    start = shift % n
+    return [*range(start, n), *range(start)]
 
 
 def main(argv: Sequence[str] | None = None) -> None:
