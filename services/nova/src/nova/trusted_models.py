@@ -4,7 +4,8 @@ Planning builds hundreds of small contract objects per request (phonemes, words,
 raises, blinks); pydantic's validation, and even `model_construct` (which looks up aliases and
 defaults field by field), costs more than computing their values. `trusted_model` sets exactly
 what `model_construct` sets when every field is given (the field values, the set of given
-fields, no extra, no private attributes); `tests/face/test_face_plan.py` and
+fields, no extra, no private attributes), and `trusted_batch` the same for many objects of one
+frozen model at once, sharing one fields set; `tests/face/test_face_plan.py` and
 `tests/phonetics/test_g2p_cache.py` check it against `model_construct` and `model_validate`.
 Only for values that already satisfy the model's validators, with every field given.
 """
