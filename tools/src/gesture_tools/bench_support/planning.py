@@ -89,7 +89,6 @@ def bench_generation(
         (phonemized, GenerationOptions()),  # 2: the face on given phonemes
     )
     times_ms: tuple[list[float], ...] = ([], [], [])
-    gestures = 0
     for seed in range(repeats):
         # The order turns per seed, so that no variant always runs right after the same one:
         # a run after the cold-cache G2P pass (or after any other allocation-heavy step) was
@@ -98,11 +97,13 @@ def bench_generation(
         for index in _rotated(len(variants), seed):
             variant_speech, options = variants[index]
             t0 = time.perf_counter()
-            script = generate_script(variant_speech, profile, fixed, seed=seed, options=options)
+            # The script is dropped inside the timing: each run pays for freeing its own words
+            # and phonemes, as a request does, not for those of the run before it.
+            generate_script(variant_speech, profile, fixed, seed=seed, options=options)
             times_ms[index].append((time.perf_counter() - t0) * 1e3)
-            if index == 1:
-                gestures = len(script.gestures())
     no_face_ms, planning_ms, given_ms = times_ms
+    # The default variant's script of the last seed (deterministic: the one timed last).
+    gestures = len(generate_script(speech, profile, fixed, seed=max(repeats - 1, 0)).gestures())
     g2p_cold_ms: list[float] = []
     for _ in range(repeats):  # after the planning runs, not among them
         g2p.clear_cache()
