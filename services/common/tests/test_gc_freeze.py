@@ -44,7 +44,9 @@ def test_what_is_alive_leaves_every_collected_generation() -> None:
     assert _collected_generations_hold(loaded)
     frozen = freeze_loaded_data()
     assert not _collected_generations_hold(loaded)
-    assert frozen == gc.get_freeze_count() >= 2  # at least `loaded` and its list
+    # At least `loaded` and its list. Not equal to the count read afterwards: a thread another
+    # test left running may free frozen objects in between (only `freeze` adds to it).
+    assert frozen >= gc.get_freeze_count() >= 2
 
 
 def test_garbage_created_after_the_freeze_is_still_collected() -> None:
