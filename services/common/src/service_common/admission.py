@@ -45,6 +45,8 @@ class InFlightLimitMiddleware:
         self.retry_after_s = retry_after_s
         self.route_gates = dict(route_gates or {})
         self.in_flight = 0
+        # The same number in the service's shared counts, for the supervisor's placement.
+        self._shared_in_flight = service_wide.counter(service_wide.REQUESTS_IN_FLIGHT)
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         if scope["type"] != "http" or scope["path"] in UNCOUNTED_PATHS:
@@ -73,6 +75,7 @@ class InFlightLimitMiddleware:
             await response(scope, receive, send)
             return
         self.in_flight += 1
+        self._shared_in_flight.add(1)
         counted = True
 
         def release() -> None:
@@ -80,6 +83,7 @@ class InFlightLimitMiddleware:
             if counted:
                 counted = False
                 self.in_flight -= 1
+                self._shared_in_flight.add(-1)
 
         try:
             await self.app(scope, receive, _releasing_at_last_byte(send, release))

@@ -6,6 +6,10 @@ sends its headers slowly, or half of them and nothing more: each such connection
 forever (a "slowloris"). Here a timer starts when a connection opens and whenever a new request
 may begin on it; when it fires before h11 has parsed a whole request head, the connection is
 closed. Body pace is the body-limit middleware's concern (`body_timeout_s`).
+
+It also counts the worker's open connections in the service's shared counts
+(`service_wide.CONNECTIONS_OPEN`), which the supervisor reads to place each new connection on
+the worker with the fewest (`service_common.serve`).
 """
 
 from __future__ import annotations
@@ -16,6 +20,8 @@ from typing import Any
 import h11
 from uvicorn.protocols.http.h11_impl import H11Protocol
 
+from service_common import service_wide
+
 
 class HeaderTimeoutH11Protocol(H11Protocol):
     """H11Protocol closing connections whose request head takes longer than `header_timeout_s`."""
@@ -25,12 +31,18 @@ class HeaderTimeoutH11Protocol(H11Protocol):
     def __init__(self, *args: Any, **kwargs: Any) -> None:
         super().__init__(*args, **kwargs)
         self._header_timer: asyncio.TimerHandle | None = None
+        self._open_connections: service_wide.ServiceCounter | None = None
 
     def connection_made(self, transport: asyncio.Transport) -> None:  # type: ignore[override]
+        self._open_connections = service_wide.counter(service_wide.CONNECTIONS_OPEN)
+        self._open_connections.add(1)
         super().connection_made(transport)
         self._arm_header_timer()
 
     def connection_lost(self, exc: Exception | None) -> None:
+        if self._open_connections is not None:  # counted once, however often this is called
+            self._open_connections.add(-1)
+            self._open_connections = None
         self._cancel_header_timer()
         super().connection_lost(exc)
 

@@ -12,9 +12,11 @@ once and calls the factory module's `preload()` if it has one (so a worker start
 of a second and serves its first request at full speed: it is forked from this warm process, as
 gunicorn's `--preload` does, and only builds the app), freezes what is alive then into the
 garbage collector's permanent generation (`service_common.gc_freeze`; `settings.gc_freeze`),
-forks `settings.workers` workers (`service_common.worker.serve_forever`) that all accept on
-the socket, and restarts a worker
-that dies (`RestartBackoff`), while the others go on serving. The workers count their admitted
+forks `settings.workers` workers (`service_common.worker.serve_forever`), and restarts a worker
+that dies (`RestartBackoff`), while the others go on serving. With `settings.connection_placement`
+at `least_connections` (the default) it accepts every connection itself and passes it to the
+live worker with the fewest open connections (`service_common.connection_placement`, a thread);
+with `shared_accept` the workers all accept on the socket. The workers count their admitted
 requests in shared memory it maps before the fork (`service_common.service_wide`), so the
 limits hold for the service, and it zeroes a dead worker's counts. Each worker dies with it (Linux
 `PR_SET_PDEATHSIG`). On SIGTERM or SIGINT it stops the workers (SIGTERM, then SIGKILL after the
@@ -46,12 +48,13 @@ from types import FrameType
 from uvicorn.importer import import_from_string
 
 from service_common import service_wide
+from service_common.connection_placement import ConnectionPlacer
 from service_common.gc_freeze import freeze_loaded_data
 from service_common.listen_backlog import LISTEN_BACKLOG
 from service_common.logging import configure_logging
 from service_common.restart_backoff import RestartBackoff
 from service_common.service_wide import SharedCounts
-from service_common.settings import ServiceSettings
+from service_common.settings import ConnectionPlacement, ServiceSettings
 
 MULTIPROCESS_DIR_ENV = "PROMETHEUS_MULTIPROC_DIR"
 """Read by prometheus_client when it is imported (so not imported from service_common.metrics,
@@ -90,10 +93,17 @@ class WorkerSlot:
 
 
 class WorkerSupervisor:
-    """Keeps `count` workers of `factory` accepting on `listener`."""
+    """Keeps `count` workers of `factory` serving the connections of `listener`: placed on them
+    one by one (`placement` "least_connections", `ConnectionPlacer`) or accepted by each
+    ("shared_accept")."""
 
     def __init__(
-        self, factory: str, listener: socket.socket, count: int, metrics_dir: Path
+        self,
+        factory: str,
+        listener: socket.socket,
+        count: int,
+        metrics_dir: Path,
+        placement: ConnectionPlacement = "least_connections",
     ) -> None:
         self.factory = factory
         self.listener = listener
@@ -101,23 +111,18 @@ class WorkerSupervisor:
         self.metrics_dir = metrics_dir
         # Before any fork: the workers' admission counts over the service share these pages.
         self.counts = SharedCounts(count)
+        self.placer = (
+            ConnectionPlacer(listener, self.counts) if placement == "least_connections" else None
+        )
 
     def start(self, slot: WorkerSlot) -> None:
-        pid = os.fork()
-        if pid == 0:  # the worker
-            code = 1
-            try:
-                die_with_parent()
-                for sig in (signal.SIGINT, signal.SIGTERM):
-                    signal.signal(sig, signal.SIG_DFL)
-                service_wide.attach(self.counts, slot.index)
-                from service_common.worker import serve_forever
-
-                code = serve_forever(self.factory, self.listener)
-            except BaseException:
-                logger.exception("Worker %d of %s failed", slot.index, self.factory)
-            finally:
-                os._exit(code)
+        if self.placer is None:
+            pid = self._fork(slot, self.listener)
+        else:
+            with self.placer.lock:  # no connection in the acceptor's hand while it forks
+                channel = self.placer.open_channel(slot.index)
+                pid = self._fork(slot, channel)
+            channel.close()  # the worker's end is the worker's
         slot.pid, slot.started_s, slot.restart_at_s = pid, time.monotonic(), None
         logger.info(
             "Started worker %d (pid %d) of %s",
@@ -127,6 +132,34 @@ class WorkerSupervisor:
             extra={"worker": slot.index, "pid": pid, "factory": self.factory},
         )
 
+    def _fork(self, slot: WorkerSlot, served: socket.socket) -> int:
+        """Fork the worker of `slot` serving `served` (the listener, or its channel's end)."""
+        pid = os.fork()
+        if pid == 0:  # the worker
+            code = 1
+            try:
+                die_with_parent()
+                for sig in (signal.SIGINT, signal.SIGTERM):
+                    signal.signal(sig, signal.SIG_DFL)
+                if self.placer is not None:
+                    self.placer.close_in_child()
+                service_wide.attach(self.counts, slot.index)
+                from service_common.worker import serve_forever
+
+                code = serve_forever(
+                    self.factory, served, passed_connections=self.placer is not None
+                )
+            except BaseException:
+                logger.exception("Worker %d of %s failed", slot.index, self.factory)
+            finally:
+                os._exit(code)
+        return pid
+
+    def start_placing(self) -> None:
+        """Start accepting and placing connections (with least_connections; else nothing)."""
+        if self.placer is not None:
+            self.placer.start()
+
     def step(self, now_s: float) -> None:
         """Notice dead workers and restart those whose backoff has passed."""
         for slot in self.slots:
@@ -135,6 +168,8 @@ class WorkerSupervisor:
                 done, status = os.waitpid(pid, os.WNOHANG)
                 if done:
                     self._mark_dead(pid)
+                    if self.placer is not None:
+                        self.placer.close_channel(slot.index)
                     self.counts.clear(slot.index)  # what it held is no longer in flight
                     lived_s = now_s - slot.started_s
                     delay_s = slot.backoff.delay_s(lived_s)
@@ -159,6 +194,8 @@ class WorkerSupervisor:
             multiprocess.mark_process_dead(pid, str(self.metrics_dir))  # type: ignore[no-untyped-call]
 
     def stop(self, grace_s: float) -> None:
+        if self.placer is not None:  # first: no new connection for workers about to stop
+            self.placer.stop()
         running = {s.pid for s in self.slots if s.pid is not None}
         for pid in running:
             with contextlib.suppress(ProcessLookupError):
@@ -248,7 +285,9 @@ def _main(argv: Sequence[str] | None) -> int:
         logger.error("Cannot listen on %s:%d: %s", settings.host, settings.port, error.strerror)
         shutil.rmtree(metrics_dir, ignore_errors=True)
         return 2
-    supervisor = WorkerSupervisor(args.factory, listener, settings.workers, metrics_dir)
+    supervisor = WorkerSupervisor(
+        args.factory, listener, settings.workers, metrics_dir, settings.connection_placement
+    )
     try:
         try:
             _preload(args.factory)
@@ -262,6 +301,7 @@ def _main(argv: Sequence[str] | None) -> int:
             logger.info("Froze %d objects after the preload", freeze_loaded_data())
         for slot in supervisor.slots:
             supervisor.start(slot)
+        supervisor.start_placing()
         while not stop.wait(POLL_INTERVAL_S):
             supervisor.step(time.monotonic())
     finally:

@@ -17,6 +17,11 @@ at most one request per other worker, briefly. When a worker dies, the superviso
 slot (`clear`), so the requests it held do not stay counted. Counters are found by name in the
 order a worker's app asks for them, the same in every worker since each builds the same app.
 
+The first counters of each slot have fixed places (`PLACEMENT_COUNTERS`): what the supervisor
+reads to place each new connection on the least-loaded worker (`service_common.serve`): the
+worker's open connections (its HTTP protocol counts them), the connections it has received from
+the supervisor, its requests in flight (`service_common.admission`), and whether it is serving.
+
 Outside the supervisor (a test app, `uvicorn` on its own) `counter(name)` is a plain counter of
 this process and the service is one worker. Standard library only.
 """
@@ -29,7 +34,20 @@ import threading
 from dataclasses import dataclass, field
 
 MAX_COUNTERS = 32
-"""Counters each worker slot holds: one per gate and work lane of the app (NOVA has three)."""
+"""Counters each worker slot holds: the placement counters, then one per gate and work lane of
+the app (NOVA has three)."""
+
+CONNECTIONS_OPEN = "placement:connections-open"
+"""Connections the worker holds open (`connection_made` .. `connection_lost`)."""
+CONNECTIONS_RECEIVED = "placement:connections-received"
+"""Connections the worker has taken from its channel since it started (only grows): the
+supervisor's count of those it sent less this is what is on the way."""
+REQUESTS_IN_FLIGHT = "placement:requests-in-flight"
+"""Requests the worker is serving (those `InFlightLimitMiddleware` counts)."""
+SERVING = "placement:serving"
+"""1 once the worker has built its app and is about to serve, 0 before (and once dead)."""
+PLACEMENT_COUNTERS = (CONNECTIONS_OPEN, CONNECTIONS_RECEIVED, REQUESTS_IN_FLIGHT, SERVING)
+"""Counters at fixed places (their index in this tuple) in every slot, read by the supervisor."""
 _INT_BYTES = ctypes.sizeof(ctypes.c_int)
 
 
@@ -48,6 +66,10 @@ class SharedCounts:
         """Counter `index` added up over every worker slot."""
         return sum(self._counts[w * MAX_COUNTERS + index] for w in range(self.workers))
 
+    def value(self, worker: int, index: int) -> int:
+        """Counter `index` of worker slot `worker` alone."""
+        return int(self._counts[worker * MAX_COUNTERS + index])
+
     def add(self, worker: int, index: int, delta: int) -> None:
         self._counts[worker * MAX_COUNTERS + index] += delta
 
@@ -61,7 +83,9 @@ class SharedCounts:
 class _Attachment:
     counts: SharedCounts | None = None
     worker: int = 0
-    names: dict[str, int] = field(default_factory=dict)
+    names: dict[str, int] = field(
+        default_factory=lambda: {name: i for i, name in enumerate(PLACEMENT_COUNTERS)}
+    )
 
 
 _attached = _Attachment()

@@ -24,6 +24,7 @@ LOOPBACK_HOSTS = ("127.0.0.1", "localhost", "::1")
 """The Host names a service on a developer's machine answers to by default."""
 
 LogLevel = Literal["DEBUG", "INFO", "WARNING", "ERROR", "CRITICAL"]
+ConnectionPlacement = Literal["least_connections", "shared_accept"]
 CommaList = Annotated[tuple[str, ...], NoDecode]
 
 
@@ -58,6 +59,13 @@ class ServiceSettings(BaseSettings):
         le=64,
         description="Worker processes serving the port (`service_common.serve`); default the "
         "number of cores this process may use.",
+    )
+    connection_placement: ConnectionPlacement = Field(
+        default="least_connections",
+        description="How new connections reach the workers (`service_common.serve`): "
+        "`least_connections`, the supervisor accepts each and passes it to the worker with the "
+        "fewest open connections; `shared_accept`, every worker accepts on the shared socket "
+        "and the first awake wins it.",
     )
     gc_freeze: bool = Field(
         default=True,

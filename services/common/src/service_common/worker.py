@@ -1,8 +1,12 @@
-"""One worker process of a service: `serve_forever(FACTORY, listener)`.
+"""One worker process of a service: `serve_forever(FACTORY, socket)`.
 
-Forked by `service_common.serve`, which owns the listening socket; every worker accepts on the
-same socket, so the kernel spreads connections over them (`python -m service_common.worker
-FACTORY --fd FD` runs one on an inherited descriptor). The worker builds the app (`FACTORY`,
+Forked by `service_common.serve`, which owns the listening socket. With the setting
+`connection_placement` at `least_connections` (the default) the supervisor accepts every
+connection and passes it to one worker over that worker's channel, a Unix socketpair
+(`serve_forever(FACTORY, channel, passed_connections=True)`: uvicorn serves the channel as if it
+were a listening socket, `_PassedConnections`); with `shared_accept` every worker accepts on the
+shared listening socket (`python -m service_common.worker FACTORY --fd FD` runs one that way on
+an inherited descriptor). The worker builds the app (`FACTORY`,
 `module:function`), freezes what is alive then (`service_common.gc_freeze`, unless
 `settings.gc_freeze` is off), then serves it with uvicorn:
 no access log (`service_common.access_log` writes those lines), keep-alive `keep_alive_s`, the
@@ -14,19 +18,25 @@ It dies with its supervisor (Linux `PR_SET_PDEATHSIG`, set by the supervisor).
 from __future__ import annotations
 
 import argparse
+import logging
 import math
 import os
+import signal
 import socket
 from collections.abc import Sequence
+from typing import Any
 
 import uvicorn
 from fastapi import FastAPI
 from uvicorn.importer import import_from_string
 
+from service_common import service_wide
 from service_common.gc_freeze import freeze_loaded_data
 from service_common.http_protocol import with_header_timeout
 from service_common.listen_backlog import LISTEN_BACKLOG
 from service_common.settings import ServiceSettings
+
+logger = logging.getLogger("service_common.worker")
 
 GRACEFUL_SHUTDOWN_S = 5
 ACCEPTS_PER_WAKEUP = 1
@@ -47,6 +57,49 @@ class _OneAcceptAtATime(socket.socket):
 
     def listen(self, backlog: int = LISTEN_BACKLOG, /) -> None:
         super().listen(max(backlog, LISTEN_BACKLOG))
+
+
+class _PassedConnections(socket.socket):
+    """The worker's end of its channel from the supervisor, given to uvicorn as its listening
+    socket: asyncio's accept loop (`selector_events._accept_connection`) calls `accept()` when
+    the channel is readable, and wraps what it returns exactly as an accepted connection (it
+    sets it non-blocking, and the transport reads peername and sockname from the real TCP
+    socket). `listen()`, which asyncio calls when it starts serving, is a no-op: the supervisor
+    listens. Each message on the channel is one byte carrying one descriptor (SCM_RIGHTS)."""
+
+    _told_to_stop = False
+
+    def listen(self, backlog: int = LISTEN_BACKLOG, /) -> None:
+        pass
+
+    def accept(self) -> tuple[socket.socket, Any]:
+        """The next connection passed by the supervisor and its peer's address.
+
+        BlockingIOError when none is waiting (asyncio's cue to stop for this wake-up);
+        ConnectionAbortedError (asyncio skips it) for a connection that cannot be served: its
+        client already gone, or its descriptor dropped because this process has too many."""
+        message, fds, flags, _ = socket.recv_fds(self, 1, 1)
+        if not fds:
+            if not message:  # end of file: the supervisor is gone; this worker dies with it
+                self._stop_once()
+                raise ConnectionAbortedError("the supervisor closed the channel")
+            logger.error("A connection passed to this worker was dropped (flags %#x)", flags)
+            raise ConnectionAbortedError("a passed connection's descriptor was dropped")
+        service_wide.counter(service_wide.CONNECTIONS_RECEIVED).add(1)
+        connection = socket.socket(fileno=fds[0])
+        for extra in fds[1:]:
+            os.close(extra)
+        try:
+            peer = connection.getpeername()
+        except OSError as error:  # reset by its client before it got here
+            connection.close()
+            raise ConnectionAbortedError(str(error)) from error
+        return connection, peer
+
+    def _stop_once(self) -> None:
+        if not self._told_to_stop:
+            self._told_to_stop = True
+            os.kill(os.getpid(), signal.SIGTERM)
 
 
 def build(factory: str) -> tuple[FastAPI, ServiceSettings]:
@@ -73,13 +126,21 @@ def uvicorn_config(app: FastAPI, settings: ServiceSettings) -> uvicorn.Config:
     )
 
 
-def serve_forever(factory: str, listener: socket.socket) -> int:
-    """Build the app and serve it on `listener` until SIGTERM; the exit code."""
+def serve_forever(
+    factory: str, listener: socket.socket, *, passed_connections: bool = False
+) -> int:
+    """Build the app and serve it until SIGTERM; the exit code. `listener` is the listening
+    socket, or with `passed_connections` this worker's end of its channel from the supervisor."""
     app, settings = build(factory)
     if settings.gc_freeze:
         freeze_loaded_data()  # the app and what the supervisor preloaded
-    balanced = _OneAcceptAtATime(listener.family, listener.type, fileno=os.dup(listener.fileno()))
-    uvicorn.Server(uvicorn_config(app, settings)).run(sockets=[balanced])
+    served: socket.socket
+    if passed_connections:
+        served = _PassedConnections(socket.AF_UNIX, socket.SOCK_STREAM, fileno=listener.detach())
+    else:
+        served = _OneAcceptAtATime(listener.family, listener.type, fileno=os.dup(listener.fileno()))
+    service_wide.counter(service_wide.SERVING).add(1)  # the supervisor may now prefer it
+    uvicorn.Server(uvicorn_config(app, settings)).run(sockets=[served])
     return 0
 
 
