@@ -363,6 +363,13 @@ def cpu_rows(
     return rows
 
 
+async def _warm_up(url: str, body: dict[str, Any], clients: int = 4, requests: int = 3) -> None:
+    """`clients` clients that connect together post `requests` each: every worker of both
+    services serves before the clock starts, wherever its connections are placed (a worker's
+    first requests run cold; `bench.http_latency.WARMUP_CLIENTS`)."""
+    await asyncio.gather(*(_alone(url, body, requests) for _ in range(clients)))
+
+
 def admission_figures(
     nova_url: str, animator_url: str, smoke: bool, launcher_pid: int | None = None
 ) -> list[Row]:
@@ -371,7 +378,7 @@ def admission_figures(
         script = client.post(
             nova_url + "/v1/scripts", json={k: v for k, v in body.items() if k != "animation"}
         ).json()
-    asyncio.run(_alone(url, body, 3))  # warm-up
+    asyncio.run(_warm_up(url, body))
     workers = service_workers(launcher_pid, b"nova.api.app") if launcher_pid else []
     animator_workers = service_workers(launcher_pid, b"animator.api.app") if launcher_pid else []
     nova_before_s = _cpu_s(workers)

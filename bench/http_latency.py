@@ -28,7 +28,14 @@ UTTERANCE = (
     "None of them came from the engineers you would expect, and one of them began as a joke."
 )
 """33 words, 9.9 s by the duration model."""
-WARMUP = 2
+WARMUP = 8
+WARMUP_CLIENTS = 4
+"""The warm-up's requests and its clients, which connect together: so every worker of both
+services has served before the clock starts, wherever the connections are placed. A worker's
+first requests run cold (one probe, at load average 2.6: the first request on the second NOVA
+worker 280 ms, the nine after it 35-81 ms), and with connections placed on the least-loaded
+worker (`connection_placement`) the one-client run's new connection goes to the worker that a
+one-client warm-up had not used."""
 TIMEOUT_S = 300.0
 THROUGHPUT_SCALING_TARGET = 1.7
 """Four clients get at least this many times the requests per second of one, on 2 cores."""
@@ -125,7 +132,7 @@ def latency_figures(nova_url: str, requests: int, services_pid: int | None = Non
     four-client ratio can reach on the machine's cores whatever else runs on it."""
     clip_s = request_body(0)["speech"]["words"][-1]["end"]
     seeds = animatable_seeds(WARMUP + 2 * requests)
-    asyncio.run(_run(nova_url, seeds[:WARMUP], 1))
+    asyncio.run(_run(nova_url, seeds[:WARMUP], WARMUP_CLIENTS))
     rows: list[Row] = []
     throughput: dict[int, float] = {}
     for k, clients in enumerate((1, 4)):

@@ -1,8 +1,9 @@
 """Admission counted over all worker processes of a service, not per worker.
 
-Why: every worker accepts on the same socket, and a keep-alive connection stays with the worker
-that accepted it; asyncio accepts every pending connection in one go, so four clients that
-connect at once often all land on one worker. With limits per worker, that worker refused
+Why: a keep-alive connection stays with the worker that got it, and where the workers accept on
+the same socket (`connection_placement = "shared_accept"`) four clients that connect at once
+often all land on one worker; even placed evenly, the requests on them do not come evenly. With
+limits per worker, that worker refused
 requests with a 503 (Retry-After 1 s) while the other worker sat idle: in `make bench`'s
 four-client run 2 of 20 requests were refused that way, each costing its client a second. Counted
 service-wide, a request is refused only when the whole service is at its bound; until then a

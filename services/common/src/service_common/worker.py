@@ -11,7 +11,8 @@ an inherited descriptor). The worker builds the app (`FACTORY`,
 `settings.gc_freeze` is off), then serves it with uvicorn:
 no access log (`service_common.access_log` writes those lines), keep-alive `keep_alive_s`, the
 header timeout `header_timeout_s` (`service_common.http_protocol`), a graceful stop of 5 s on
-SIGTERM, one connection accepted per wake-up (`ACCEPTS_PER_WAKEUP`), so the workers share them.
+SIGTERM, one connection accepted per wake-up (`ACCEPTS_PER_WAKEUP`; on the shared socket, so
+the workers share a burst of them).
 It dies with its supervisor (Linux `PR_SET_PDEATHSIG`, set by the supervisor).
 """
 
