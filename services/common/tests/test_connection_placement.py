@@ -11,6 +11,7 @@ from __future__ import annotations
 import collections
 import json
 import os
+import resource
 import signal
 import socket
 import struct
@@ -276,4 +277,61 @@ def test_a_broken_channel_is_skipped_and_the_acceptor_goes_on() -> None:
         for client in clients:
             client.close()
         live_end.close()
+        listener.close()
+
+
+def _lowest_free_fd() -> int:
+    fd = os.dup(0)  # the kernel gives the lowest free number
+    os.close(fd)
+    return fd
+
+
+def test_out_of_descriptors_the_acceptor_logs_waits_and_goes_on(
+    caplog: pytest.LogCaptureFixture,
+) -> None:
+    listener = bind_listener("127.0.0.1", 0)
+    placer = ConnectionPlacer(listener, SharedCounts(1))
+    with placer.lock:
+        worker_end = placer.open_channel(0)
+    worker_end.settimeout(5)
+    client = socket.create_connection(listener.getsockname())
+    soft, hard = resource.getrlimit(resource.RLIMIT_NOFILE)
+    resource.setrlimit(resource.RLIMIT_NOFILE, (_lowest_free_fd(), hard))  # accept: EMFILE
+    try:
+        placer.start()
+        time.sleep(0.5)
+    finally:
+        resource.setrlimit(resource.RLIMIT_NOFILE, (soft, hard))
+    try:
+        assert "Cannot accept a connection" in caplog.text
+        _, fds, _, _ = socket.recv_fds(worker_end, 1, 1)  # placed once descriptors are free
+        with socket.socket(fileno=fds[0]) as passed:
+            assert passed.getpeername() == client.getsockname()
+    finally:
+        placer.stop()
+        client.close()
+        worker_end.close()
+        listener.close()
+
+
+def test_with_no_live_worker_connections_wait_in_the_kernels_queue() -> None:
+    listener = bind_listener("127.0.0.1", 0)
+    placer = ConnectionPlacer(listener, SharedCounts(1))
+    placer.start()  # no channel: every worker dead
+    client = socket.create_connection(listener.getsockname())
+    try:
+        time.sleep(0.3)
+        client.setblocking(False)
+        with pytest.raises(BlockingIOError):  # not closed: still waiting to be served
+            client.recv(1)
+        with placer.lock:
+            worker_end = placer.open_channel(0)  # a worker is back
+        worker_end.settimeout(5)
+        _, fds, _, _ = socket.recv_fds(worker_end, 1, 1)
+        with socket.socket(fileno=fds[0]) as passed:
+            assert passed.getpeername() == client.getsockname()
+        worker_end.close()
+    finally:
+        placer.stop()
+        client.close()
         listener.close()
