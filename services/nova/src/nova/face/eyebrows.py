@@ -15,15 +15,21 @@ request's generator.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Any, Final
 
 import numpy as np
 
 from gesture_schemas.face import EyebrowRaise, FaceStyle
 from nova.face.candidates import RaiseCandidate
 from nova.face.rules import EyebrowRules
-from nova.trusted_models import trusted_model
+from nova.trusted_models import trusted_batch
 
 TIME_DECIMALS = 6
+AMPLITUDE_DECIMALS = 4
+RAISE_FIELDS: Final = {
+    "start", "apex", "release", "end", "amplitude", "word_index", "phoneme_index"
+}  # fmt: skip
+"""Every field of `EyebrowRaise`: the fields set the raises share (`trusted_batch`)."""
 
 
 def raise_probability(style: FaceStyle, n_candidates: int, duration_s: float) -> float:
@@ -56,37 +62,36 @@ def plan_raises(
     rise_s = style.eyebrow_rise_s if style.eyebrow_rise_s is not None else rules.rise_s
     hold_s = style.eyebrow_hold_s if style.eyebrow_hold_s is not None else rules.hold_s
     decay_s = style.eyebrow_decay_s if style.eyebrow_decay_s is not None else rules.decay_s
-    raises: list[EyebrowRaise] = []
+    offset_s = style.eyebrow_apex_offset_s
+    apex_in_vowel, refractory_s = rules.apex_in_vowel, rules.refractory_s
+    values: list[dict[str, Any]] = []
     previous_end_s = -np.inf
     for candidate, take, amplitude in zip(candidates, chosen, amplitudes, strict=True):
         if not take:
             continue
-        if style.eyebrow_apex_offset_s is not None:  # learned from the speaker's corpus
-            apex_s = max(0.0, candidate.vowel_start_s + style.eyebrow_apex_offset_s)
+        if offset_s is not None:  # learned from the speaker's corpus
+            apex_s = max(0.0, candidate.vowel_start_s + offset_s)
         else:
-            apex_s = candidate.vowel_start_s + rules.apex_in_vowel * (
+            apex_s = candidate.vowel_start_s + apex_in_vowel * (
                 candidate.vowel_end_s - candidate.vowel_start_s
             )
         start_s = max(0.0, apex_s - rise_s)
-        if start_s < previous_end_s + rules.refractory_s:
+        if start_s < previous_end_s + refractory_s:
             continue
         release_s = apex_s + hold_s
         end_s = release_s + decay_s
-        # Valid by construction (0 <= start <= apex <= release <= end, amplitude in [0, 1]),
-        # so built without validation; the FacePlan around them is validated.
-        raises.append(
-            trusted_model(
-                EyebrowRaise,
-                {
-                    "start": round(start_s, TIME_DECIMALS),
-                    "apex": round(apex_s, TIME_DECIMALS),
-                    "release": round(release_s, TIME_DECIMALS),
-                    "end": round(end_s, TIME_DECIMALS),
-                    "amplitude": round(amplitude, 4),
-                    "word_index": candidate.word_index,
-                    "phoneme_index": candidate.phoneme_index,
-                },
-            )
+        values.append(
+            {
+                "start": round(start_s, TIME_DECIMALS),
+                "apex": round(apex_s, TIME_DECIMALS),
+                "release": round(release_s, TIME_DECIMALS),
+                "end": round(end_s, TIME_DECIMALS),
+                "amplitude": round(amplitude, AMPLITUDE_DECIMALS),
+                "word_index": candidate.word_index,
+                "phoneme_index": candidate.phoneme_index,
+            }
         )
         previous_end_s = end_s
-    return tuple(raises)
+    # Valid by construction (0 <= start <= apex <= release <= end, amplitude in [0, 1]),
+    # so built without validation, all at once; the FacePlan around them is validated.
+    return tuple(trusted_batch(EyebrowRaise, values, RAISE_FIELDS))
