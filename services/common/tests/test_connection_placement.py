@@ -122,10 +122,11 @@ def start_service(tmp_path: Path, placement: str) -> Iterator[Service]:
         def both_workers_answer() -> bool:
             assert process.poll() is None, log_path.read_text()
             try:
-                with service.connect() as connection:
-                    seen.add(ask_pid(connection))
+                connection = service.connect()
             except OSError:
                 return False
+            seen.add(ask_pid(connection))
+            close_and_wait([connection])  # not counted open any more when the tests start
             return len(seen) == WORKERS
 
         wait_until(both_workers_answer, 60, "both workers answering")
@@ -166,11 +167,17 @@ def test_the_supervisor_keeps_no_descriptor_of_what_it_placed(placed: Service) -
         gone.setsockopt(socket.SOL_SOCKET, socket.SO_LINGER, struct.pack("ii", 1, 0))
         gone.close()
     wait_until(lambda: placed.open_fds() == before, 5, f"the supervisor back at {before} fds")
-    connections = [placed.connect() for _ in range(WORKERS)]  # and both still serve
-    try:
-        assert len({ask_pid(c) for c in connections}) == WORKERS
-    finally:
-        close_and_wait(connections)
+
+    def both_serve() -> bool:
+        """Two connections opened together land on both workers (once the workers have seen
+        the resets: until then one of them may still count a reset connection as open)."""
+        connections = [placed.connect() for _ in range(WORKERS)]
+        try:
+            return len({ask_pid(c) for c in connections}) == WORKERS
+        finally:
+            close_and_wait(connections)
+
+    wait_until(both_serve, 5, "both workers serving after the resets")
 
 
 def _dead(pid: int) -> bool:
@@ -186,6 +193,7 @@ def test_a_killed_workers_connections_go_to_the_live_one_until_it_is_back(
     connections = [placed.connect() for _ in range(WORKERS)]
     victim, survivor = (ask_pid(c) for c in connections)
     close_and_wait(connections)
+    assert victim != survivor
     os.kill(victim, signal.SIGKILL)
     wait_until(lambda: _dead(victim), 5, f"worker {victim} dead")
     held = [placed.connect() for _ in range(4)]

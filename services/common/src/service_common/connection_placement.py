@@ -134,6 +134,8 @@ class ConnectionPlacer:
             channel = self._channels[slot]
             assert channel is not None
             value = self.counts.value
+            # "Received" before "open": a worker counts them the other way round, so a
+            # connection it is taking is counted twice at worst, never not at all.
             on_the_way = max(0, channel.sent - value(slot, _RECEIVED))
             return (
                 value(slot, _SERVING) == 0,

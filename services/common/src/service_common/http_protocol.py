@@ -8,8 +8,9 @@ may begin on it; when it fires before h11 has parsed a whole request head, the c
 closed. Body pace is the body-limit middleware's concern (`body_timeout_s`).
 
 It also counts the worker's open connections in the service's shared counts
-(`service_wide.CONNECTIONS_OPEN`), which the supervisor reads to place each new connection on
-the worker with the fewest (`service_common.serve`).
+(`service_wide.CONNECTIONS_OPEN`, and `CONNECTIONS_RECEIVED` for a connection taken), which
+the supervisor reads to place each new connection on the worker with the fewest
+(`service_common.connection_placement`).
 """
 
 from __future__ import annotations
@@ -36,6 +37,9 @@ class HeaderTimeoutH11Protocol(H11Protocol):
     def connection_made(self, transport: asyncio.Transport) -> None:  # type: ignore[override]
         self._open_connections = service_wide.counter(service_wide.CONNECTIONS_OPEN)
         self._open_connections.add(1)
+        # Then, not before: the supervisor reads "received" first, so a connection it sent is
+        # never seen as neither on its way nor open (it could put the next one here too).
+        service_wide.counter(service_wide.CONNECTIONS_RECEIVED).add(1)
         super().connection_made(transport)
         self._arm_header_timer()
 

@@ -41,8 +41,11 @@ the app (NOVA has three)."""
 CONNECTIONS_OPEN = "placement:connections-open"
 """Connections the worker holds open (`connection_made` .. `connection_lost`)."""
 CONNECTIONS_RECEIVED = "placement:connections-received"
-"""Connections the worker has taken from its channel since it started (only grows): the
-supervisor's count of those it sent less this is what is on the way."""
+"""Connections the worker has taken from its channel since it started (only grows): counted
+when its HTTP protocol opens one (right after CONNECTIONS_OPEN), or when it refuses one (its
+client already gone). The supervisor's count of those it sent less this is what is on the way;
+a connection asyncio fails to wrap after the accept stays counted on the way, an over-estimate
+of one for that worker's life."""
 REQUESTS_IN_FLIGHT = "placement:requests-in-flight"
 """Requests the worker is serving (those `InFlightLimitMiddleware` counts)."""
 SERVING = "placement:serving"

@@ -85,8 +85,8 @@ class _PassedConnections(socket.socket):
                 self._stop_once()
                 raise ConnectionAbortedError("the supervisor closed the channel")
             logger.error("A connection passed to this worker was dropped (flags %#x)", flags)
+            self._received_refused()
             raise ConnectionAbortedError("a passed connection's descriptor was dropped")
-        service_wide.counter(service_wide.CONNECTIONS_RECEIVED).add(1)
         connection = socket.socket(fileno=fds[0])
         for extra in fds[1:]:
             os.close(extra)
@@ -94,8 +94,15 @@ class _PassedConnections(socket.socket):
             peer = connection.getpeername()
         except OSError as error:  # reset by its client before it got here
             connection.close()
+            self._received_refused()
             raise ConnectionAbortedError(str(error)) from error
+        # Counted received by the HTTP protocol's connection_made, with its open connections.
         return connection, peer
+
+    @staticmethod
+    def _received_refused() -> None:
+        """A connection taken from the channel that will never be open here."""
+        service_wide.counter(service_wide.CONNECTIONS_RECEIVED).add(1)
 
     def _stop_once(self) -> None:
         if not self._told_to_stop:
