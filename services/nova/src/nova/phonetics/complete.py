@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from collections import Counter
 from collections.abc import Sequence
-from itertools import chain, islice, repeat
+from itertools import accumulate, chain, compress, repeat
 from operator import attrgetter
 from typing import Final
 
@@ -68,34 +68,33 @@ def with_phonemes(speech: TaggedSpeech) -> TaggedSpeech:
     # Every word or the words without phonemes, by their index in `words`.
     missing = range(len(words)) if given.count(None) == len(words) else _nones(given)
     targets: Sequence[Word] = words if len(missing) == len(words) else [words[i] for i in missing]
-    entries = _entries(list(map(_text, targets)), voice)
+    texts = list(map(_text, targets))
+    entries = _entries(texts, voice)
     counts = list(map(len, map(_symbols, entries)))
     if 0 in counts:  # words G2P gives no phones keep theirs (none)
-        voiced = [k for k, count in enumerate(counts) if count]
-        if not voiced:
+        if not any(counts):
             return speech.model_copy(update={"words": words, "schema_version": "1.1"})
-        missing = [missing[k] for k in voiced]
-        targets = [targets[k] for k in voiced]
-        entries = [entries[k] for k in voiced]
-        counts = [counts[k] for k in voiced]
+        # The voiced words' items, in C (`compress` keeps those whose count is not 0).
+        missing = list(compress(missing, counts))
+        targets = list(compress(targets, counts))
+        texts = list(compress(texts, counts))
+        entries = list(compress(entries, counts))
+        counts = list(compress(counts, counts))
     starts_s = list(map(_start, targets))
     ends_s = list(map(_end, targets))
     phone_starts_s, phone_ends_s = spread_times(entries, starts_s, ends_s)
     # The phonemes lie inside their word by construction: no re-validation per phoneme.
     phonemes = trusted_phonemes(
-        list(chain.from_iterable(map(_symbols, entries))),
+        chain.from_iterable(map(_symbols, entries)),
         phone_starts_s,
         phone_ends_s,
-        list(chain.from_iterable(map(_stresses, entries))),
+        chain.from_iterable(map(_stresses, entries)),
     )
-    shared = iter(phonemes)  # cut into the words' tuples in order, `counts[k]` each
-    built = trusted_words(
-        list(map(_text, targets)),
-        starts_s,
-        ends_s,
-        list(map(tuple, map(islice, repeat(shared), counts))),
-        "g2p",
-    )
+    # Cut into the words' tuples in order, `counts[k]` each: slices of one tuple are tuples.
+    every = tuple(phonemes)
+    ends = list(accumulate(counts))
+    cut = list(map(every.__getitem__, map(slice, chain((0,), ends), ends)))
+    built = trusted_words(texts, starts_s, ends_s, cut, "g2p")
     if len(built) == len(words):
         new_words = tuple(built)
     else:
