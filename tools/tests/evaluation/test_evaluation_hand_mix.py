@@ -6,17 +6,8 @@ from __future__ import annotations
 
 from gesture_schemas.corpus import PhraseAnnotation
 from gesture_schemas.enums import Handedness
-from gesture_schemas.script import GestureScript
 from gesture_tools.evaluation.hand_mix import annotated, both_sides, frame_classes, lexeme_mix
-from gesture_tools.synthetic.scripts import dense_script
-
-
-def _with_hands(script: GestureScript, hands: tuple[Handedness, ...]) -> GestureScript:
-    data = script.model_dump()
-    for unit in data["units"]:
-        for k, g in enumerate(unit["gestures"]):
-            g["handedness"] = hands[k % len(hands)].value
-    return GestureScript.model_validate(data)
+from gesture_tools.synthetic.scripts import dense_script, with_hands
 
 
 def test_lexeme_mix_weights_each_lexemes_hands_by_its_share() -> None:
@@ -49,8 +40,8 @@ def test_annotated_phrases_count_by_their_midpoint() -> None:
 
 def test_two_handed_gestures_keep_both_wrists_active_in_the_motion() -> None:
     base = dense_script(12.0, 2, 4)
-    both = _with_hands(base, (Handedness.BOTH,))
-    right = _with_hands(base, (Handedness.RH,))
+    both = with_hands(base, (Handedness.BOTH,))
+    right = with_hands(base, (Handedness.RH,))
     two_h, _, _ = frame_classes([both], 15)
     _, one_h, _ = frame_classes([right], 15)
     assert two_h.share > 0.7 and two_h.both > 0.9

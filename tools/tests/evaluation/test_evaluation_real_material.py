@@ -24,24 +24,7 @@ from gesture_tools.evaluation.real_material import (
 )
 from gesture_tools.evaluation.script_observer import ScriptObserver
 from gesture_tools.evaluation.study import SpeakerSplit, demo_corpus
-from gesture_tools.evaluation.style_model import ScriptFeatures
-
-LEXEMES = ("Cup", "Beat", "Frame", "Wipe")
-
-
-def _scripts(
-    rng: np.random.Generator, count: int, lexeme_p: tuple[float, ...]
-) -> list[ScriptFeatures]:
-    """`count` scripts of 12 one-handed gestures in units of two, lexemes drawn from `lexeme_p`."""
-    return [
-        ScriptFeatures(
-            lexemes=tuple(str(x) for x in rng.choice(LEXEMES, size=12, p=lexeme_p)),
-            hands=("RH",) * 12,
-            unit_sizes=(2,) * 6,
-            duration_s=30.0,
-        )
-        for _ in range(count)
-    ]
+from gesture_tools.synthetic.script_features import planted_scripts
 
 
 @pytest.mark.parametrize("corpus_id", ["jl-demo", "mr-demo"])
@@ -72,11 +55,11 @@ def test_a_build_window_over_a_held_out_segment_is_refused() -> None:
 
 def test_identical_speakers_give_exactly_one_half() -> None:
     rng = np.random.default_rng(3)
-    training = _scripts(rng, 10, (0.4, 0.3, 0.2, 0.1))
+    training = planted_scripts(rng, 10, (0.4, 0.3, 0.2, 0.1))
     observers = {"a": ScriptObserver.learn(training), "b": ScriptObserver.learn(training)}
     tested = {
-        "a": _scripts(rng, 9, (0.4, 0.3, 0.2, 0.1)),
-        "b": _scripts(rng, 7, (0.1, 0.2, 0.3, 0.4)),
+        "a": planted_scripts(rng, 9, (0.4, 0.3, 0.2, 0.1)),
+        "b": planted_scripts(rng, 7, (0.1, 0.2, 0.3, 0.4)),
     }
     result, _single, pair = all_pairs_recognizability(tested, observers)
     assert result.single_accuracy == 0.5
@@ -89,10 +72,10 @@ def test_a_planted_difference_is_found() -> None:
     rng = np.random.default_rng(4)
     a_p, b_p = (0.7, 0.1, 0.1, 0.1), (0.1, 0.1, 0.1, 0.7)
     observers = {
-        "a": ScriptObserver.learn(_scripts(rng, 7, a_p)),
-        "b": ScriptObserver.learn(_scripts(rng, 7, b_p)),
+        "a": ScriptObserver.learn(planted_scripts(rng, 7, a_p)),
+        "b": ScriptObserver.learn(planted_scripts(rng, 7, b_p)),
     }
-    tested = {"a": _scripts(rng, 10, a_p), "b": _scripts(rng, 8, b_p)}
+    tested = {"a": planted_scripts(rng, 10, a_p), "b": planted_scripts(rng, 8, b_p)}
     result, single, pair = all_pairs_recognizability(tested, observers)
     assert result.single_accuracy > 0.9 and single[0] > 0.8
     assert result.pair_accuracy > 0.95 and pair[0] > 0.9
@@ -108,5 +91,5 @@ def test_the_pair_interval_resamples_segments_not_pairs() -> None:
     with pytest.raises(EvaluationError, match="two speakers"):
         all_pairs_recognizability(
             {"a": []},
-            {"a": ScriptObserver.learn(_scripts(np.random.default_rng(5), 2, (0.25,) * 4))},
+            {"a": ScriptObserver.learn(planted_scripts(np.random.default_rng(5), 2, (0.25,) * 4))},
         )

@@ -36,25 +36,9 @@ from gesture_tools.evaluation.rotation_study import judge_segments, judge_trials
 from gesture_tools.evaluation.rotations import main
 from gesture_tools.evaluation.script_observer import ScriptObserver
 from gesture_tools.evaluation.study import demo_corpus
-from gesture_tools.evaluation.style_model import ScriptFeatures
+from gesture_tools.synthetic.script_features import planted_scripts
 
-LEXEMES = ("Cup", "Beat", "Frame", "Wipe")
 A_P, B_P = (0.7, 0.1, 0.1, 0.1), (0.1, 0.1, 0.1, 0.7)
-
-
-def _scripts(
-    rng: np.random.Generator, count: int, lexeme_p: tuple[float, ...]
-) -> list[ScriptFeatures]:
-    """`count` scripts of 12 one-handed gestures in units of two, lexemes drawn from `lexeme_p`."""
-    return [
-        ScriptFeatures(
-            lexemes=tuple(str(x) for x in rng.choice(LEXEMES, size=12, p=lexeme_p)),
-            hands=("RH",) * 12,
-            unit_sizes=(2,) * 6,
-            duration_s=30.0,
-        )
-        for _ in range(count)
-    ]
 
 
 @functools.cache
@@ -128,8 +112,8 @@ def _rotated(
     rng: np.random.Generator, models: dict[str, ScriptObserver], a_p: tuple[float, ...]
 ) -> list[RotationFigures]:
     """Three rotations of 'a' (6 segments) and 'b' (5), each judging the segments it builds."""
-    a_segments = dict(enumerate(_scripts(rng, 6, a_p)))
-    b_segments = dict(enumerate(_scripts(rng, 5, B_P)))
+    a_segments = dict(enumerate(planted_scripts(rng, 6, a_p)))
+    b_segments = dict(enumerate(planted_scripts(rng, 5, B_P)))
     out = []
     for r in range(3):
         a_flags, b_flags = rotation_flags(6, r), rotation_flags(5, r)
@@ -143,7 +127,7 @@ def _rotated(
 
 def test_identical_speakers_pool_to_exactly_one_half() -> None:
     rng = np.random.default_rng(11)
-    training = _scripts(rng, 8, A_P)
+    training = planted_scripts(rng, 8, A_P)
     same = {"a": ScriptObserver.learn(training), "b": ScriptObserver.learn(training)}
     pooled = pool("scripts", "real", _rotated(rng, same, A_P), two_way=True)
     assert pooled.single_accuracy == 0.5 and pooled.pair_accuracy == 0.5
@@ -156,7 +140,7 @@ def test_identical_speakers_pool_to_exactly_one_half() -> None:
     trials = [
         LabelledScript(s, f"t#{k}", x)
         for s in ("a", "b")
-        for k, x in enumerate(_scripts(rng, 4, A_P))
+        for k, x in enumerate(planted_scripts(rng, 4, A_P))
     ]
     generated = pool(
         "scripts", "generated", [judge_trials(r, trials, same) for r in range(3)], two_way=False
@@ -168,8 +152,8 @@ def test_identical_speakers_pool_to_exactly_one_half() -> None:
 def test_a_planted_difference_is_found_pooled() -> None:
     rng = np.random.default_rng(12)
     models = {
-        "a": ScriptObserver.learn(_scripts(rng, 8, A_P)),
-        "b": ScriptObserver.learn(_scripts(rng, 8, B_P)),
+        "a": ScriptObserver.learn(planted_scripts(rng, 8, A_P)),
+        "b": ScriptObserver.learn(planted_scripts(rng, 8, B_P)),
     }
     pooled = pool("scripts", "real", _rotated(rng, models, A_P), two_way=True)
     assert pooled.single_accuracy > 0.8 and pooled.single_interval[0] > 0.5  # chance excluded

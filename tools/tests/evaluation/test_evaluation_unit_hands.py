@@ -6,23 +6,14 @@ the switches and the units that use both sides."""
 from __future__ import annotations
 
 from gesture_schemas.enums import Handedness
-from gesture_schemas.script import GestureScript
 from gesture_tools.evaluation.unit_hands import unit_hands
-from gesture_tools.synthetic.scripts import dense_script
-
-
-def _with_hands(script: GestureScript, hands: tuple[Handedness, ...]) -> GestureScript:
-    data = script.model_dump()
-    for unit in data["units"]:
-        for k, g in enumerate(unit["gestures"]):
-            g["handedness"] = hands[k % len(hands)].value
-    return GestureScript.model_validate(data)
+from gesture_tools.synthetic.scripts import dense_script, with_hands
 
 
 def test_switching_hands_inside_a_unit_keeps_both_wrists_up() -> None:
     base = dense_script(12.0, 2, 6)
-    right = unit_hands([_with_hands(base, (Handedness.RH,))])
-    switching = unit_hands([_with_hands(base, (Handedness.LH, Handedness.RH))])
+    right = unit_hands([with_hands(base, (Handedness.RH,))])
+    switching = unit_hands([with_hands(base, (Handedness.LH, Handedness.RH))])
     assert (right.kept, right.both_sides, right.two_handed) == (1.0, 0.0, 0.0)
     assert (switching.kept, switching.both_sides, switching.two_handed) == (0.0, 1.0, 0.0)
     assert right.both_share < 0.05

@@ -110,20 +110,31 @@ def storage_write_responses(
         ),
     }
     if lockable:
-        responses[503] = problem_doc(
-            503,
+        responses[503] = _storage_busy_doc(
+            store,
+            "write",
             f"The service is at its limit of requests, or the {store} stayed locked by other "
             "writers beyond its timeout (type storage-busy); nothing was changed; retry after "
             "Retry-After.",
-            f"The {store} could not write: it stayed locked by other writers beyond its timeout "
-            "(SQLITE_BUSY). Nothing was changed. Retry after the Retry-After header's seconds.",
-            type=_STORAGE_TYPE_BASE + "storage-busy",
-            title="Storage busy",
-            store=store,
-            cause="SQLITE_BUSY",
-            retry_after_s=2.0,
         )
     return responses
+
+
+def _storage_busy_doc(store: str, operation: str, description: str) -> dict[str, Any]:
+    """The 503 of a database `store` that stayed locked beyond its timeout, for a route that
+    reads or writes it."""
+    return problem_doc(
+        503,
+        description,
+        f"The {store} could not {operation}: it stayed locked by other writers beyond its "
+        "timeout (SQLITE_BUSY). Nothing was changed. Retry after the Retry-After header's "
+        "seconds.",
+        type=_STORAGE_TYPE_BASE + "storage-busy",
+        title="Storage busy",
+        store=store,
+        cause="SQLITE_BUSY",
+        retry_after_s=2.0,
+    )
 
 
 def storage_read_responses(store: str) -> dict[int | str, dict[str, Any]]:
@@ -132,17 +143,11 @@ def storage_read_responses(store: str) -> dict[int | str, dict[str, Any]]:
     (`service_common.storage_errors.storage_reads`). Merge them first into the route's own; a
     route that documents 503 or 500 for another reason says both in its own description."""
     return {
-        503: problem_doc(
-            503,
+        503: _storage_busy_doc(
+            store,
+            "read",
             f"The {store} stayed locked beyond its timeout (type storage-busy); retry after "
             "Retry-After.",
-            f"The {store} could not read: it stayed locked by other writers beyond its timeout "
-            "(SQLITE_BUSY). Nothing was changed. Retry after the Retry-After header's seconds.",
-            type=_STORAGE_TYPE_BASE + "storage-busy",
-            title="Storage busy",
-            store=store,
-            cause="SQLITE_BUSY",
-            retry_after_s=2.0,
         ),
         500: problem_doc(
             500,

@@ -206,3 +206,13 @@ def dense_script(
         RotationEvent(direction=gaze[i % 5], start=1.7 + i * duration_s / 24) for i in range(24)
     )
     return script_of(built, duration_s=duration_s, body=body, head=head, speaker=speaker)
+
+
+def with_hands(script: GestureScript, hands: tuple[Handedness, ...]) -> GestureScript:
+    """`script` with its gestures' handedness set to `hands` in turn, gesture k of each unit
+    taking `hands[k % len(hands)]`."""
+    data = script.model_dump()
+    for unit in data["units"]:
+        for k, g in enumerate(unit["gestures"]):
+            g["handedness"] = hands[k % len(hands)].value
+    return GestureScript.model_validate(data)
