@@ -3,12 +3,11 @@ and bytes), deletion only by the owner, and listings and 404s that show no other
 
 from __future__ import annotations
 
-from collections.abc import AsyncIterator, Callable
+from collections.abc import Callable
 from pathlib import Path
 
 import httpx
 import pytest
-from fastapi import FastAPI
 
 from animator.api.app import create_app
 from animator.settings import AnimatorSettings
@@ -30,17 +29,6 @@ def settings(tmp_path: Path) -> AnimatorSettings:
         api_keys=(ALICE, BOB),
         max_avatars_per_key=2,
     )
-
-
-@pytest.fixture
-async def client(settings: AnimatorSettings) -> AsyncIterator[httpx.AsyncClient]:
-    app: FastAPI = create_app(settings)
-    transport = httpx.ASGITransport(app=app)
-    async with (
-        app.router.lifespan_context(app),
-        httpx.AsyncClient(transport=transport, base_url="http://animator", timeout=120) as c,
-    ):
-        yield c
 
 
 async def upload(

@@ -165,10 +165,7 @@ def motion_study(
     return MotionStudy(
         figures=by_cut[cut],
         tested_clips=len(tested_features),
-        training_gestures_left_out={
-            s: sum(len(x.gestures()) for x in scripts) - sum(len(x.gestures()) for x in shown[s])
-            for s, scripts in held_out.items()
-        },
+        training_gestures_left_out=gestures_left_out(held_out, shown),
         fps=fps,
         cut=cut,
         frame=frame,
@@ -178,6 +175,17 @@ def motion_study(
         terms=terms,
         feature_means=means,
     )
+
+
+def gestures_left_out(
+    scripts: Mapping[str, Sequence[GestureScript]], shown: Mapping[str, Sequence[GestureScript]]
+) -> dict[str, int]:
+    """Per speaker: the gestures of `scripts` that its animated parts `shown` leave out (lexemes
+    the animator does not model)."""
+    return {
+        s: sum(len(x.gestures()) for x in v) - sum(len(x.gestures()) for x in shown[s])
+        for s, v in scripts.items()
+    }
 
 
 def _means(clips: Sequence[MotionFeatures]) -> tuple[float, ...]:

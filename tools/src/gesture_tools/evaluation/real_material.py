@@ -42,7 +42,7 @@ from gesture_tools.evaluation.corpus_split import CorpusSplit
 from gesture_tools.evaluation.errors import EvaluationError
 from gesture_tools.evaluation.motion_features import MotionFrame
 from gesture_tools.evaluation.motion_observer import learn_observers
-from gesture_tools.evaluation.motion_study import clip_features
+from gesture_tools.evaluation.motion_study import clip_features, gestures_left_out
 from gesture_tools.evaluation.recognizability import (
     LabelledScript,
     Observed,
@@ -209,10 +209,7 @@ def real_material(
         segments={k: len(v) for k, v in built.items()},
         scripts=scripts,
         motion=motion_figures,
-        gestures_left_out={
-            k: sum(len(x.gestures()) for x in v) - sum(len(x.gestures()) for x in shown[k])
-            for k, v in built.items()
-        },
+        gestures_left_out=gestures_left_out(built, shown),
         fps=fps,
         cut=cut,
         frame=frame,
