@@ -39,6 +39,11 @@ LOAD_S = 10.0
 CLIENTS = 64
 RENDER_CLIENTS = 48
 RATIO_TARGET = 3.0
+SINGLE_REQUESTS = 200
+"""Requests of the one-client run the ratio divides by. Its p99 is a p99 only with enough of
+them: of 20 requests, `np.percentile(…, 99)` is nearly their largest, about the 95th percentile
+of the latency, and it moved from 31.8 to 53.7 ms between runs of one build; the 64-client run
+has 500–600 accepted requests."""
 # A smoke run (`--smoke`, for the test that checks the table prints) only has to exercise the
 # code: a few clients, so that the suite does not wait for dozens of renders to drain.
 SMOKE_CLIENTS = 4
@@ -214,9 +219,13 @@ def _load_rows(
 
 PHASES: tuple[tuple[str, str], ...] = (
     ("outside", "client latency − NOVA's app (connection, event loop, the clip's way back)"),
+    ("animate-wait", "NOVA: waiting for its worker's turn (animate-wait)"),
     ("plan-wait", "NOVA: waiting for a plan thread (plan-wait)"),
     ("plan", "NOVA: planning (plan)"),
-    ("nova-other", "NOVA: the rest of its app (body, validation, headers: app − plan − call)"),
+    (
+        "nova-other",
+        "NOVA: the rest of its app (body, validation, headers: app − waits − plan − call)",
+    ),
     ("hop", "NOVA's animator call − the animator's app (the request there, the head back)"),
     ("animator-character", "animator: character lookup"),
     ("animator-kinematic-wait", "animator: waiting for a kinematic thread"),
@@ -238,6 +247,7 @@ def phases_ms(sample: Sample) -> dict[str, float]:
         t.get("animator", 0.0),
         t.get("animator-app", 0.0),
     )
+    turn_wait = t.get("animate-wait", 0.0)
     plan_wait, plan = t.get("plan-wait", 0.0), t.get("plan", 0.0)
     animator_named = sum(
         t.get(k, 0.0)
@@ -246,9 +256,10 @@ def phases_ms(sample: Sample) -> dict[str, float]:
     )  # fmt: skip
     return {
         "outside": 1000.0 * sample.latency_s - app,
+        "animate-wait": turn_wait,
         "plan-wait": plan_wait,
         "plan": plan,
-        "nova-other": app - plan_wait - plan - call,
+        "nova-other": app - turn_wait - plan_wait - plan - call,
         "hop": call - animator_app,
         "animator-character": t.get("animator-character", 0.0),
         "animator-kinematic-wait": t.get("animator-kinematic-wait", 0.0),
@@ -382,7 +393,7 @@ def admission_figures(
     workers = service_workers(launcher_pid, b"nova.api.app") if launcher_pid else []
     animator_workers = service_workers(launcher_pid, b"animator.api.app") if launcher_pid else []
     nova_before_s = _cpu_s(workers)
-    single = asyncio.run(_alone(url, body, 3 if smoke else 20))
+    single = asyncio.run(_alone(url, body, 3 if smoke else SINGLE_REQUESTS))
     single_cpu_ms = 1000.0 * (sum(_cpu_s(workers)) - sum(nova_before_s)) / len(single)
     clients = SMOKE_CLIENTS if smoke else CLIENTS
     render_clients = SMOKE_RENDER_CLIENTS if smoke else RENDER_CLIENTS

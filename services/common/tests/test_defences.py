@@ -21,6 +21,7 @@ from service_common.cancellation import raise_if_cancelled
 from service_common.errors import ServiceUnavailableError
 from service_common.json_depth import JsonDepthScanner, JsonTooDeepError, json_depth
 from service_common.ownership import NotOwnerError, OwnershipLedger, Quota, QuotaExceededError
+from service_common.server_timing import SERVER_TIMING_HEADER, ServerTimingMiddleware, parse
 from service_common.settings import ServiceSettings
 from service_common.work_lanes import ClientGoneError, LaneSpec, work_lane
 
@@ -288,6 +289,96 @@ async def test_a_gated_request_gives_its_place_back_with_its_last_byte() -> None
     await task
     assert (gate.in_flight, limit.in_flight) == (0, 0)  # given back once, not twice
     assert [m.get("body") for m in sent[1:]] == [b"part", b"last"]
+
+
+class _HeldApp:
+    """An ASGI app whose n-th request starts, then answers when `finish[n]` is set."""
+
+    def __init__(self, requests: int) -> None:
+        self.started: list[int] = []
+        self.finish = [asyncio.Event() for _ in range(requests)]
+
+    async def __call__(self, scope: Any, receive: Any, send: Any) -> None:
+        n = scope["n"]
+        self.started.append(n)
+        await self.finish[n].wait()
+        await send({"type": "http.response.start", "status": 200, "headers": []})
+        await send({"type": "http.response.body", "body": b"done"})
+
+
+def _call(app: Any, n: int) -> tuple[asyncio.Task[None], list[dict[str, Any]]]:
+    scope = {"type": "http", "method": "POST", "path": "/v1/animate", "headers": [], "n": n}
+    sent: list[dict[str, Any]] = []
+
+    async def send(message: dict[str, Any]) -> None:
+        sent.append(message)
+
+    async def receive() -> dict[str, Any]:
+        return {"type": "http.request", "body": b""}
+
+    return asyncio.create_task(app(scope, receive, send)), sent
+
+
+async def _settle() -> None:
+    for _ in range(20):
+        await asyncio.sleep(0)
+
+
+async def test_a_gate_with_turns_runs_its_requests_one_at_a_time_in_arrival_order() -> None:
+    gate = RequestGate("animate", 4, running=1)
+    held = _HeldApp(4)
+    limit = InFlightLimitMiddleware(held, 8, route_gates={("POST", "/v1/animate"): gate})
+    calls = []
+    for n in (0, 1, 2, 3):
+        calls.append(_call(limit, n))
+        await _settle()
+    assert held.started == [0] and gate.in_flight == 4  # all four admitted, one runs
+    for n in (0, 1, 2):
+        held.finish[n].set()
+        await _settle()
+        assert held.started == list(range(n + 2))  # the next in arrival order, once n answered
+    held.finish[3].set()
+    await asyncio.gather(*(task for task, _ in calls))
+    assert gate.in_flight == 0 and gate.own_in_flight == 0
+    assert all(sent[0]["status"] == 200 for _, sent in calls)
+
+
+async def test_a_gate_without_turns_runs_every_admitted_request_at_once() -> None:
+    gate = RequestGate("animate", 3)
+    held = _HeldApp(3)
+    limit = InFlightLimitMiddleware(held, 8, route_gates={("POST", "/v1/animate"): gate})
+    calls = [_call(limit, n) for n in (0, 1, 2)]
+    await _settle()
+    assert sorted(held.started) == [0, 1, 2]
+    for event in held.finish:
+        event.set()
+    await asyncio.gather(*(task for task, _ in calls))
+
+
+async def test_the_wait_for_a_turn_is_in_server_timing() -> None:
+    gate = RequestGate("animate", 2, running=1)
+    held = _HeldApp(2)
+    timed = ServerTimingMiddleware(
+        InFlightLimitMiddleware(held, 8, route_gates={("POST", "/v1/animate"): gate})
+    )
+    (first, first_sent), (second, second_sent) = _call(timed, 0), _call(timed, 1)
+    await _settle()
+    await asyncio.sleep(0.05)  # the second waits this long for its turn
+    held.finish[0].set()
+    held.finish[1].set()
+    await asyncio.gather(first, second)
+    waits = {}
+    for n, sent in enumerate((first_sent, second_sent)):
+        header = dict(sent[0]["headers"])[SERVER_TIMING_HEADER.lower().encode()].decode()
+        waits[n] = parse(header)["animate-wait"]
+    assert waits[0] < 10.0 <= 45.0 < waits[1]
+
+
+def test_a_gate_with_turns_is_bounded_by_the_plan_threads_and_its_places() -> None:
+    with pytest.raises(ValueError, match="running must be in"):
+        RequestGate("animate", 2, running=3)
+    with pytest.raises(ValueError, match="running must be in"):
+        RequestGate("animate", 2, running=0)
 
 
 # -- ownership and quotas -------------------------------------------------------------------

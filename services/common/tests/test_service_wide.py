@@ -60,6 +60,30 @@ def test_a_gate_admits_up_to_its_bound_times_the_workers_wherever_they_are(
     assert gate.in_flight == 0
 
 
+def test_a_gate_with_turns_admits_no_more_than_its_own_share(two_workers: SharedCounts) -> None:
+    """A worker that ran its requests one at a time and held more than its share would keep
+    them waiting while the other worker had a free turn: it refuses beyond its own bound,
+    though the service has room."""
+    gate = RequestGate("turns", max_in_flight=2, running=1)
+    with gate.admitted(), gate.admitted():
+        assert (gate.in_flight, gate.own_in_flight) == (2, 2)
+        with (
+            pytest.raises(ServiceUnavailableError, match="This worker is serving 2 turns"),
+            gate.admitted(),
+        ):
+            pass
+    index = service_wide._attached.names["gate:turns"]
+    two_workers.add(1, index, 2)  # the other worker is full: the service is, once this one is
+    with (
+        gate.admitted(),
+        gate.admitted(),
+        pytest.raises(ServiceUnavailableError, match="service is serving 4"),
+        gate.admitted(),
+    ):
+        pass
+    two_workers.clear(1)
+
+
 def test_outside_the_supervisor_a_gate_counts_this_process_alone() -> None:
     gate = RequestGate("solo", max_in_flight=1)
     with gate.admitted(), pytest.raises(ServiceUnavailableError), gate.admitted():

@@ -4,18 +4,20 @@ The work lanes (`service_common.work_lanes`) bound each kind of CPU-bound work; 
 everything else a request can hold (its connection's task, its body, an upstream call), so a
 flood of cheap requests cannot pile up without limit either. The probes and `/metrics` are not
 counted, so an orchestrator still sees the service while it is saturated. `RequestGate` bounds
-one kind of request end to end.
+one kind of request end to end, and may run its admitted requests one after another rather than
+all at once.
 """
 
 from __future__ import annotations
 
+import asyncio
 import contextlib
 import math
-from collections.abc import Callable, Iterator, Mapping
+from collections.abc import AsyncIterator, Callable, Iterator, Mapping
 
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
-from service_common import service_wide
+from service_common import server_timing, service_wide
 from service_common.errors import ServiceUnavailableError
 from service_common.problems import problem_response, service_error_response
 
@@ -55,8 +57,14 @@ class InFlightLimitMiddleware:
         gate = self.route_gates.get((scope["method"], scope["path"]))
         if gate is not None:
             try:
-                with gate.admitted() as release:
-                    await self._limited(scope, receive, _releasing_at_last_byte(send, release))
+                with gate.admitted() as give_place_back:
+                    async with gate.turn() as end_turn:
+
+                        def release() -> None:
+                            end_turn()
+                            give_place_back()
+
+                        await self._limited(scope, receive, _releasing_at_last_byte(send, release))
             except ServiceUnavailableError as error:
                 await service_error_response(error, instance=scope["path"])(scope, receive, send)
             return
@@ -115,20 +123,57 @@ class RequestGate:
     connections fall on them), for work that spans more than one lane or waits on another
     service (NOVA's `/v1/animate`: a plan, then the animator). A lane bounds only its own part;
     without this, requests that have left the plan lane to wait for the animator would make
-    room for ever more."""
+    room for ever more.
 
-    def __init__(self, name: str, max_in_flight: int, retry_after_s: float = 1.0) -> None:
+    With `running`, a worker runs at most that many of its admitted requests at once and the
+    others wait their turn in arrival order (`turn`); it then also admits no more than
+    `max_in_flight` itself, since a worker holding more than its share would keep them waiting
+    while another worker had a free turn. Why: on a machine with as many cores as the requests
+    that run, admitted requests that all run at once share the cores (with four admitted on two
+    cores, each takes about twice as long, and how much longer varies with how the processes
+    take turns); run one after another, a request waits for the one before it and then runs
+    nearly as fast as alone (README, "The 64-client tail"). Without `running` every admitted
+    request runs at once."""
+
+    def __init__(
+        self,
+        name: str,
+        max_in_flight: int,
+        retry_after_s: float = 1.0,
+        running: int | None = None,
+    ) -> None:
         if max_in_flight < 1:
             raise ValueError(f"max_in_flight must be >= 1, got {max_in_flight}")
+        if running is not None and not 1 <= running <= max_in_flight:
+            raise ValueError(
+                f"running must be in [1, max_in_flight={max_in_flight}], got {running}"
+            )
         self.name = name
         self.max_in_flight = max_in_flight
         self.retry_after_s = retry_after_s
+        self.running = running
         self._counter = service_wide.counter(f"gate:{name}")
+        self._own = 0
+        # Made on first use, in the worker's event loop (the gate is built before it runs).
+        self._turns: asyncio.Semaphore | None = None
 
     @property
     def in_flight(self) -> int:
         """Requests of this gate in flight in the whole service."""
         return self._counter.total
+
+    @property
+    def own_in_flight(self) -> int:
+        """Requests of this gate in flight in this worker."""
+        return self._own
+
+    def _busy(self, message: str) -> ServiceUnavailableError:
+        return ServiceUnavailableError(
+            f"{message}; try again after {self.retry_after_s:g} s.",
+            title="Busy",
+            retry_after_s=self.retry_after_s,
+            lane=self.name,
+        )
 
     @contextlib.contextmanager
     def admitted(self) -> Iterator[Callable[[], None]]:
@@ -138,14 +183,17 @@ class RequestGate:
         bound = self.max_in_flight * self._counter.workers
         in_flight = self._counter.total
         if in_flight >= bound:
-            raise ServiceUnavailableError(
+            raise self._busy(
                 f"The service is serving {in_flight} {self.name} requests, the most it takes "
-                f"({self.max_in_flight} per worker); try again after {self.retry_after_s:g} s.",
-                title="Busy",
-                retry_after_s=self.retry_after_s,
-                lane=self.name,
+                f"({self.max_in_flight} per worker)"
+            )
+        if self.running is not None and self._own >= self.max_in_flight:
+            raise self._busy(
+                f"This worker is serving {self._own} {self.name} requests, the most one worker "
+                f"takes ({self.max_in_flight}, {self.running} at a time)"
             )
         self._counter.add(1)
+        self._own += 1
         held = True
 
         def release() -> None:
@@ -153,8 +201,40 @@ class RequestGate:
             if held:
                 held = False
                 self._counter.add(-1)
+                self._own -= 1
 
         try:
             yield release
         finally:
             release()
+
+    @contextlib.asynccontextmanager
+    async def turn(self) -> AsyncIterator[Callable[[], None]]:
+        """Wait for one of this worker's `running` turns, first come first served (asyncio's
+        `Semaphore` wakes its waiters in order), recorded as `<name>-wait` in `Server-Timing`;
+        yields a function that ends the turn early (at the response's last byte), as the exit
+        does if that has not. Without `running`, at once."""
+        if self.running is None:
+            yield _nothing
+            return
+        if self._turns is None:
+            self._turns = asyncio.Semaphore(self.running)
+        turns = self._turns
+        with server_timing.timed(f"{self.name}-wait"):
+            await turns.acquire()
+        held = True
+
+        def end() -> None:
+            nonlocal held
+            if held:
+                held = False
+                turns.release()
+
+        try:
+            yield end
+        finally:
+            end()
+
+
+def _nothing() -> None:
+    """A turn's end when there are no turns to give back."""

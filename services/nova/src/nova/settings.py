@@ -90,6 +90,15 @@ class NovaSettings(ServiceSettings):
         description="POST /v1/animate requests one worker serves at once, planning and waiting "
         "for the animator together; default the plan lane's threads plus its queue.",
     )
+    animate_running: int | None = Field(
+        default=None,
+        ge=0,
+        le=1000,
+        description="POST /v1/animate requests one worker runs at once; its other admitted ones "
+        "wait their turn in arrival order, and a worker admits no more than animate_in_flight "
+        "itself. Default the plan lane's threads; 0: every admitted request runs at once "
+        "(counted over the service only).",
+    )
     build_queue: int = Field(
         default=1, ge=0, le=1000, description="Profile builds waiting per worker (one runs)."
     )
@@ -112,6 +121,14 @@ class NovaSettings(ServiceSettings):
         """`POST /v1/animate` requests one worker serves at once (`animate_in_flight`)."""
         threads = self.lane_threads or max(1, cpu_count() // self.workers)
         return self.animate_in_flight or threads + self.plan_queue
+
+    def animate_turns(self) -> int | None:
+        """`POST /v1/animate` requests one worker runs at once (`animate_running`), None for
+        all it admits; at most `animate_limit()`."""
+        if self.animate_running == 0:
+            return None
+        threads = self.lane_threads or max(1, cpu_count() // self.workers)
+        return min(self.animate_running or threads, self.animate_limit())
 
     def profile_quota(self) -> Quota:
         return Quota(

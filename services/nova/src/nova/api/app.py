@@ -230,7 +230,11 @@ def create_app(settings: NovaSettings | None = None) -> FastAPI:
         extra_health=degraded,
         routers=ROUTERS,
         lifespan=lifespan,
-        route_gates={("POST", "/v1/animate"): RequestGate("animate", settings.animate_limit())},
+        route_gates={
+            ("POST", "/v1/animate"): RequestGate(
+                "animate", settings.animate_limit(), running=settings.animate_turns()
+            )
+        },
         problem_map=NOVA_PROBLEMS,
         tags=TAGS,
     )
