@@ -2,10 +2,10 @@
 
 Planning builds hundreds of small contract objects per request (phonemes, words, eyebrow
 raises, blinks); pydantic's validation, and even `model_construct` (which looks up aliases and
-defaults field by field), costs more than computing their values. `trusted_model` sets exactly
+defaults field by field), costs more than computing their values. `trusted_batch` sets exactly
 what `model_construct` sets when every field is given (the field values, the set of given
-fields, no extra, no private attributes), and `trusted_batch` the same for many objects of one
-frozen model at once, sharing one fields set; `tests/face/test_face_plan.py` and
+fields, no extra, no private attributes), for many objects of one frozen model at once,
+sharing one fields set; `tests/face/test_face_plan.py` and
 `tests/phonetics/test_g2p_cache.py` check it against `model_construct` and `model_validate`.
 Only for values that already satisfy the model's validators, with every field given.
 """
@@ -36,18 +36,6 @@ set_extra: Final = _slot_setter("__pydantic_extra__")
 set_private: Final = _slot_setter("__pydantic_private__")
 
 
-def trusted_model(cls: type[_Model], values: dict[str, Any]) -> _Model:
-    """`cls.model_construct(**values)` for `values` naming every field of `cls`, faster.
-
-    `values` becomes the object's `__dict__` (not copied: pass a fresh dict)."""
-    model = new_instance(cls)
-    set_dict(model, values)
-    set_fields_set(model, set(values))
-    set_extra(model, None)
-    set_private(model, None)
-    return model
-
-
 def _consume(results: Iterable[None]) -> None:
     """Run an iterator to its end in C, keeping nothing (the setters return None)."""
     deque(results, maxlen=0)
@@ -56,7 +44,9 @@ def _consume(results: Iterable[None]) -> None:
 def trusted_batch(
     cls: type[_Model], values: list[dict[str, Any]], fields_set: set[str]
 ) -> list[_Model]:
-    """`[trusted_model(cls, v) for v in values]` with one shared `fields_set`, slot by slot.
+    """`[cls.model_construct(**v) for v in values]` for dicts naming every field of `cls`,
+    with one shared `fields_set`, slot by slot (each dict becomes its object's `__dict__`, not
+    copied: pass fresh dicts).
 
     Each slot of all the objects is set in one `map` (a C loop) instead of five Python calls
     per object in a Python loop: the per-object interpreter work was most of building them.
