@@ -2,8 +2,8 @@
 
 * planning: `gesture_tools.bench_support.planning.bench_generation` (a 58 s, ~150-word speech,
   shipped `jl` profile; the time after speech analysis), median and p95, with what is loaded
-  frozen out of the garbage collector's way after the warm-up as a NOVA worker does
-  (`service_common.gc_freeze`);
+  frozen out of the garbage collector's way after the warm-up and the youngest generation
+  collected at the workers' threshold, as a NOVA worker does (`service_common.gc_freeze`);
 * kinematic: `realize_kinematic` + `encode_glb` of a 58 s script at 30 fps (that speech
   planned by NOVA, see `_bench_script`), timed together as one measurement (what
   `POST /v1/clips` computes for a kinematic .glb); and the same with and without the face
@@ -36,15 +36,23 @@ KINEMATIC_CHARACTER = "jl"
 
 def planning_figures(repeats: int) -> list[Row]:
     from gesture_tools.bench_support.planning import bench_generation
-    from service_common.gc_freeze import freeze_loaded_data
+    from service_common.gc_freeze import YOUNG_THRESHOLD, freeze_loaded_data, set_young_threshold
 
     # As in a NOVA worker (`service_common.worker`): what is loaded is frozen out of the
-    # collector's way before the timed runs; unfrozen after, so that the figures measured
-    # later in this process are as before.
+    # collector's way before the timed runs, and the youngest generation is collected at the
+    # workers' default threshold; both undone after, so that the figures measured later in
+    # this process are as before.
+    threshold = gc.get_threshold()
+
+    def as_in_a_worker() -> None:
+        freeze_loaded_data()
+        set_young_threshold(YOUNG_THRESHOLD)
+
     try:
-        result = bench_generation(repeats, after_warm_up=freeze_loaded_data)
+        result = bench_generation(repeats, after_warm_up=as_in_a_worker)
     finally:
         gc.unfreeze()
+        gc.set_threshold(*threshold)
     words, duration_s = int(result["words"]), result["duration_s"]
     label = f"planning {duration_s:.0f} s, {words}-word speech"
     return [

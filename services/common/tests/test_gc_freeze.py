@@ -13,7 +13,7 @@ import uvicorn
 from pydantic_settings import SettingsConfigDict
 
 from service_common import worker
-from service_common.gc_freeze import freeze_loaded_data
+from service_common.gc_freeze import YOUNG_THRESHOLD, freeze_loaded_data, set_young_threshold
 from service_common.serve import bind_listener
 from service_common.settings import ServiceSettings
 
@@ -31,8 +31,10 @@ class _Loaded:
 
 @pytest.fixture(autouse=True)
 def _unfreeze() -> Iterator[None]:
+    threshold = gc.get_threshold()
     yield
     gc.unfreeze()  # the rest of the suite runs with CPython's default
+    gc.set_threshold(*threshold)
 
 
 def _collected_generations_hold(obj: object) -> bool:
@@ -75,8 +77,11 @@ class _RecordingServer:
     def __init__(self, config: Any) -> None:
         self.config = config
 
+    young_threshold_at_start: int | None = None
+
     def run(self, sockets: Any) -> None:
         _RecordingServer.frozen_at_start = gc.get_freeze_count()
+        _RecordingServer.young_threshold_at_start = gc.get_threshold()[0]
         for sock in sockets:
             sock.close()
 
@@ -97,3 +102,40 @@ def test_a_worker_freezes_after_building_its_app_unless_turned_off(
     frozen = _RecordingServer.frozen_at_start
     assert frozen is not None
     assert (frozen > 0) is enabled
+
+
+def test_a_worker_collects_the_youngest_generation_at_its_settings_threshold(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    threshold = gc.get_threshold()  # CPython's, restored by the fixture
+    settings = DemoSettings(gc_young_threshold=12_345)
+    monkeypatch.setattr(worker, "build", lambda factory: (object(), settings))
+    monkeypatch.setattr(uvicorn, "Server", _RecordingServer)
+    listener = bind_listener("127.0.0.1", 0)
+    try:
+        assert worker.serve_forever("demo:create_app", listener) == 0
+        assert _RecordingServer.young_threshold_at_start == 12_345
+        assert gc.get_threshold()[1:] == threshold[1:]  # the older generations' stay
+    finally:
+        listener.close()
+    assert DemoSettings().gc_young_threshold == YOUNG_THRESHOLD > threshold[0]
+    monkeypatch.setenv("DEMO_GC_YOUNG_THRESHOLD", "700")
+    assert DemoSettings().gc_young_threshold == 700
+
+
+def test_fewer_young_collections_for_a_request_sized_burst_of_objects() -> None:
+    """What the threshold is for: 5,000 live container objects (a planning request's order)
+    set off several young collections at CPython's default and none at the workers'."""
+
+    def collections_for_burst() -> int:
+        gc.collect()
+        before = gc.get_stats()[0]["collections"]
+        burst = [{"i": i} for i in range(5_000)]
+        after = gc.get_stats()[0]["collections"]
+        del burst
+        return int(after - before)
+
+    set_young_threshold(700)
+    assert collections_for_burst() >= 5
+    set_young_threshold(YOUNG_THRESHOLD)
+    assert collections_for_burst() == 0

@@ -17,11 +17,28 @@ garbage).
 workers, and `service_common.worker` after the worker built its app; `ServiceSettings.gc_freeze`
 (`NOVA_GC_FREEZE=false`, `ANIMATOR_GC_FREEZE=false`) turns both off. `make bench` calls the
 same function after its warm-up (`gesture_tools.bench_support.planning`).
+
+**The youngest generation's threshold.** CPython collects the youngest generation whenever the
+container objects allocated since the last collection, less those freed, exceed 700. A planning
+request builds a few thousand (its speech's words and phonemes, the plan's gestures), which
+live until the response is written: every 700 of them set off a collection that traverses all
+of the request's young objects alive so far, and promote them, though nearly all are freed by
+reference counting when the request ends. `set_young_threshold` raises that count for a worker
+(`ServiceSettings.gc_young_threshold`, default `YOUNG_THRESHOLD`); cyclic garbage, the only
+kind the collector is needed for, then waits a little longer. `make bench`'s planning figures
+run with the same value (`bench.in_process`).
 """
 
 from __future__ import annotations
 
 import gc
+from typing import Final
+
+YOUNG_THRESHOLD: Final = 20_000
+"""Container allocations (less deallocations) between two collections of the youngest
+generation in a worker (ours; CPython's default is 700). In `python -m bench --only planning`,
+alternated runs of one build: planning median 8.09 and 8.02 ms at 700, 7.43 and 7.45 ms at
+20,000, 7.55 ms at 100,000."""
 
 
 def freeze_loaded_data() -> int:
@@ -30,3 +47,10 @@ def freeze_loaded_data() -> int:
     gc.collect()
     gc.freeze()
     return gc.get_freeze_count()
+
+
+def set_young_threshold(objects: int) -> None:
+    """Collect the youngest generation once `objects` container allocations (less
+    deallocations) have accumulated; the older generations' thresholds stay as they are."""
+    _, older, oldest = gc.get_threshold()
+    gc.set_threshold(objects, older, oldest)

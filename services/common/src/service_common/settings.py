@@ -15,6 +15,7 @@ from pydantic import Field, field_validator
 from pydantic_settings import BaseSettings, NoDecode, SettingsConfigDict
 
 from service_common.docs_assets import default_docs_assets_dir
+from service_common.gc_freeze import YOUNG_THRESHOLD
 
 DEFAULT_MAX_BODY_BYTES = 2_000_000
 """Largest request body accepted unless a service's settings say otherwise."""
@@ -73,6 +74,15 @@ class ServiceSettings(BaseSettings):
         "permanent generation (`service_common.gc_freeze`), so that full collections, which "
         "a request's objects trigger every few requests, do not traverse it; false: CPython's "
         "default.",
+    )
+    gc_young_threshold: int = Field(
+        default=YOUNG_THRESHOLD,
+        ge=1,
+        le=10_000_000,
+        description="Container allocations between two collections of the garbage collector's "
+        "youngest generation in a worker (`service_common.gc_freeze.set_young_threshold`), so "
+        "that a request's thousands of short-lived objects do not set off collection after "
+        "collection; 700 is CPython's default.",
     )
     max_in_flight: int = Field(
         default=64,

@@ -32,7 +32,7 @@ from fastapi import FastAPI
 from uvicorn.importer import import_from_string
 
 from service_common import service_wide
-from service_common.gc_freeze import freeze_loaded_data
+from service_common.gc_freeze import freeze_loaded_data, set_young_threshold
 from service_common.http_protocol import with_header_timeout
 from service_common.listen_backlog import LISTEN_BACKLOG
 from service_common.settings import ServiceSettings
@@ -142,6 +142,7 @@ def serve_forever(
     app, settings = build(factory)
     if settings.gc_freeze:
         freeze_loaded_data()  # the app and what the supervisor preloaded
+    set_young_threshold(settings.gc_young_threshold)
     served: socket.socket
     if passed_connections:
         served = _PassedConnections(socket.AF_UNIX, socket.SOCK_STREAM, fileno=listener.detach())
