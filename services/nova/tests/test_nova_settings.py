@@ -46,16 +46,15 @@ def test_defaults(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
     assert NovaSettings().profile_dir == tmp_path / "elsewhere"
 
 
-def test_animate_requests_run_one_per_plan_thread_unless_told_otherwise() -> None:
-    # Two workers on two cores: one plan thread each, so one /v1/animate at a time each, and
-    # its places (threads + queue) wait their turn.
+def test_animate_requests_all_run_at_once_unless_turns_are_asked_for() -> None:
     settings = NovaSettings(workers=2, lane_threads=1, plan_queue=1)
-    assert (settings.animate_limit(), settings.animate_turns()) == (2, 1)
-    assert NovaSettings(workers=2, lane_threads=1, animate_running=0).animate_turns() is None
+    assert (settings.animate_limit(), settings.animate_turns()) == (2, None)
+    assert NovaSettings(workers=2, lane_threads=1, animate_running=1).animate_turns() == 1
     capped = NovaSettings(workers=1, lane_threads=1, animate_in_flight=2, animate_running=5)
     assert capped.animate_turns() == 2  # never more turns than places
-    app = create_app(NovaSettings(workers=2, lane_threads=1))
-    gates = [
-        m.kwargs.get("route_gates") for m in app.user_middleware if m.kwargs.get("route_gates")
-    ]
-    assert gates[0][("POST", "/v1/animate")].running == 1
+    for running, expected in ((0, None), (1, 1)):
+        app = create_app(NovaSettings(workers=2, lane_threads=1, animate_running=running))
+        gates = [
+            m.kwargs["route_gates"] for m in app.user_middleware if m.kwargs.get("route_gates")
+        ]
+        assert gates[0][("POST", "/v1/animate")].running == expected

@@ -90,14 +90,15 @@ class NovaSettings(ServiceSettings):
         description="POST /v1/animate requests one worker serves at once, planning and waiting "
         "for the animator together; default the plan lane's threads plus its queue.",
     )
-    animate_running: int | None = Field(
-        default=None,
+    animate_running: int = Field(
+        default=0,
         ge=0,
         le=1000,
-        description="POST /v1/animate requests one worker runs at once; its other admitted ones "
-        "wait their turn in arrival order, and a worker admits no more than animate_in_flight "
-        "itself. Default the plan lane's threads; 0: every admitted request runs at once "
-        "(counted over the service only).",
+        description="0 (the default): every admitted POST /v1/animate request runs at once. N: "
+        "a worker runs N of them at once and its other admitted ones wait their turn in arrival "
+        "order, and it admits no more than animate_in_flight itself (README, 'Turns'): a "
+        "shorter tail under overload, less throughput when a worker holds more of the busy "
+        "keep-alive connections than the other.",
     )
     build_queue: int = Field(
         default=1, ge=0, le=1000, description="Profile builds waiting per worker (one runs)."
@@ -127,8 +128,7 @@ class NovaSettings(ServiceSettings):
         all it admits; at most `animate_limit()`."""
         if self.animate_running == 0:
             return None
-        threads = self.lane_threads or max(1, cpu_count() // self.workers)
-        return min(self.animate_running or threads, self.animate_limit())
+        return min(self.animate_running, self.animate_limit())
 
     def profile_quota(self) -> Quota:
         return Quota(
