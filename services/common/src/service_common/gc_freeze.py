@@ -23,9 +23,10 @@ container objects allocated since the last collection, less those freed, exceed 
 request builds a few thousand (its speech's words and phonemes, the plan's gestures), which
 live until the response is written: every 700 of them set off a collection that traverses
 them and promotes them to the next generation, which every tenth such collection traverses
-too, though nearly all are freed by reference counting when the request ends. `set_young_threshold` raises that count for a worker
-(`ServiceSettings.gc_young_threshold`, default `YOUNG_THRESHOLD`); cyclic garbage, the only
-kind the collector is needed for, then waits a little longer. `make bench`'s planning figures
+too, though nearly all are freed by reference counting when the request ends.
+`set_young_threshold` raises that count for a worker (`ServiceSettings.gc_young_threshold`,
+default `YOUNG_THRESHOLD`); cyclic garbage, the only kind the collector is needed for, then
+waits a little longer. `make bench`'s planning figures
 run with the same value (`bench.in_process`).
 """
 
