@@ -58,3 +58,19 @@ def test_animate_requests_all_run_at_once_unless_turns_are_asked_for() -> None:
             m.kwargs["route_gates"] for m in app.user_middleware if m.kwargs.get("route_gates")
         ]
         assert gates[0][("POST", "/v1/animate")].running == expected
+
+
+def test_under_overload_animate_takes_one_request_per_worker_and_one_more() -> None:
+    settings = NovaSettings(workers=2, lane_threads=1, plan_queue=1)
+    assert settings.animate_overload_limit() == 3  # of the full bound 2 × 2
+    assert NovaSettings(workers=2, animate_overload_in_flight=0).animate_overload_limit() is None
+    wide = NovaSettings(workers=2, lane_threads=1, animate_overload_in_flight=50)
+    assert wide.animate_overload_limit() == 4  # never more than the full bound
+    for setting, expected in ((None, 3), (0, None), (2, 2)):
+        app = create_app(
+            NovaSettings(workers=2, lane_threads=1, animate_overload_in_flight=setting)
+        )
+        gates = [
+            m.kwargs["route_gates"] for m in app.user_middleware if m.kwargs.get("route_gates")
+        ]
+        assert gates[0][("POST", "/v1/animate")].overload_in_flight == expected

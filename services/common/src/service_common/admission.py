@@ -13,12 +13,14 @@ from __future__ import annotations
 import asyncio
 import contextlib
 import math
+import time
 from collections.abc import AsyncIterator, Callable, Iterator, Mapping
 
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from service_common import server_timing, service_wide
 from service_common.errors import ServiceUnavailableError
+from service_common.overload import RefusalWindow
 from service_common.problems import problem_response, service_error_response
 
 UNCOUNTED_PATHS = frozenset({"/healthz", "/readyz", "/metrics"})
@@ -133,7 +135,17 @@ class RequestGate:
     cores, each takes about twice as long, and how much longer varies with how the processes
     take turns); run one after another, a request waits for the one before it and then runs
     nearly as fast as alone (README, "The 64-client tail"). Without `running` every admitted
-    request runs at once."""
+    request runs at once.
+
+    With `overload_in_flight`, the service takes at most that many (in all its workers) while
+    it is overloaded: while it refused at least its full bound (`max_in_flight` × workers) of
+    these requests within the last `retry_after_s` (`service_common.overload`). Why: a bound
+    that keeps the cores busy when just enough clients come (four clients, four places, no
+    refusals) has all its places taken whenever more come, and by Little's law each admitted
+    request then takes as long as the places over the throughput. Under overload the refused
+    clients are replaced at once, so fewer places keep the cores as busy and each accepted
+    request waits less; when demand falls back, so do the refusals, and the full bound
+    returns within one `retry_after_s`."""
 
     def __init__(
         self,
@@ -141,6 +153,8 @@ class RequestGate:
         max_in_flight: int,
         retry_after_s: float = 1.0,
         running: int | None = None,
+        overload_in_flight: int | None = None,
+        clock: Callable[[], float] = time.monotonic,
     ) -> None:
         if max_in_flight < 1:
             raise ValueError(f"max_in_flight must be >= 1, got {max_in_flight}")
@@ -148,11 +162,17 @@ class RequestGate:
             raise ValueError(
                 f"running must be in [1, max_in_flight={max_in_flight}], got {running}"
             )
+        if overload_in_flight is not None and overload_in_flight < 1:
+            raise ValueError(f"overload_in_flight must be >= 1, got {overload_in_flight}")
         self.name = name
         self.max_in_flight = max_in_flight
         self.retry_after_s = retry_after_s
         self.running = running
+        self.overload_in_flight = overload_in_flight
         self._counter = service_wide.counter(f"gate:{name}")
+        # Refused clients come back after Retry-After: the refusals within one such interval
+        # are the clients waiting at once.
+        self._refusals = RefusalWindow(name, retry_after_s, clock)
         self._own = 0
         # Made on first use, in the worker's event loop (the gate is built before it runs).
         self._turns: asyncio.Semaphore | None = None
@@ -183,11 +203,22 @@ class RequestGate:
         bound = self.max_in_flight * self._counter.workers
         in_flight = self._counter.total
         if in_flight >= bound:
+            self._refusals.refused()
             raise self._busy(
                 f"The service is serving {in_flight} {self.name} requests, the most it takes "
                 f"({self.max_in_flight} per worker)"
             )
+        if self.overload_in_flight is not None and in_flight >= self.overload_in_flight:
+            refused = self._refusals.recent()
+            if refused >= bound:
+                self._refusals.refused()
+                raise self._busy(
+                    f"The service is serving {in_flight} {self.name} requests, the most it "
+                    f"takes while overloaded (it refused {refused} in the last "
+                    f"{self.retry_after_s:g} s; {bound} otherwise)"
+                )
         if self.running is not None and self._own >= self.max_in_flight:
+            self._refusals.refused()
             raise self._busy(
                 f"This worker is serving {self._own} {self.name} requests, the most one worker "
                 f"takes ({self.max_in_flight}, {self.running} at a time)"

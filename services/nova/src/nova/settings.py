@@ -100,6 +100,16 @@ class NovaSettings(ServiceSettings):
         "shorter tail under overload, less throughput when a worker holds more of the busy "
         "keep-alive connections than the other.",
     )
+    animate_overload_in_flight: int | None = Field(
+        default=None,
+        ge=0,
+        le=1000,
+        description="POST /v1/animate requests the whole service serves at once while it is "
+        "overloaded, i.e. while it refused at least its full bound of them in the last "
+        "Retry-After interval (`service_common.overload`): fewer places, the same throughput, "
+        "a shorter wait for each accepted request (README, 'Overload'). Default the workers "
+        "plus one; 0: the full bound always.",
+    )
     build_queue: int = Field(
         default=1, ge=0, le=1000, description="Profile builds waiting per worker (one runs)."
     )
@@ -129,6 +139,16 @@ class NovaSettings(ServiceSettings):
         if self.animate_running == 0:
             return None
         return min(self.animate_running, self.animate_limit())
+
+    def animate_overload_limit(self) -> int | None:
+        """`POST /v1/animate` requests the service serves at once while overloaded
+        (`animate_overload_in_flight`), None for the full bound always; at most that bound.
+        Default: one per worker, so each has a request to run, and one more passing between
+        NOVA and the animator."""
+        if self.animate_overload_in_flight == 0:
+            return None
+        full = self.animate_limit() * self.workers
+        return min(self.animate_overload_in_flight or self.workers + 1, full)
 
     def profile_quota(self) -> Quota:
         return Quota(

@@ -232,7 +232,10 @@ def create_app(settings: NovaSettings | None = None) -> FastAPI:
         lifespan=lifespan,
         route_gates={
             ("POST", "/v1/animate"): RequestGate(
-                "animate", settings.animate_limit(), running=settings.animate_turns()
+                "animate",
+                settings.animate_limit(),
+                running=settings.animate_turns(),
+                overload_in_flight=settings.animate_overload_limit(),
             )
         },
         problem_map=NOVA_PROBLEMS,
