@@ -19,7 +19,7 @@ from pathlib import Path
 from bench.admission import admission_figures
 from bench.avatars import avatar_figures
 from bench.figures import Figure, Missing, Row, render_table
-from bench.http_latency import latency_figures
+from bench.http_latency import ANIMATE_REQUESTS, latency_figures
 from bench.in_process import dynamic_figures, kinematic_figures, planning_figures
 from bench.jobs import ITEMS as JOB_ITEMS
 from bench.jobs import job_figures
@@ -118,7 +118,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                 rows += _guarded(label, measure, 1 if smoke else repeats)
     http_parts = [part for part in HTTP_PARTS if args.only is None or part in args.only]
     if not args.no_http and http_parts:
-        rows += _http_rows(1 if smoke else 20, 1 if smoke else 10, http_parts)
+        rows += _http_rows(1 if smoke else ANIMATE_REQUESTS, 1 if smoke else 10, http_parts)
     if not args.no_http and args.only is None:
         rows += _guarded("batch jobs", job_figures, 2 if smoke else max(1, args.job_items))
     title = (

@@ -3,8 +3,9 @@
 The request: a 10 s English utterance (`UTTERANCE`, timed by NOVA's plain-text speech input,
 sent as TaggedSpeech so the clip length is known), speaker `jl`, `selection="sample"`,
 kinematic `.glb` at 30 fps, a different seed per request; the seeds are ones whose script the
-animator can realize (`animatable_seeds`). After `WARMUP` requests, `requests` more are sent by
-one client in turn, then `requests` more by four concurrent clients. Latency is per request
+animator can realize (`animatable_seeds`). The same `requests` requests are sent three times:
+by four clients as the warm-up (`WARMUP_CLIENTS`), by one client in turn, then by four
+concurrent clients, so the throughput ratio compares the same work. Latency is per request
 (client side, connection kept alive, `gesture_tools.bench_support.raw_http`); the real-time
 factor is clip seconds over wall seconds: per request at the median latency, and for the four
 clients together over the whole run (throughput).
@@ -28,14 +29,21 @@ UTTERANCE = (
     "None of them came from the engineers you would expect, and one of them began as a joke."
 )
 """33 words, 9.9 s by the duration model."""
-WARMUP = 8
+ANIMATE_REQUESTS = 40
+"""Requests of each run (one client, four clients). With 20, the one-client throughput that the
+ratio divides by moved by a tenth between runs of one build (249-305 clip s per wall s in ten
+runs, session 8): this machine's slow requests come in bursts of about five."""
 WARMUP_CLIENTS = 4
-"""The warm-up's requests and its clients, which connect together: so every worker of both
-services has served before the clock starts, wherever the connections are placed. A worker's
-first requests run cold (one probe, at load average 2.6: the first request on the second NOVA
-worker 280 ms, the nine after it 35-81 ms), and with connections placed on the least-loaded
-worker (`connection_placement`) the one-client run's new connection goes to the worker that a
-one-client warm-up had not used."""
+"""The warm-up's clients, which connect together and send the measured requests once: so every
+worker of both services has served before the clock starts, wherever the connections are
+placed, and the one-client run meets the caches its scripts fill (the animator's phase reach
+per duration, NOVA's lexicon) as warm as the four-client run after it does. A worker's first
+requests run cold (one probe, at load average 2.6: the first request on the second NOVA worker
+280 ms, the nine after it 35-81 ms), and with connections placed on the least-loaded worker
+(`connection_placement`) the one-client run's new connection goes to the worker that a
+one-client warm-up had not used. Until session 8 the warm-up sent 8 other seeds and the two
+runs 20 different seeds each, so the ratio compared different scripts, the second run's
+partly in caches the first had filled."""
 TIMEOUT_S = 300.0
 THROUGHPUT_SCALING_TARGET = 1.7
 """Four clients get at least this many times the requests per second of one, on 2 cores."""
@@ -93,17 +101,26 @@ async def _one(connection: RawConnection, request: bytes, refusals: list[float])
     return elapsed
 
 
-async def _run(nova_url: str, seeds: Sequence[int], clients: int) -> tuple[list[float], float, int]:
-    """Latencies (s) of one request per seed from `clients` concurrent clients, wall time, and
-    how many times a request was refused (503) and sent again after its Retry-After.
+def _requests(nova_url: str, seeds: Sequence[int]) -> list[bytes]:
+    """The bytes of one `POST /v1/animate` per seed."""
+    host, _, port = nova_url.removeprefix("http://").rpartition(":")
+    return [post_request_bytes(host, int(port), "/v1/animate", request_body(s)) for s in seeds]
+
+
+async def _run(
+    nova_url: str, requests: Sequence[bytes], clients: int
+) -> tuple[list[float], float, int]:
+    """Latencies (s) of each request from `clients` concurrent clients, wall time, and how many
+    times a request was refused (503) and sent again after its Retry-After.
 
     Each client is one keep-alive connection of `gesture_tools.bench_support.raw_http` (the
-    request bytes built before the clock starts): an httpx client spent about 10 ms of CPU per
-    request of these, on the cores the services share, four times at once with four clients."""
+    request bytes built by the caller, before the clock and the CPU count start): an httpx
+    client spent about 10 ms of CPU per request of these, on the cores the services share, four
+    times at once with four clients."""
     host, _, port = nova_url.removeprefix("http://").rpartition(":")
     queue: asyncio.Queue[bytes] = asyncio.Queue()
-    for seed in seeds:
-        queue.put_nowait(post_request_bytes(host, int(port), "/v1/animate", request_body(seed)))
+    for request in requests:
+        queue.put_nowait(request)
     latencies: list[float] = []
     refusals: list[float] = []
 
@@ -131,12 +148,11 @@ def latency_figures(nova_url: str, requests: int, services_pid: int | None = Non
     (the launcher's), also the services' CPU per request and the cores they kept busy: what the
     four-client ratio can reach on the machine's cores whatever else runs on it."""
     clip_s = request_body(0)["speech"]["words"][-1]["end"]
-    seeds = animatable_seeds(WARMUP + 2 * requests)
-    asyncio.run(_run(nova_url, seeds[:WARMUP], WARMUP_CLIENTS))
+    batch = _requests(nova_url, animatable_seeds(requests))
+    asyncio.run(_run(nova_url, batch, WARMUP_CLIENTS))
     rows: list[Row] = []
     throughput: dict[int, float] = {}
-    for k, clients in enumerate((1, 4)):
-        batch = seeds[WARMUP + k * requests : WARMUP + (k + 1) * requests]
+    for clients in (1, 4):
         cpu_before_s = services_cpu_s(services_pid) if services_pid else 0.0
         client_before_s = time.process_time()
         latencies, wall_s, refused = asyncio.run(_run(nova_url, batch, clients))
