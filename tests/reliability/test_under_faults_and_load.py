@@ -314,6 +314,9 @@ def test_64_clients_get_their_latency_or_a_503_with_retry_after(stack: Stack) ->
     assert {r.status_code for r in refused} == {503}
     assert all(int(r.headers["retry-after"]) >= 1 for r in refused)
     assert all(r.headers["content-type"] == "application/problem+json" for r in refused)
+    # More clients waited than the service holds: it took fewer at once (NOVA's default
+    # overload bound, WORKERS + 1 of its 2 × WORKERS places; service_common.overload).
+    assert any("most it takes while overloaded" in r.json()["detail"] for r in refused)
     # The p99 of accepted requests over single_p99 is `make bench`'s admission_p99_64c_over_1c.
     assert len(accepted) >= 8, (len(accepted), single_p99)
     assert len(dropped) <= 2, dropped
