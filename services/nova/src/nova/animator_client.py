@@ -23,6 +23,13 @@ NOVA a copy and a burst of event-loop time per request. The clip's deadline cove
 read of the body has the rest of it. Once the head has gone on to NOVA's client, a break in the
 body can only end that response early (its Content-Length tells the client it is short).
 
+Reads: the body is read up to `CLIP_READ_BYTES` at a time rather than httpcore's 64 KiB. Each
+read is a pass of NOVA's event loop that, while a plan thread of the same worker runs, first
+waits for the GIL; a 1.4 MB clip took 22 or more of them. Alternated runs of `python -m bench
+--only animate` (session 8), four clients, 64 KiB against larger reads: three pairs at 256 KiB,
+500-507 against 511-557 clip s per wall s (the services' CPU per request 34.8-35.3 against
+32.3-35.5 ms); three pairs at 1 MiB, 504-540 against 550-598 (32.5-35.8 against 30.5-31.0 ms).
+
 Errors name the animator's address only in the log, never in what NOVA's callers see.
 
 Probe: `probe()` asks the animator's `/readyz` (NOVA's lifespan calls it every
@@ -49,6 +56,7 @@ from contextlib import asynccontextmanager
 from dataclasses import dataclass, field
 from typing import Any, Final
 
+import httpcore
 import httpx
 from pydantic import Field
 from pydantic_settings import BaseSettings, SettingsConfigDict
@@ -248,6 +256,20 @@ def _problem_of(response: httpx.Response) -> dict[str, Any]:
     }
 
 
+CLIP_READ_BYTES: Final = 256 * 1024
+"""Most bytes one read of the animator's answer takes (module docstring, "Reads"): asyncio's
+own largest read of a socket (`selector_events._SelectorTransport.max_size`); 1 MiB and 4 MiB
+measured the same."""
+
+
+def read_in_large_pieces() -> None:
+    """Make httpcore's HTTP/1.1 connections read up to `CLIP_READ_BYTES` at a time. httpcore
+    has no option for it, only the class attribute its connections read; every httpx client of
+    this process then reads so, which costs nothing but the size of one read's buffer."""
+    connection = httpcore.AsyncHTTP11Connection
+    connection.READ_NUM_BYTES = max(connection.READ_NUM_BYTES, CLIP_READ_BYTES)
+
+
 class AnimatorClient:
     """Posts clip requests to the animator at `base_url` (see the module docstring)."""
 
@@ -261,6 +283,7 @@ class AnimatorClient:
         """`transport` replaces the network (tests mount a fake animator with it)."""
         self.base_url = base_url.rstrip("/")
         self.settings = settings if settings is not None else AnimatorClientSettings()
+        read_in_large_pieces()
         # trust_env=False: a proxy named in the environment must not sit between the services.
         self._http = httpx.AsyncClient(
             base_url=self.base_url,

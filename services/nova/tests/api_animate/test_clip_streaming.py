@@ -89,3 +89,47 @@ async def test_a_break_mid_body_is_a_protocol_error_and_releases_the_connection(
                 received.append(chunk)
     assert received == CHUNKS[:2]
     assert animator.streams[0].closed
+
+
+async def test_a_clip_over_a_real_socket_is_read_in_pieces_larger_than_httpcores_default() -> None:
+    """Each read of the body is a pass of NOVA's event loop: a clip that has piled up in the
+    socket comes in pieces of up to `CLIP_READ_BYTES`, not httpcore's 64 KiB (module
+    docstring, "Reads"), and every byte arrives in order."""
+    import asyncio
+
+    from nova.animator_client import CLIP_READ_BYTES
+
+    body = bytes(range(256)) * 5_500  # 1.4 MB, as a 10 s .glb
+    head = (
+        b"HTTP/1.1 200 OK\r\ncontent-type: model/gltf-binary\r\n"
+        b"content-length: %d\r\n\r\n" % len(body)
+    )
+
+    answered = asyncio.Event()
+
+    async def answer(reader: asyncio.StreamReader, writer: asyncio.StreamWriter) -> None:
+        try:
+            await reader.readuntil(b"\r\n\r\n")
+            await reader.readexactly(2)  # the request body, b"{}"
+            writer.write(head + body)  # all at once, as uvicorn writes a Content-Length body
+            await writer.drain()
+            await reader.read()  # until the client closes its connection
+        finally:
+            writer.close()
+            await writer.wait_closed()
+            answered.set()
+
+    server = await asyncio.start_server(answer, "127.0.0.1", 0)
+    port = server.sockets[0].getsockname()[1]
+    async with server:
+        async with AnimatorClient(f"http://127.0.0.1:{port}") as client:
+            stream = await client.open_clip(b"{}", deadline_s=10.0)
+            await asyncio.sleep(0.2)  # the clip piles up in the socket, as behind a busy GIL
+            sizes, received = [], bytearray()
+            async for chunk in stream.chunks():
+                sizes.append(len(chunk))
+                received += chunk
+        await asyncio.wait_for(answered.wait(), 5.0)
+    assert bytes(received) == body
+    assert max(sizes) <= CLIP_READ_BYTES
+    assert max(sizes) > 64 * 1024, sizes
