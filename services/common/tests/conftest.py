@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import logging
-from collections.abc import AsyncIterator, Callable, Iterable
+from collections.abc import AsyncIterator, Callable, Iterable, Iterator
 from typing import Annotated, Any
 
 import httpx
@@ -11,9 +11,11 @@ import pytest
 from fastapi import APIRouter, FastAPI, HTTPException, Query
 from pydantic import BaseModel, ConfigDict, Field
 
+from service_common import service_wide
 from service_common.app_factory import build_app
 from service_common.errors import ConflictError, NotFoundError, ServiceUnavailableError
 from service_common.health import ReadinessCheck, always_ready
+from service_common.service_wide import SharedCounts
 from service_common.settings import ServiceSettings
 
 SECRET = "do-not-leak-this-internal-detail"
@@ -149,3 +151,14 @@ def assert_problem(response: httpx.Response, status: int) -> dict[str, Any]:
     assert isinstance(body["detail"], str) and body["detail"]
     assert body["request_id"] == response.headers["x-request-id"]
     return body
+
+
+@pytest.fixture
+def two_workers() -> Iterator[SharedCounts]:
+    """This process counts as worker 0 of a service of two (`service_common.service_wide`),
+    the test playing the other worker by writing into slot 1."""
+    counts = SharedCounts(workers=2)
+    previous = service_wide._attached
+    service_wide.attach(counts, 0)
+    yield counts
+    service_wide._attached = previous

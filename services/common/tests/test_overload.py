@@ -3,7 +3,6 @@ fewer requests while it refuses many, and its full bound again once they stop.""
 
 from __future__ import annotations
 
-from collections.abc import Iterator
 from contextlib import ExitStack
 
 import pytest
@@ -23,15 +22,6 @@ class Clock:
 
     def __call__(self) -> float:
         return self.now_s
-
-
-@pytest.fixture
-def two_workers() -> Iterator[SharedCounts]:
-    counts = SharedCounts(workers=2)
-    previous = service_wide._attached
-    service_wide.attach(counts, 0)
-    yield counts
-    service_wide._attached = previous
 
 
 def test_refusals_leave_the_window_once_it_has_passed_them() -> None:

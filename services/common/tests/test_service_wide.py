@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import os
 import time
-from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
@@ -31,15 +30,6 @@ def test_a_forked_workers_counts_are_seen_by_the_other_and_can_be_cleared() -> N
     assert counts.total(3) == 7 and counts.total(4) == 0
     counts.clear(1)
     assert counts.total(3) == 2
-
-
-@pytest.fixture
-def two_workers() -> Iterator[SharedCounts]:
-    counts = SharedCounts(workers=2)
-    previous = service_wide._attached
-    service_wide.attach(counts, 0)
-    yield counts
-    service_wide._attached = previous
 
 
 def test_a_gate_admits_up_to_its_bound_times_the_workers_wherever_they_are(
