@@ -6,7 +6,7 @@ clients against four places refuse none, five refuse about one per Retry-After. 
 in one Retry-After interval mean that more clients wait than the service holds, and will go on
 waiting. Such a service can take fewer requests at once with no loss of throughput, since the
 refused ones are replaced at once, and the requests it takes wait less for the cores (README,
-"The 64-client tail").
+"Overload").
 
 Refusals are counted over the whole service (`service_common.service_wide`), since the clients
 that are turned away come back on either worker. Each worker keeps a few samples of that
