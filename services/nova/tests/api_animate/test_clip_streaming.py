@@ -3,6 +3,7 @@ Content-Length, the animator's connection released at the end, a break mid-body 
 
 from __future__ import annotations
 
+import asyncio
 from collections.abc import AsyncIterator
 from dataclasses import dataclass, field
 from typing import Any
@@ -11,7 +12,12 @@ import httpx
 import pytest
 from fastapi import FastAPI
 
-from nova.animator_client import AnimatorClient, AnimatorClientSettings, AnimatorProtocolError
+from nova.animator_client import (
+    CLIP_READ_BYTES,
+    AnimatorClient,
+    AnimatorClientSettings,
+    AnimatorProtocolError,
+)
 
 pytestmark = pytest.mark.anyio
 
@@ -95,10 +101,6 @@ async def test_a_clip_over_a_real_socket_is_read_in_pieces_larger_than_httpcores
     """Each read of the body is a pass of NOVA's event loop: a clip that has piled up in the
     socket comes in pieces of up to `CLIP_READ_BYTES`, not httpcore's 64 KiB (module
     docstring, "Reads"), and every byte arrives in order."""
-    import asyncio
-
-    from nova.animator_client import CLIP_READ_BYTES
-
     body = bytes(range(256)) * 5_500  # 1.4 MB, as a 10 s .glb
     head = (
         b"HTTP/1.1 200 OK\r\ncontent-type: model/gltf-binary\r\n"
