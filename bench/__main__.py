@@ -19,7 +19,7 @@ from pathlib import Path
 from bench.admission import admission_figures
 from bench.avatars import avatar_figures
 from bench.figures import Figure, Missing, Row, render_table
-from bench.http_latency import ANIMATE_REQUESTS, latency_figures
+from bench.http_latency import ANIMATE_REQUESTS, ROUNDS, latency_figures
 from bench.in_process import dynamic_figures, kinematic_figures, planning_figures
 from bench.jobs import ITEMS as JOB_ITEMS
 from bench.jobs import job_figures
@@ -71,7 +71,9 @@ def _guarded(label: str, measure: Callable[[int], list[Row]], repeats: int) -> l
         print(f"bench: {label}: {time.perf_counter() - started_s:.1f} s", file=sys.stderr)
 
 
-def _http_rows(requests: int, clicks: int, parts: Sequence[str] = HTTP_PARTS) -> list[Row]:
+def _http_rows(
+    requests: int, clicks: int, parts: Sequence[str] = HTTP_PARTS, rounds: int = ROUNDS
+) -> list[Row]:
     from gesture_tools.launch.errors import ServicesError
     from gesture_tools.launch.launched import launched_services
 
@@ -80,7 +82,7 @@ def _http_rows(requests: int, clicks: int, parts: Sequence[str] = HTTP_PARTS) ->
         try:
             with launched_services(env={"NOVA_DATA_DIR": data_dir}) as services:
                 rows = (
-                    latency_figures(services.nova_url, requests, services.process.pid)
+                    latency_figures(services.nova_url, requests, services.process.pid, rounds)
                     if "animate" in parts
                     else []
                 )
@@ -118,7 +120,9 @@ def main(argv: Sequence[str] | None = None) -> int:
                 rows += _guarded(label, measure, 1 if smoke else repeats)
     http_parts = [part for part in HTTP_PARTS if args.only is None or part in args.only]
     if not args.no_http and http_parts:
-        rows += _http_rows(1 if smoke else ANIMATE_REQUESTS, 1 if smoke else 10, http_parts)
+        rows += _http_rows(
+            1 if smoke else ANIMATE_REQUESTS, 1 if smoke else 10, http_parts, 1 if smoke else ROUNDS
+        )
     if not args.no_http and args.only is None:
         rows += _guarded("batch jobs", job_figures, 2 if smoke else max(1, args.job_items))
     title = (

@@ -3,12 +3,13 @@
 The request: a 10 s English utterance (`UTTERANCE`, timed by NOVA's plain-text speech input,
 sent as TaggedSpeech so the clip length is known), speaker `jl`, `selection="sample"`,
 kinematic `.glb` at 30 fps, a different seed per request; the seeds are ones whose script the
-animator can realize (`animatable_seeds`). The same `requests` requests are sent three times:
-by four clients as the warm-up (`WARMUP_CLIENTS`), by one client in turn, then by four
-concurrent clients, so the throughput ratio compares the same work. Latency is per request
-(client side, connection kept alive, `gesture_tools.bench_support.raw_http`); the real-time
-factor is clip seconds over wall seconds: per request at the median latency, and for the four
-clients together over the whole run (throughput).
+animator can realize (`animatable_seeds`). The same `requests` requests are sent by four
+clients as the warm-up (`WARMUP_CLIENTS`), then `ROUNDS` times by one client in turn and right
+after by four concurrent clients, so each ratio compares the same work measured a second apart.
+Latency is per request (client side, connection kept alive,
+`gesture_tools.bench_support.raw_http`), pooled over the rounds; the real-time factor is clip
+seconds over wall seconds: per request at the median latency, and over the rounds' whole runs
+(throughput). The four-client figure is the median of the rounds' ratios.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ from __future__ import annotations
 import asyncio
 import time
 from collections.abc import Sequence
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -44,6 +46,13 @@ requests run cold (one probe, at load average 2.6: the first request on the seco
 one-client warm-up had not used. Until session 8 the warm-up sent 8 other seeds and the two
 runs 20 different seeds each, so the ratio compared different scripts, the second run's
 partly in caches the first had filled."""
+ROUNDS = 5
+"""Alternated pairs of runs (one client, then four) behind the four-client figure, its value the
+median of their ratios. This machine's speed moves by a tenth within seconds (one client's CPU
+per request 28.0 against 31.5 ms in two runs of one build ten minutes apart, session 9), and a
+single pair let that move decide the figure: 1.37-1.88 in seven runs of one build (session 8).
+Pairs a second apart see nearly the same machine, and the median drops a round that a slow
+stretch split (ten rounds of one run, session 9: 1.71-1.85)."""
 TIMEOUT_S = 300.0
 THROUGHPUT_SCALING_TARGET = 1.7
 """Four clients get at least this many times the requests per second of one, on 2 cores."""
@@ -143,39 +152,74 @@ def services_cpu_s(root_pid: int) -> float:
     return tree_cpu_s({"services": root_pid})["services"]
 
 
-def latency_figures(nova_url: str, requests: int, services_pid: int | None = None) -> list[Row]:
-    """The figures of the module docstring; `requests` per client setting. With `services_pid`
-    (the launcher's), also the services' CPU per request and the cores they kept busy: what the
-    four-client ratio can reach on the machine's cores whatever else runs on it."""
+@dataclass
+class _Runs:
+    """The runs of one client count, pooled over the rounds."""
+
+    latencies: list[float] = field(default_factory=list)
+    wall_s: float = 0.0
+    refused: int = 0
+    services_cpu_s: float = 0.0
+    client_cpu_s: float = 0.0
+    throughputs: list[float] = field(default_factory=list)
+    """Requests per second of each round's run."""
+
+
+def _measured_run(
+    nova_url: str, batch: Sequence[bytes], clients: int, services_pid: int | None, into: _Runs
+) -> None:
+    cpu_before_s = services_cpu_s(services_pid) if services_pid else 0.0
+    client_before_s = time.process_time()
+    latencies, wall_s, refused = asyncio.run(_run(nova_url, batch, clients))
+    if services_pid:
+        into.services_cpu_s += services_cpu_s(services_pid) - cpu_before_s
+        into.client_cpu_s += time.process_time() - client_before_s
+    into.latencies += latencies
+    into.wall_s += wall_s
+    into.refused += refused
+    into.throughputs.append(len(latencies) / wall_s)
+
+
+def latency_figures(
+    nova_url: str, requests: int, services_pid: int | None = None, rounds: int = ROUNDS
+) -> list[Row]:
+    """The figures of the module docstring; `requests` per run, `rounds` pairs of runs. With
+    `services_pid` (the launcher's), also the services' CPU per request and the cores they kept
+    busy: what the four-client ratio can reach on the machine's cores whatever else runs on
+    it."""
     clip_s = request_body(0)["speech"]["words"][-1]["end"]
     batch = _requests(nova_url, animatable_seeds(requests))
     asyncio.run(_run(nova_url, batch, WARMUP_CLIENTS))
+    runs = {1: _Runs(), 4: _Runs()}
+    for _ in range(rounds):
+        for clients, pooled in runs.items():
+            _measured_run(nova_url, batch, clients, services_pid, pooled)
     rows: list[Row] = []
-    throughput: dict[int, float] = {}
-    for clients in (1, 4):
-        cpu_before_s = services_cpu_s(services_pid) if services_pid else 0.0
-        client_before_s = time.process_time()
-        latencies, wall_s, refused = asyncio.run(_run(nova_url, batch, clients))
-        rows += _figures(latencies, wall_s, clients, clip_s)
+    for clients, pooled in runs.items():
+        rows += _figures(pooled.latencies, pooled.wall_s, clients, clip_s, rounds)
         rows.append(
             Figure(f"animate_{clients}c_refused", "  refused (503), sent again after Retry-After",
-                   float(refused), "")
+                   float(pooled.refused), "")
         )  # fmt: skip
-        throughput[clients] = len(latencies) / wall_s
         if services_pid:
-            cpu_s = services_cpu_s(services_pid) - cpu_before_s
-            client_s = time.process_time() - client_before_s
-            rows += _cpu_figures(clients, len(latencies), wall_s, cpu_s, client_s)
-    rows.append(
+            rows += _cpu_figures(clients, len(pooled.latencies), pooled.wall_s,
+                                 pooled.services_cpu_s, pooled.client_cpu_s)  # fmt: skip
+    ratios = np.divide(runs[4].throughputs, runs[1].throughputs)
+    rows += [
         Figure(
             "animate_throughput_4c_over_1c",
-            "/v1/animate throughput, 4 clients over 1 client (worker processes, issue 16)",
-            throughput[4] / throughput[1],
+            f"/v1/animate throughput, 4 clients over 1 client, median of {rounds} rounds "
+            "(worker processes, issue 16)",
+            float(np.median(ratios)),
             "×",
             target=THROUGHPUT_SCALING_TARGET,
             better="higher",
-        )
-    )
+        ),
+        Figure("animate_throughput_4c_over_1c_min", "  lowest round", float(ratios.min()), "×",
+               better="higher"),
+        Figure("animate_throughput_4c_over_1c_max", "  highest round", float(ratios.max()), "×",
+               better="higher"),
+    ]  # fmt: skip
     return rows
 
 
@@ -193,11 +237,16 @@ def _cpu_figures(
     ]  # fmt: skip
 
 
-def _figures(latencies: Sequence[float], wall_s: float, clients: int, clip_s: float) -> list[Row]:
+def _figures(
+    latencies: Sequence[float], wall_s: float, clients: int, clip_s: float, rounds: int
+) -> list[Row]:
     p50, p95 = (float(np.percentile(latencies, q)) for q in (50, 95))
     who = "1 client" if clients == 1 else f"{clients} concurrent clients"
     key = f"animate_{clients}c"
-    label = f"/v1/animate {clip_s:.0f} s kinematic .glb, {who} ({len(latencies)} requests)"
+    label = (
+        f"/v1/animate {clip_s:.0f} s kinematic .glb, {who} "
+        f"({rounds} × {len(latencies) // rounds} requests)"
+    )
     return [
         Figure(f"{key}_p50_ms", f"{label}, p50", p50 * 1000.0, "ms"),
         Figure(f"{key}_p95_ms", "  p95", p95 * 1000.0, "ms"),
