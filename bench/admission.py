@@ -352,20 +352,23 @@ def _less(after_s: list[float], before_s: list[float]) -> list[float]:
 def cpu_rows(
     single_ms: float, load_s: list[float], animator_s: list[float], accepted: int, refused: int
 ) -> list[Row]:
-    """NOVA's CPU: per request of one client, per accepted request over the 64-client run, what
-    a refusal cost beyond that, and how the run's CPU fell on NOVA's workers (`load_s`: each
-    worker's CPU seconds over the run), and on the animator's (`animator_s`)."""
-    total_ms = 1000.0 * sum(load_s)
+    """NOVA's CPU: per request of one client, per accepted request over the 64-client run (its
+    refusals' cost included) and that over one client's, and how the run's CPU fell on NOVA's
+    workers (`load_s`: each worker's CPU seconds over the run), and on the animator's
+    (`animator_s`).
+
+    Not a CPU per refusal: derived as the run's CPU less the accepted requests at one client's
+    cost, over the refusals, it is a small difference of two large noisy numbers (it printed
+    -1.02 ms in one run, session 8), so the ratio says what refusals and contention add."""
+    per_accepted_ms = 1000.0 * sum(load_s) / max(1, accepted)
     rows: list[Row] = [
         Figure("admission_nova_cpu_1c_ms", "  NOVA's CPU per request, one client", single_ms, "ms"),
         Figure("admission_nova_cpu_64c_ms", "  NOVA's CPU over the 64-client run, per accepted "
-               "request", total_ms / max(1, accepted), "ms"),
+               "request", per_accepted_ms, "ms"),
     ]  # fmt: skip
-    if refused:
-        per_refusal = (total_ms - accepted * single_ms) / refused
-        rows.append(Figure("admission_nova_cpu_per_refusal_ms", "  NOVA's CPU per refusal "
-                           "(the run's, less the accepted at one client's cost)", per_refusal,
-                           "ms"))  # fmt: skip
+    if single_ms > 0:  # a smoke run's few requests may not reach one clock tick of CPU
+        rows.append(Figure("admission_nova_cpu_64c_over_1c", f"    over one client's ({refused} "
+                           "refusals included)", per_accepted_ms / single_ms, "×"))  # fmt: skip
     for service, used_s in (("NOVA", load_s), ("animator", animator_s)):
         if len(used_s) > 1 and sum(used_s) > 0:
             label = f"  {service}'s busiest worker's share of its {len(used_s)} workers' CPU"
