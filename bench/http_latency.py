@@ -48,11 +48,11 @@ runs 20 different seeds each, so the ratio compared different scripts, the secon
 partly in caches the first had filled."""
 ROUNDS = 5
 """Alternated pairs of runs (one client, then four) behind the four-client figure, its value the
-median of their ratios. This machine's speed moves by a tenth within seconds (one client's CPU
+median of their ratios. This machine's speed moves by a tenth between runs (one client's CPU
 per request 28.0 against 31.5 ms in two runs of one build ten minutes apart, session 9), and a
 single pair let that move decide the figure: 1.37-1.88 in seven runs of one build (session 8).
-Pairs a second apart see nearly the same machine, and the median drops a round that a slow
-stretch split (ten rounds of one run, session 9: 1.71-1.85)."""
+The two runs of a pair are a second apart, and one slow pair does not move the median of five
+(ten pairs within one run, session 9: 1.71-1.85)."""
 TIMEOUT_S = 300.0
 THROUGHPUT_SCALING_TARGET = 1.7
 """Four clients get at least this many times the requests per second of one, on 2 cores."""
