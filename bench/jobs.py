@@ -13,8 +13,9 @@ on the machine's cores. The launcher is not used because it starts a worker of i
 the timed runs the services (a few direct requests) and the workers (a job of one item per
 worker) are warmed up, so that start-up is not timed.
 
-Items per second is items over the wall time from sending `POST /v1/jobs` to seeing the job
-finished (polled every 0.5 s); the queueing overhead is job throughput ÷ direct throughput at
+Items per second is items over the wall time from sending `POST /v1/jobs` to the job's
+`finished_at` stamp (the client polls every 0.5 s to learn it has ended, and that wait is not
+counted; `JobRun.wall_s`); the queueing overhead is job throughput ÷ direct throughput at
 the same concurrency (1.0: the queue costs nothing). Two workers ÷ one is printed beside two
 direct clients ÷ one on the same services: the workers cannot scale beyond what the services
 do. The 1-minute load average before and after is printed beside the figures: on a machine
