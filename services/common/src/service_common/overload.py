@@ -50,10 +50,10 @@ class RefusalWindow:
         """Refusals in the service within about the last `window_s` (at most a tenth more)."""
         now_s, total = self._clock(), self._refused.total
         samples = self._samples
-        if not samples or now_s - samples[-1][0] >= self.window_s / SAMPLES_PER_WINDOW:
+        slack_s = self.window_s / SAMPLES_PER_WINDOW
+        if not samples or now_s - samples[-1][0] >= slack_s:
             samples.append((now_s, total))
         start_s = now_s - self.window_s
-        slack_s = self.window_s / SAMPLES_PER_WINDOW
         # A sample from well before the window (this worker saw no request for a while) would
         # count refusals of unknown age: fewer are counted instead. The newest sample is never
         # dropped here (it is at most `slack_s` old).
